@@ -1,0 +1,4 @@
+add_library(lagr_scenarios
+  terrain_class.cc rng.cc config_io.cc scenario.cc)
+lagr_target_defaults(lagr_scenarios)
+target_link_libraries(lagr_scenarios PUBLIC yaml-cpp)

@@ -1,0 +1,322 @@
+#include "scenarios/config_io.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace lagr::scenarios {
+namespace {
+
+std::string JoinDiagnostics(const std::vector<Diagnostic>& d) {
+  std::string s;
+  for (size_t i = 0; i < d.size(); ++i) {
+    if (i) s += "\n";
+    s += d[i].ToString();
+  }
+  return s;
+}
+
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+}  // namespace
+
+std::string Diagnostic::ToString() const {
+  std::ostringstream s;
+  s << file;
+  if (line > 0) s << ":" << line << ":" << col;
+  s << ": error: ";
+  if (!key.empty()) s << key << ": ";
+  s << message;
+  return s.str();
+}
+
+ConfigError::ConfigError(std::vector<Diagnostic> diagnostics)
+    : std::runtime_error(JoinDiagnostics(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+bool Range::Contains(double x) const {
+  if (lo_open ? !(x > lo) : !(x >= lo)) return false;
+  if (hi_open ? !(x < hi) : !(x <= hi)) return false;
+  return true;
+}
+
+std::string Range::Describe() const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  auto num = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  if (has_lo && has_hi)
+    return "must be in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
+           (hi_open ? ")" : "]");
+  if (has_lo) return std::string("must be ") + (lo_open ? "> " : ">= ") + num(lo);
+  if (has_hi) return std::string("must be ") + (hi_open ? "< " : "<= ") + num(hi);
+  return "";
+}
+
+void YamlReader::Error(const YAML::Mark& mark, const std::string& path,
+                       const std::string& message) {
+  Diagnostic d;
+  d.file = file_;
+  if (mark.line >= 0) {
+    d.line = mark.line + 1;
+    d.col = mark.column + 1;
+  }
+  d.key = path;
+  d.message = message;
+  diags_.push_back(std::move(d));
+}
+
+void YamlReader::ErrorAt(const std::string& path, const std::string& message) {
+  // Point at the key when it was written, else at the closest enclosing key that was.
+  std::string p = path;
+  while (true) {
+    auto it = marks_.find(p);
+    if (it != marks_.end()) return Error(it->second, path, message);
+    const size_t cut = p.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    p = p.substr(0, cut);
+  }
+  Error(frames_.empty() ? YAML::Mark() : frames_.front().node.Mark(), path, message);
+}
+
+void YamlReader::Require(bool ok, const char* key, const std::string& message) {
+  if (ok) return;
+  ErrorAt(Join(frames_.back().path, key), message);
+}
+
+std::string YamlReader::Describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Scalar:
+      return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    default:
+      return "an undefined value";
+  }
+}
+
+void YamlReader::CheckUnknownKeys(const Frame& f) {
+  std::set<std::string> seen;
+  for (auto it = f.node.begin(); it != f.node.end(); ++it) {
+    if (!it->first.IsScalar()) {
+      Error(it->first.Mark(), f.path, "keys must be plain names");
+      continue;
+    }
+    const std::string k = it->first.Scalar();
+    const std::string path = Join(f.path, k);
+    if (!seen.insert(k).second) {
+      Error(it->first.Mark(), path, "duplicate key");
+      continue;
+    }
+    if (f.known.count(k)) continue;
+    std::string best;
+    size_t best_d = 3;
+    for (const auto& cand : f.known) {
+      const size_t d = EditDistance(k, cand);
+      if (d < best_d) best_d = d, best = cand;
+    }
+    std::string msg = "unknown key";
+    if (!best.empty()) {
+      msg += " (did you mean '" + best + "'?)";
+    } else {
+      msg += " (expected one of:";
+      for (const auto& cand : f.known) msg += " " + cand;
+      msg += ")";
+    }
+    Error(it->first.Mark(), path, msg);
+  }
+}
+
+bool YamlReader::ReadNumber(const YAML::Node& n, const std::string& path, double& out,
+                            const Meta& meta) {
+  if (!n.IsScalar()) {
+    Error(n.Mark(), path, "expected a number, got " + Describe(n));
+    return false;
+  }
+  const std::string& s = n.Scalar();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE) {
+    Error(n.Mark(), path, "expected a number, got '" + s + "'");
+    return false;
+  }
+  if (!std::isfinite(v)) {
+    Error(n.Mark(), path, "must be a finite number, got '" + s + "'");
+    return false;
+  }
+  if (!meta.range.Contains(v)) {
+    std::ostringstream m;
+    m << meta.range.Describe() << ", got " << s;
+    if (*meta.unit) m << " " << meta.unit;
+    Error(n.Mark(), path, m.str());
+    return false;
+  }
+  out = v;
+  return true;
+}
+
+void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, int& v,
+                           const Meta& meta) {
+  if (!n.IsScalar()) {
+    Error(n.Mark(), path, "expected an integer, got " + Describe(n));
+    return;
+  }
+  const std::string& s = n.Scalar();
+  char* end = nullptr;
+  errno = 0;
+  const long long x = std::strtoll(s.c_str(), &end, 10);
+  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE ||
+      x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
+    Error(n.Mark(), path, "expected an integer, got '" + s + "'");
+    return;
+  }
+  if (!meta.range.Contains(static_cast<double>(x))) {
+    Error(n.Mark(), path, meta.range.Describe() + ", got " + s);
+    return;
+  }
+  v = static_cast<int>(x);
+}
+
+void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, uint64_t& v,
+                           const Meta& meta) {
+  if (!n.IsScalar() || n.Scalar().empty() ||
+      n.Scalar().find_first_not_of("0123456789") != std::string::npos ||
+      n.Scalar().size() > 19) {
+    Error(n.Mark(), path, "expected a non-negative integer, got " + Describe(n));
+    return;
+  }
+  const uint64_t u = std::stoull(n.Scalar());
+  if (!meta.range.Contains(static_cast<double>(u))) {
+    Error(n.Mark(), path, meta.range.Describe() + ", got " + n.Scalar());
+    return;
+  }
+  v = u;
+}
+
+void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, bool& v, const Meta&) {
+  bool b;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b)) {
+    Error(n.Mark(), path, "expected true or false, got " + Describe(n));
+    return;
+  }
+  v = b;
+}
+
+void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, std::string& v,
+                           const Meta& meta) {
+  if (!n.IsScalar()) {
+    Error(n.Mark(), path, "expected a string, got " + Describe(n));
+    return;
+  }
+  if (meta.required && n.Scalar().empty()) {
+    Error(n.Mark(), path, "must not be empty");
+    return;
+  }
+  v = n.Scalar();
+}
+
+void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, TerrainClass& v,
+                           const Meta&) {
+  if (!n.IsScalar()) {
+    Error(n.Mark(), path, "expected a terrain class name, got " + Describe(n));
+    return;
+  }
+  auto c = ParseClass(n.Scalar());
+  if (!c) {
+    Error(n.Mark(), path,
+          "unknown terrain class '" + n.Scalar() + "' (expected one of: " + AllClassNames() + ")");
+    return;
+  }
+  v = *c;
+}
+
+void YamlWriter::Write(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  std::string t = s.str();
+  if (t.find_first_of(".eE") == std::string::npos && t.find("inf") == std::string::npos) t += ".0";
+  out_ << t;
+}
+
+std::string SchemaWriter::Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void SchemaWriter::Add(const std::string& path, const char* type, const std::string& def,
+                       const Meta& m) {
+  std::string doc = m.doc;
+  std::replace(doc.begin(), doc.end(), '|', '/');
+  rows_.push_back("| `" + path + "` | " + type + " | " + (m.required ? "(required)" : def) +
+                  " | " + m.unit + " | " + m.range.Describe() + " | " + doc + " |");
+}
+void SchemaWriter::Row(const std::string& p, double& v, const Meta& m) { Add(p, "number", Num(v), m); }
+void SchemaWriter::Row(const std::string& p, int& v, const Meta& m) {
+  Add(p, "integer", std::to_string(v), m);
+}
+void SchemaWriter::Row(const std::string& p, uint64_t& v, const Meta& m) {
+  Add(p, "integer", std::to_string(v), m);
+}
+void SchemaWriter::Row(const std::string& p, bool& v, const Meta& m) {
+  Add(p, "bool", v ? "true" : "false", m);
+}
+void SchemaWriter::Row(const std::string& p, std::string& v, const Meta& m) {
+  Add(p, "string", "\"" + v + "\"", m);
+}
+void SchemaWriter::Row(const std::string& p, TerrainClass& v, const Meta& m) {
+  Add(p, "class", std::string(ClassName(v)), m);
+}
+
+std::vector<Diagnostic> SortedByPosition(std::vector<Diagnostic> d) {
+  std::stable_sort(d.begin(), d.end(), [](const Diagnostic& a, const Diagnostic& b) {
+    const int la = a.line > 0 ? a.line : 1 << 30, lb = b.line > 0 ? b.line : 1 << 30;
+    return la != lb ? la < lb : a.col < b.col;
+  });
+  return d;
+}
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    Diagnostic d{path, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)};
+    throw ConfigError({d});
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    Diagnostic d{path, e.mark.line + 1, e.mark.column + 1, "", "invalid YAML: " + e.msg};
+    throw ConfigError({d});
+  }
+  if (root.IsNull() || !root.IsDefined())
+    throw ConfigError({Diagnostic{path, 1, 1, "", "file is empty (expected a mapping)"}});
+  if (!root.IsMap())
+    throw ConfigError({Diagnostic{path, root.Mark().line + 1, root.Mark().column + 1, "",
+                                  "expected a mapping at the top level"}});
+  return root;
+}
+
+}  // namespace lagr::scenarios

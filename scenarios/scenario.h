@@ -1,0 +1,501 @@
+#pragma once
+// The scenario language: typed configuration structs with documented defaults and units.
+// Every tunable number of the testbed lives here (DESIGN.md boundary 5); code reads it from a
+// `Scenario`, never from a literal. Frames: the locale frame W has its origin at the trial start
+// (the robot's vehicle frame at t = 0), x along the path towards the final waypoint, z up. The
+// vehicle frame V has its origin at the centre of the front wheel axle projected on the ground,
+// x forward, y left, z up (SPEC.md §3).
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scenarios/config_io.h"
+#include "scenarios/terrain_class.h"
+
+namespace lagr::scenarios {
+
+using Vec2 = std::array<double, 2>;
+using Vec3 = std::array<double, 3>;
+
+/// One ground-class strip crossing the path, in order from the start.
+struct GroundStrip {
+  TerrainClass cls = TerrainClass::kGrass;
+  double length_m = 0.0;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("class", cls, {"ground class of the strip", "", {}, true});
+    v.Field("length_m", length_m,
+            {"length along the path; 0 = the rest of the path (last strip only)", "m",
+             NonNegative()});
+    v.Require(IsGround(cls), "class", "must be a ground class (grass, grass-leaves, pavement)");
+  }
+};
+
+/// Patches of a ground class scattered beside the path (clutter; never on the path itself).
+struct GroundPatchSpec {
+  TerrainClass cls = TerrainClass::kGrassLeaves;
+  int count = 4;
+  Vec2 radius_m = {0.6, 1.6};
+  double min_offset_m = 1.0;
+  double max_offset_m = 9.0;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("class", cls, {"ground class of the patches", "", {}, true});
+    v.Field("count", count, {"number of patches", "", Between(0, 200)});
+    v.Field("radius_m", radius_m, {"[min, max] patch radius", "m", Positive()});
+    v.Field("min_offset_m", min_offset_m,
+            {"minimum lateral clearance between a patch edge and the robot's path edge", "m",
+             NonNegative()});
+    v.Field("max_offset_m", max_offset_m, {"maximum lateral offset of a patch centre", "m", Positive()});
+    v.Require(IsGround(cls), "class", "must be a ground class (grass, grass-leaves, pavement)");
+    v.Require(radius_m[0] <= radius_m[1], "radius_m", "min must be <= max");
+    v.Require(min_offset_m < max_offset_m, "max_offset_m", "must be > min_offset_m");
+  }
+};
+
+/// Above-ground objects standing off the path (e.g. the trees beside the bramble1-1 path).
+struct OffPathObjectSpec {
+  TerrainClass cls = TerrainClass::kTreeBig;
+  int count = 3;
+  double min_offset_m = 3.0;
+  double max_offset_m = 8.0;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("class", cls, {"above-ground class of the objects", "", {}, true});
+    v.Field("count", count, {"number of objects", "", Between(0, 100)});
+    v.Field("min_offset_m", min_offset_m,
+            {"minimum lateral distance of the object's edge from the path edge", "m", Positive()});
+    v.Field("max_offset_m", max_offset_m, {"maximum lateral distance of the object's centre from the path centre line", "m", Positive()});
+    v.Require(!IsGround(cls), "class", "must be an above-ground class (vegSoft, bramble, bush, treeBig)");
+    v.Require(min_offset_m < max_offset_m, "max_offset_m", "must be > min_offset_m");
+  }
+};
+
+/// The locale's one above-ground class, at the end of the path (SPEC.md §3).
+struct AboveGroundSpec {
+  TerrainClass cls = TerrainClass::kBramble;
+  double depth_m = 6.0;
+  double width_m = 14.0;
+  double gap_m = 0.25;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("class", cls, {"above-ground class at the end of the path", "", {}, true});
+    v.Field("depth_m", depth_m, {"extent of the region along the path", "m", Between(0.5, 50)});
+    v.Field("width_m", width_m, {"extent of the region across the path", "m", Between(1, 100)});
+    v.Field("gap_m", gap_m,
+            {"distance from the bumper at the final waypoint to the region's front on the path "
+             "centre line",
+             "m", Between(0, 2)});
+    v.Require(!IsGround(cls), "class", "must be an above-ground class (vegSoft, bramble, bush, treeBig)");
+  }
+};
+
+/// Shape of the ground and moderate per-locale variation of its mechanical properties.
+struct TerrainSpec {
+  double cell_m = 0.05;
+  double behind_m = 4.0;
+  double ahead_m = 6.0;
+  double half_width_m = 12.0;
+  double undulation_m = 0.04;
+  double undulation_wavelength_m = 6.0;
+  double boundary_wobble_m = 0.3;
+  double boundary_wobble_wavelength_m = 3.0;
+  double boundary_jitter_m = 0.4;
+  double roughness_scale = 1.0;
+  double stem_density_scale = 1.0;
+  double moisture = 0.5;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("cell_m", cell_m, {"height-field grid spacing", "m", Between(0.01, 0.5)});
+    v.Field("behind_m", behind_m, {"terrain extent behind the start", "m", Between(1, 50)});
+    v.Field("ahead_m", ahead_m, {"terrain extent beyond the above-ground region", "m", Between(1, 60)});
+    v.Field("half_width_m", half_width_m, {"terrain extent to each side of the path", "m", Between(2, 60)});
+    v.Field("undulation_m", undulation_m, {"rms of the smooth large-scale ground undulation", "m", Between(0, 0.5)});
+    v.Field("undulation_wavelength_m", undulation_wavelength_m,
+            {"shortest wavelength of the undulation", "m", Between(1, 100)});
+    v.Field("boundary_wobble_m", boundary_wobble_m,
+            {"rms lateral waviness of class boundaries", "m", Between(0, 2)});
+    v.Field("boundary_wobble_wavelength_m", boundary_wobble_wavelength_m,
+            {"typical wavelength of boundary waviness", "m", Between(0.2, 50)});
+    v.Field("boundary_jitter_m", boundary_jitter_m,
+            {"random shift of each strip boundary along the path (uniform, +-)", "m", Between(0, 3)});
+    v.Field("roughness_scale", roughness_scale,
+            {"multiplies every ground class's roughness PSD level (per-locale variation)", "", Between(0.1, 10)});
+    v.Field("stem_density_scale", stem_density_scale,
+            {"multiplies the stem density of vegSoft and bramble (per-locale variation)", "", Between(0.1, 5)});
+    v.Field("moisture", moisture,
+            {"ground and vegetation moisture, 0 dry .. 1 soaked (consumed by the signal models)", "", Between(0, 1)});
+  }
+};
+
+/// A locale: its classes and their layout (SPEC.md §2).
+struct LocaleSpec {
+  std::string id;
+  std::string role = "previous";
+  std::string description;
+  double path_length_m = 16.0;
+  std::vector<GroundStrip> ground = {GroundStrip{}};
+  AboveGroundSpec above_ground;
+  std::vector<GroundPatchSpec> patches;
+  std::vector<OffPathObjectSpec> off_path;
+  TerrainSpec terrain;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("id", id, {"locale name, e.g. sea2-11", "", {}, true});
+    v.Field("role", role,
+            {"previous (training), validation, current (test) or vae (VAE training data only)"});
+    v.Field("description", description, {"free text"});
+    v.Field("path_length_m", path_length_m,
+            {"distance from the start to the final waypoint (the thesis uses 10-20 m)", "m",
+             Between(4, 40)});
+    v.Field("ground", ground, {"ground strips along the path, from the start", "", {}, true});
+    v.Field("above_ground", above_ground, {"the above-ground class at the end of the path", "", {}, true});
+    v.Field("patches", patches, {"off-path ground patches"});
+    v.Field("off_path", off_path, {"off-path above-ground objects"});
+    v.Field("terrain", terrain, {"ground shape and per-locale variation"});
+    v.Require(role == "previous" || role == "validation" || role == "current" || role == "vae",
+              "role", "must be one of previous, validation, current, vae; got '" + role + "'");
+    v.Require(!ground.empty(), "ground", "must list at least one strip");
+    for (size_t i = 0; i + 1 < ground.size(); ++i)
+      v.Require(ground[i].length_m > 0, "ground",
+                "strip " + std::to_string(i) + " needs length_m > 0 (only the last may be 0)");
+  }
+};
+
+/// Geometry and mechanics of a ground class.
+struct GroundClassParams {
+  double roughness_gd_n0_cm3 = 256.0;
+  double roughness_w = 2.0;
+  double friction = 0.8;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("roughness_gd_n0_cm3", roughness_gd_n0_cm3,
+            {"ISO 8608 displacement PSD level Gd(n0) at n0 = 0.1 cycles/m (1 cm^3 = 1e-6 m^3; "
+             "class A 16, B 64, C 256, D 1024)",
+             "cm^3", Between(0.1, 100000)});
+    v.Field("roughness_w", roughness_w, {"ISO 8608 PSD exponent w", "", Between(0.5, 4)});
+    v.Field("friction", friction, {"tyre-ground Coulomb friction coefficient", "", Between(0.05, 2)});
+  }
+};
+
+/// Stem vegetation (vegSoft, bramble): geometry and compliance.
+struct StemClassParams {
+  double density_per_m2 = 40.0;
+  double density_gain_per_m2_per_m = 0.0;
+  Vec2 height_m = {0.5, 1.0};
+  Vec2 radius_m = {0.003, 0.006};
+  double lean_deg = 20.0;
+  double stiffness_n_per_m = 20.0;
+  double override_deflection_m = 0.15;
+  double scrape_drag_ratio = 0.3;
+  double entangle_probability = 0.0;
+  double entangle_stiffness_n_per_m = 0.0;
+  double entangle_break_n = 0.0;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("density_per_m2", density_per_m2, {"stem density at the region's front", "1/m^2", Between(0, 2000)});
+    v.Field("density_gain_per_m2_per_m", density_gain_per_m2_per_m,
+            {"increase of stem density per metre of depth into the region", "1/m^3", Between(0, 2000)});
+    v.Field("height_m", height_m, {"[min, max] stem height", "m", Positive()});
+    v.Field("radius_m", radius_m, {"[min, max] stem radius", "m", Positive()});
+    v.Field("lean_deg", lean_deg, {"maximum lean of a stem from vertical", "deg", Between(0, 80)});
+    v.Field("stiffness_n_per_m", stiffness_n_per_m,
+            {"bending stiffness of one stem against the bumper", "N/m", NonNegative()});
+    v.Field("override_deflection_m", override_deflection_m,
+            {"deflection at which a stem slips under the vehicle", "m", Positive()});
+    v.Field("scrape_drag_ratio", scrape_drag_ratio,
+            {"drag of an overridden stem scraping the underside, as a fraction of its peak force", "",
+             Between(0, 1)});
+    v.Field("entangle_probability", entangle_probability,
+            {"probability that an overridden stem hooks onto the vehicle", "", Between(0, 1)});
+    v.Field("entangle_stiffness_n_per_m", entangle_stiffness_n_per_m,
+            {"stiffness of a hooked stem's pull-back", "N/m", NonNegative()});
+    v.Field("entangle_break_n", entangle_break_n,
+            {"pull at which a hooked stem snaps (0 = never)", "N", NonNegative()});
+    v.Require(height_m[0] <= height_m[1], "height_m", "min must be <= max");
+    v.Require(radius_m[0] <= radius_m[1], "radius_m", "min must be <= max");
+  }
+};
+
+/// Bushes: compact foliage around a stiff woody core.
+struct BushParams {
+  Vec2 radius_m = {0.55, 0.9};
+  Vec2 height_m = {0.9, 1.5};
+  double foliage_depth_m = 0.12;
+  double foliage_stiffness_n_per_m = 400.0;
+  double core_stiffness_n_per_m = 30000.0;
+  double damping_ns_per_m = 1500.0;
+  int lobes = 5;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("radius_m", radius_m, {"[min, max] horizontal radius", "m", Positive()});
+    v.Field("height_m", height_m, {"[min, max] height", "m", Positive()});
+    v.Field("foliage_depth_m", foliage_depth_m,
+            {"depth of the soft leafy shell before the woody core", "m", Between(0, 1)});
+    v.Field("foliage_stiffness_n_per_m", foliage_stiffness_n_per_m,
+            {"stiffness of the leafy shell", "N/m", NonNegative()});
+    v.Field("core_stiffness_n_per_m", core_stiffness_n_per_m,
+            {"stiffness of the woody core", "N/m", Positive()});
+    v.Field("damping_ns_per_m", damping_ns_per_m, {"compression damping", "N s/m", NonNegative()});
+    v.Field("lobes", lobes, {"foliage ellipsoids per bush", "", Between(1, 20)});
+    v.Require(radius_m[0] <= radius_m[1], "radius_m", "min must be <= max");
+    v.Require(height_m[0] <= height_m[1], "height_m", "min must be <= max");
+  }
+};
+
+/// Big trees: a rigid trunk with a canopy.
+struct TreeParams {
+  Vec2 trunk_radius_m = {0.18, 0.35};
+  Vec2 trunk_height_m = {2.5, 4.0};
+  Vec2 canopy_radius_m = {1.8, 3.2};
+  Vec2 canopy_height_m = {2.0, 3.5};
+  double spacing_m = 4.0;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("trunk_radius_m", trunk_radius_m, {"[min, max] trunk radius", "m", Positive()});
+    v.Field("trunk_height_m", trunk_height_m, {"[min, max] height of the canopy base", "m", Positive()});
+    v.Field("canopy_radius_m", canopy_radius_m, {"[min, max] canopy radius", "m", Positive()});
+    v.Field("canopy_height_m", canopy_height_m, {"[min, max] canopy vertical extent", "m", Positive()});
+    v.Field("spacing_m", spacing_m, {"mean spacing of trees across a tree-line region", "m", Between(1, 50)});
+  }
+};
+
+/// Per-class geometry and mechanics. Defaults documented per class in docs/scenario_reference.md.
+struct ClassParams {
+  GroundClassParams grass{400.0, 2.0, 0.75};
+  GroundClassParams grass_leaves{450.0, 2.0, 0.65};
+  GroundClassParams pavement{32.0, 2.0, 0.9};
+  StemClassParams veg_soft{60.0, 0.0, {0.5, 1.1}, {0.002, 0.004}, 25.0, 6.0, 0.12, 0.25,
+                           0.0,  0.0, 0.0};
+  StemClassParams bramble{12.0, 8.0, {0.6, 1.4}, {0.003, 0.007}, 35.0, 60.0, 0.22, 0.5,
+                          0.25, 30.0, 90.0};
+  BushParams bush;
+  TreeParams tree_big;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("grass", grass, {"grass"});
+    v.Field("grass-leaves", grass_leaves, {"dead leaves on grass"});
+    v.Field("pavement", pavement, {"asphalt or concrete"});
+    v.Field("vegSoft", veg_soft, {"soft vegetation the robot drives through"});
+    v.Field("bramble", bramble, {"bramble: thorny stems, denser with depth"});
+    v.Field("bush", bush, {"bushes"});
+    v.Field("treeBig", tree_big, {"big trees"});
+  }
+  const GroundClassParams& Ground(TerrainClass c) const;
+  const StemClassParams& Stems(TerrainClass c) const;
+};
+
+/// A named point on the vehicle where a sensor can be mounted.
+struct MountSite {
+  std::string name;
+  std::string body = "chassis";
+  Vec3 pos_m = {0, 0, 0};
+  template <class V>
+  void Visit(V& v) {
+    v.Field("name", name, {"site name, referenced by sensor suites", "", {}, true});
+    v.Field("body", body, {"rigid part it moves with: chassis, axle_left or axle_right"});
+    v.Field("pos_m", pos_m, {"position in the vehicle frame V at rest", "m"});
+    v.Require(body == "chassis" || body == "axle_left" || body == "axle_right", "body",
+              "must be chassis, axle_left or axle_right; got '" + body + "'");
+  }
+};
+
+/// The LAGR vehicle. No published mass or suspension values exist; these are estimates for a
+/// LAGR-sized differential-drive robot (SIGNALS.md §2), all in the vehicle frame V.
+struct VehicleSpec {
+  double chassis_mass_kg = 58.0;
+  double axle_mass_kg = 2.5;
+  double wheel_mass_kg = 3.0;
+  double chassis_front_x_m = 0.22;
+  double chassis_rear_x_m = -0.80;
+  double chassis_width_m = 0.56;
+  Vec2 chassis_z_m = {0.16, 0.62};
+  double wheel_radius_m = 0.195;
+  double wheel_width_m = 0.09;
+  double wheel_track_m = 0.66;
+  double caster_x_m = -0.72;
+  double caster_track_m = 0.46;
+  double caster_radius_m = 0.08;
+  double bumper_front_x_m = 0.42;
+  double bumper_depth_m = 0.06;
+  double bumper_width_m = 0.62;
+  Vec2 bumper_z_m = {0.10, 0.36};
+  double mast_x_m = -0.30;
+  double mast_height_m = 1.25;
+  double suspension_stiffness_n_per_m = 15000.0;
+  double suspension_damping_ns_per_m = 500.0;
+  double suspension_travel_m = 0.03;
+  double tyre_stiffness_n_per_m = 60000.0;
+  double tyre_damping_ratio = 0.3;
+  double contact_patch_m = 0.05;
+  double motor_max_torque_nm = 10.0;
+  double brake_torque_nm = 60.0;
+  double speed_kp_nm_s = 25.0;
+  double speed_ki_nm = 120.0;
+  std::vector<MountSite> mounts = DefaultMounts();
+  static std::vector<MountSite> DefaultMounts();
+  template <class V>
+  void Visit(V& v) {
+    v.Field("chassis_mass_kg", chassis_mass_kg, {"sprung mass incl. mast and sensors", "kg", Between(5, 1000)});
+    v.Field("axle_mass_kg", axle_mass_kg, {"unsprung mass of each front axle stub (excl. wheel)", "kg", Positive()});
+    v.Field("wheel_mass_kg", wheel_mass_kg, {"mass of each driven wheel", "kg", Positive()});
+    v.Field("chassis_front_x_m", chassis_front_x_m, {"front face of the body box", "m"});
+    v.Field("chassis_rear_x_m", chassis_rear_x_m, {"rear face of the body box", "m"});
+    v.Field("chassis_width_m", chassis_width_m, {"body box width", "m", Positive()});
+    v.Field("chassis_z_m", chassis_z_m, {"[bottom, top] of the body box", "m", Positive()});
+    v.Field("wheel_radius_m", wheel_radius_m, {"driven wheel radius", "m", Between(0.05, 1)});
+    v.Field("wheel_width_m", wheel_width_m, {"driven wheel width", "m", Positive()});
+    v.Field("wheel_track_m", wheel_track_m, {"front wheel track = footprint width", "m", Between(0.2, 3)});
+    v.Field("caster_x_m", caster_x_m, {"x of the rear caster axles", "m"});
+    v.Field("caster_track_m", caster_track_m, {"lateral distance between casters", "m", Positive()});
+    v.Field("caster_radius_m", caster_radius_m, {"caster wheel radius", "m", Positive()});
+    v.Field("bumper_front_x_m", bumper_front_x_m, {"front face of the bumper", "m", Positive()});
+    v.Field("bumper_depth_m", bumper_depth_m, {"bumper thickness along x", "m", Positive()});
+    v.Field("bumper_width_m", bumper_width_m, {"bumper width", "m", Positive()});
+    v.Field("bumper_z_m", bumper_z_m, {"[bottom, top] of the bumper", "m", Positive()});
+    v.Field("mast_x_m", mast_x_m, {"x of the sensor mast", "m"});
+    v.Field("mast_height_m", mast_height_m, {"height of the mast top", "m", Positive()});
+    v.Field("suspension_stiffness_n_per_m", suspension_stiffness_n_per_m,
+            {"front suspension spring per wheel", "N/m", Positive()});
+    v.Field("suspension_damping_ns_per_m", suspension_damping_ns_per_m,
+            {"front suspension damper per wheel", "N s/m", NonNegative()});
+    v.Field("suspension_travel_m", suspension_travel_m, {"suspension travel each way", "m", Positive()});
+    v.Field("tyre_stiffness_n_per_m", tyre_stiffness_n_per_m, {"radial tyre stiffness", "N/m", Positive()});
+    v.Field("tyre_damping_ratio", tyre_damping_ratio, {"tyre damping ratio", "", Between(0.01, 2)});
+    v.Field("contact_patch_m", contact_patch_m,
+            {"tyre contact-patch length; the wheel rides on the terrain averaged over it", "m",
+             Between(0, 0.3)});
+    v.Field("motor_max_torque_nm", motor_max_torque_nm, {"peak drive torque per wheel", "N m", Positive()});
+    v.Field("brake_torque_nm", brake_torque_nm, {"holding brake torque per wheel", "N m", Positive()});
+    v.Field("speed_kp_nm_s", speed_kp_nm_s, {"wheel-speed loop proportional gain", "N m s/rad", Positive()});
+    v.Field("speed_ki_nm", speed_ki_nm, {"wheel-speed loop integral gain", "N m/rad", NonNegative()});
+    v.Field("mounts", mounts, {"named sensor mount sites"});
+    v.Require(chassis_rear_x_m < chassis_front_x_m, "chassis_rear_x_m", "must be < chassis_front_x_m");
+    v.Require(chassis_z_m[0] < chassis_z_m[1], "chassis_z_m", "bottom must be < top");
+    v.Require(bumper_z_m[0] < bumper_z_m[1], "bumper_z_m", "bottom must be < top");
+    v.Require(bumper_front_x_m - bumper_depth_m >= chassis_front_x_m - 1e-9, "bumper_front_x_m",
+              "the bumper must sit ahead of the body box (bumper_front_x_m - bumper_depth_m >= chassis_front_x_m)");
+    v.Require(bumper_front_x_m > wheel_radius_m, "bumper_front_x_m",
+              "must be ahead of the front wheels (> wheel_radius_m)");
+    v.Require(caster_x_m < 0 && caster_x_m > chassis_rear_x_m - 0.3, "caster_x_m",
+              "must be behind the front axle and under the body");
+    v.Require(wheel_track_m > chassis_width_m, "wheel_track_m",
+              "wheels sit outside the body: must be > chassis_width_m");
+  }
+};
+
+/// The data-collection procedure of SPEC.md §3.
+struct TrialSpec {
+  double speed_mps = 0.5;
+  double accel_mps2 = 0.4;
+  double waypoint_spacing_m = 2.0;
+  double stop_duration_s = 3.5;
+  double final_drive_m = 4.0;
+  double start_idle_s = 3.0;
+  double mallet_time_s = 1.0;
+  double end_idle_s = 1.0;
+  double bumper_threshold_n = 80.0;
+  double stall_speed_mps = 0.05;
+  double stall_time_s = 1.5;
+  double cv_tolerance_mps = 0.02;
+  double heading_kp = 1.5;
+  double lateral_kp = 1.0;
+  double max_duration_s = 300.0;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("speed_mps", speed_mps, {"constant speed while moving", "m/s", Between(0.05, 2)});
+    v.Field("accel_mps2", accel_mps2, {"acceleration and braking of the speed profile", "m/s^2", Between(0.05, 5)});
+    v.Field("waypoint_spacing_m", waypoint_spacing_m, {"waypoints every this far back from the final one", "m", Between(0.5, 10)});
+    v.Field("stop_duration_s", stop_duration_s, {"time stopped at each waypoint (>= 3 s: one lidar revolution)", "s", AtLeast(3)});
+    v.Field("final_drive_m", final_drive_m, {"maximum drive into the above-ground class", "m", Between(0.5, 20)});
+    v.Field("start_idle_s", start_idle_s, {"idle time before the first move", "s", AtLeast(0.5)});
+    v.Field("mallet_time_s", mallet_time_s, {"time of the rubber-mallet bangs (< start_idle_s)", "s", NonNegative()});
+    v.Field("end_idle_s", end_idle_s, {"recording time after the robot came to rest at the end", "s", NonNegative()});
+    v.Field("bumper_threshold_n", bumper_threshold_n, {"bumper force that counts as a hit and brakes", "N", Positive()});
+    v.Field("stall_speed_mps", stall_speed_mps, {"speed below which a commanded robot counts as stalled", "m/s", Positive()});
+    v.Field("stall_time_s", stall_time_s, {"time below stall_speed_mps that declares a stall", "s", Positive()});
+    v.Field("cv_tolerance_mps", cv_tolerance_mps,
+            {"a moving interval's constant-velocity part is where |speed - speed_mps| is below this", "m/s", Positive()});
+    v.Field("heading_kp", heading_kp, {"yaw-rate command per rad of heading error", "1/s", NonNegative()});
+    v.Field("lateral_kp", lateral_kp, {"heading correction per m of cross-track error", "rad/m", NonNegative()});
+    v.Field("max_duration_s", max_duration_s, {"safety limit on the trial length", "s", Positive()});
+    v.Require(mallet_time_s < start_idle_s, "mallet_time_s", "must be < start_idle_s");
+  }
+};
+
+/// Errors of the robot's own 2-D point-and-shoot pose estimate (gyro heading + wheel encoders).
+struct PoseEstimateSpec {
+  double gyro_rate_hz = 100.0;
+  double gyro_bias_dps = 0.03;
+  double gyro_noise_dps = 0.05;
+  double encoder_scale_error = 0.004;
+  int encoder_ticks_per_rev = 4096;
+  double initial_yaw_error_deg = 0.0;
+  double start_yaw_std_deg = 1.0;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("gyro_rate_hz", gyro_rate_hz, {"gyro sample rate", "Hz", Between(10, 2000)});
+    v.Field("gyro_bias_dps", gyro_bias_dps, {"constant gyro bias (sign drawn from the seed)", "deg/s", NonNegative()});
+    v.Field("gyro_noise_dps", gyro_noise_dps, {"white noise per gyro sample", "deg/s", NonNegative()});
+    v.Field("encoder_scale_error", encoder_scale_error,
+            {"relative error of the assumed wheel radius (sign per wheel from the seed)", "", Between(0, 0.2)});
+    v.Field("encoder_ticks_per_rev", encoder_ticks_per_rev, {"encoder resolution", "", Between(16, 1000000)});
+    v.Field("initial_yaw_error_deg", initial_yaw_error_deg, {"heading error of the estimate at the start", "deg", Between(-30, 30)});
+    v.Field("start_yaw_std_deg", start_yaw_std_deg,
+            {"std of the robot's true start heading about the path direction (it was driven there by hand)", "deg", Between(0, 10)});
+  }
+};
+
+/// Physics settings.
+struct PhysicsSpec {
+  double timestep_s = 0.001;
+  int solver_iterations = 30;
+  double timeline_rate_hz = 100.0;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("timestep_s", timestep_s, {"MuJoCo time step", "s", Between(0.0001, 0.005)});
+    v.Field("solver_iterations", solver_iterations, {"MuJoCo constraint solver iterations", "", Between(1, 1000)});
+    v.Field("timeline_rate_hz", timeline_rate_hz, {"rate of truth/state.csv", "Hz", Between(1, 1000)});
+  }
+};
+
+/// A whole scenario file.
+struct Scenario {
+  std::string name;
+  uint64_t seed = 1;
+  LocaleSpec locale;
+  ClassParams classes;
+  VehicleSpec vehicle;
+  TrialSpec trial;
+  PoseEstimateSpec pose_estimate;
+  PhysicsSpec physics;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("name", name, {"scenario name (defaults to the locale id)"});
+    v.Field("seed", seed, {"seed of every random stream"});
+    v.Field("locale", locale, {"the locale", "", {}, true});
+    v.Field("classes", classes, {"per-class geometry and mechanics"});
+    v.Field("vehicle", vehicle, {"the LAGR vehicle"});
+    v.Field("trial", trial, {"the data-collection procedure"});
+    v.Field("pose_estimate", pose_estimate, {"errors of the robot's own pose estimate"});
+    v.Field("physics", physics, {"physics settings"});
+    double strips = 0;
+    for (size_t i = 0; i + 1 < locale.ground.size(); ++i) strips += locale.ground[i].length_m;
+    if (!locale.ground.empty() && locale.ground.back().length_m > 0)
+      strips += locale.ground.back().length_m;
+    v.Require(strips <= locale.path_length_m + 1e-9, "locale.ground",
+              "strip lengths add up to more than path_length_m");
+    v.Require(locale.path_length_m >= 2 * trial.waypoint_spacing_m, "locale.path_length_m",
+              "must be at least two waypoint spacings");
+  }
+};
+
+/// Loads and validates a scenario file; throws ConfigError listing every problem.
+Scenario LoadScenario(const std::string& path);
+/// The scenario as YAML, every field included (the effective configuration of a run).
+std::string ScenarioToYaml(const Scenario& s);
+/// Markdown reference of every scenario key with its default, unit, range and meaning.
+std::string ScenarioReferenceMarkdown();
+
+}  // namespace lagr::scenarios

@@ -1,0 +1,7 @@
+include(GoogleTest)
+# Each test folder adds its sources to one test binary per library.
+foreach(dir scenarios scenes sim sensors perception tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

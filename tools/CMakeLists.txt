@@ -1,0 +1,3 @@
+add_executable(lagrsim lagrsim_main.cc)
+lagr_target_defaults(lagrsim)
+target_link_libraries(lagrsim PRIVATE lagr_scenarios Threads::Threads)
