@@ -1,8 +1,11 @@
 #include "scenarios/config_io.h"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -30,6 +33,14 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+// YAML 1.2 spells infinity and NaN .inf, -.inf, .nan (strtod does not know these).
+bool IsYamlNonFinite(const std::string& s) {
+  static const std::set<std::string> kNames = {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF",
+                                               "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf",
+                                               "-.INF"};
+  return kNames.count(s) > 0;
+}
+
 }  // namespace
 
 std::string Diagnostic::ToString() const {
@@ -45,6 +56,13 @@ std::string Diagnostic::ToString() const {
 ConfigError::ConfigError(std::vector<Diagnostic> diagnostics)
     : std::runtime_error(JoinDiagnostics(diagnostics)), diagnostics_(std::move(diagnostics)) {}
 
+std::string FormatNumber(double v) {
+  std::ostringstream s;
+  s.precision(15);
+  s << v;
+  return s.str();
+}
+
 bool Range::Contains(double x) const {
   if (lo_open ? !(x > lo) : !(x >= lo)) return false;
   if (hi_open ? !(x < hi) : !(x <= hi)) return false;
@@ -53,11 +71,7 @@ bool Range::Contains(double x) const {
 
 std::string Range::Describe() const {
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-  auto num = [](double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  };
+  auto num = FormatNumber;
   if (has_lo && has_hi)
     return "must be in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
            (hi_open ? ")" : "]");
@@ -94,7 +108,25 @@ void YamlReader::ErrorAt(const std::string& path, const std::string& message) {
 
 void YamlReader::Require(bool ok, const char* key, const std::string& message) {
   if (ok) return;
-  ErrorAt(Join(frames_.back().path, key), message);
+  const std::string path = Join(frames_.back().path, key);
+  if (FailedAtOrBelow(path)) return;
+  ErrorAt(path, message);
+}
+
+void YamlReader::Fail(const YAML::Node& n, const std::string& path, const std::string& message) {
+  failed_.insert(path);
+  // An empty value ("key:" at the end of a line) has its mark at the next token; use the key's.
+  if (n.IsNull() && marks_.count(path)) return Error(marks_[path], path, message);
+  Error(n.Mark(), path, message);
+}
+
+bool YamlReader::FailedAtOrBelow(const std::string& path) const {
+  for (auto it = failed_.lower_bound(path); it != failed_.end(); ++it) {
+    if (it->compare(0, path.size(), path) != 0) break;
+    if (it->size() == path.size() || (*it)[path.size()] == '.' || (*it)[path.size()] == '[')
+      return true;
+  }
+  return false;
 }
 
 std::string YamlReader::Describe(const YAML::Node& n) {
@@ -137,7 +169,8 @@ void YamlReader::CheckUnknownKeys(const Frame& f) {
       msg += " (did you mean '" + best + "'?)";
     } else {
       msg += " (expected one of:";
-      for (const auto& cand : f.known) msg += " " + cand;
+      const char* sep = " ";
+      for (const auto& cand : f.known) msg += sep + cand, sep = ", ";
       msg += ")";
     }
     Error(it->first.Mark(), path, msg);
@@ -147,26 +180,34 @@ void YamlReader::CheckUnknownKeys(const Frame& f) {
 bool YamlReader::ReadNumber(const YAML::Node& n, const std::string& path, double& out,
                             const Meta& meta) {
   if (!n.IsScalar()) {
-    Error(n.Mark(), path, "expected a number, got " + Describe(n));
+    Fail(n, path, "expected a number, got " + Describe(n));
     return false;
   }
   const std::string& s = n.Scalar();
+  if (IsYamlNonFinite(s)) {
+    Fail(n, path, "must be a finite number, got '" + s + "'");
+    return false;
+  }
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE) {
-    Error(n.Mark(), path, "expected a number, got '" + s + "'");
+  if (s.empty() || end != s.c_str() + s.size()) {
+    Fail(n, path, "expected a number, got '" + s + "'");
+    return false;
+  }
+  if (errno == ERANGE && std::isinf(v)) {
+    Fail(n, path, "does not fit in a double, got '" + s + "'");
     return false;
   }
   if (!std::isfinite(v)) {
-    Error(n.Mark(), path, "must be a finite number, got '" + s + "'");
+    Fail(n, path, "must be a finite number, got '" + s + "'");
     return false;
   }
   if (!meta.range.Contains(v)) {
     std::ostringstream m;
     m << meta.range.Describe() << ", got " << s;
     if (*meta.unit) m << " " << meta.unit;
-    Error(n.Mark(), path, m.str());
+    Fail(n, path, m.str());
     return false;
   }
   out = v;
@@ -176,20 +217,25 @@ bool YamlReader::ReadNumber(const YAML::Node& n, const std::string& path, double
 void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, int& v,
                            const Meta& meta) {
   if (!n.IsScalar()) {
-    Error(n.Mark(), path, "expected an integer, got " + Describe(n));
+    Fail(n, path, "expected an integer, got " + Describe(n));
     return;
   }
   const std::string& s = n.Scalar();
   char* end = nullptr;
   errno = 0;
   const long long x = std::strtoll(s.c_str(), &end, 10);
-  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE ||
-      x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
-    Error(n.Mark(), path, "expected an integer, got '" + s + "'");
+  if (s.empty() || end != s.c_str() + s.size()) {
+    Fail(n, path, "expected an integer, got '" + s + "'");
     return;
   }
-  if (!meta.range.Contains(static_cast<double>(x))) {
-    Error(n.Mark(), path, meta.range.Describe() + ", got " + s);
+  const bool too_big = errno == ERANGE || x < std::numeric_limits<int>::min() ||
+                       x > std::numeric_limits<int>::max();
+  if (too_big && meta.range.Describe().empty()) {
+    Fail(n, path, "does not fit in a 32-bit integer, got " + s);
+    return;
+  }
+  if (too_big || !meta.range.Contains(static_cast<double>(x))) {
+    Fail(n, path, meta.range.Describe() + ", got " + s);
     return;
   }
   v = static_cast<int>(x);
@@ -198,14 +244,18 @@ void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, int& v,
 void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, uint64_t& v,
                            const Meta& meta) {
   if (!n.IsScalar() || n.Scalar().empty() ||
-      n.Scalar().find_first_not_of("0123456789") != std::string::npos ||
-      n.Scalar().size() > 19) {
-    Error(n.Mark(), path, "expected a non-negative integer, got " + Describe(n));
+      n.Scalar().find_first_not_of("0123456789") != std::string::npos) {
+    Fail(n, path, "expected a non-negative integer, got " + Describe(n));
     return;
   }
-  const uint64_t u = std::stoull(n.Scalar());
+  errno = 0;
+  const uint64_t u = std::strtoull(n.Scalar().c_str(), nullptr, 10);
+  if (errno == ERANGE) {
+    Fail(n, path, "does not fit in a 64-bit integer, got " + n.Scalar());
+    return;
+  }
   if (!meta.range.Contains(static_cast<double>(u))) {
-    Error(n.Mark(), path, meta.range.Describe() + ", got " + n.Scalar());
+    Fail(n, path, meta.range.Describe() + ", got " + n.Scalar());
     return;
   }
   v = u;
@@ -214,7 +264,7 @@ void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, uint64_
 void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, bool& v, const Meta&) {
   bool b;
   if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b)) {
-    Error(n.Mark(), path, "expected true or false, got " + Describe(n));
+    Fail(n, path, "expected true or false, got " + Describe(n));
     return;
   }
   v = b;
@@ -223,11 +273,11 @@ void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, bool& v
 void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, std::string& v,
                            const Meta& meta) {
   if (!n.IsScalar()) {
-    Error(n.Mark(), path, "expected a string, got " + Describe(n));
+    Fail(n, path, "expected a string, got " + Describe(n));
     return;
   }
   if (meta.required && n.Scalar().empty()) {
-    Error(n.Mark(), path, "must not be empty");
+    Fail(n, path, "must not be empty");
     return;
   }
   v = n.Scalar();
@@ -236,12 +286,12 @@ void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, std::st
 void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, TerrainClass& v,
                            const Meta&) {
   if (!n.IsScalar()) {
-    Error(n.Mark(), path, "expected a terrain class name, got " + Describe(n));
+    Fail(n, path, "expected a terrain class name, got " + Describe(n));
     return;
   }
   auto c = ParseClass(n.Scalar());
   if (!c) {
-    Error(n.Mark(), path,
+    Fail(n, path,
           "unknown terrain class '" + n.Scalar() + "' (expected one of: " + AllClassNames() + ")");
     return;
   }
@@ -296,6 +346,9 @@ std::vector<Diagnostic> SortedByPosition(std::vector<Diagnostic> d) {
 }
 
 YAML::Node LoadYamlFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError({Diagnostic{path, 0, 0, "", "cannot open file: Is a directory"}});
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     Diagnostic d{path, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)};
@@ -304,18 +357,48 @@ YAML::Node LoadYamlFile(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
-  YAML::Node root;
+  // yaml-cpp stops at a NUL byte with a misleading message; report it plainly.
+  if (const size_t nul = text.find('\0'); nul != std::string::npos) {
+    const size_t line_start = text.rfind('\n', nul);
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n'));
+    const int col = static_cast<int>(nul - (line_start == std::string::npos ? 0 : line_start + 1)) + 1;
+    throw ConfigError({Diagnostic{path, line, col, "", "file contains a NUL byte (not a text file)"}});
+  }
+  std::vector<YAML::Node> docs;
   try {
-    root = YAML::Load(text);
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::DeepRecursion& e) {
+    Diagnostic d{path, e.mark.line + 1, e.mark.column + 1, "", "invalid YAML: nested too deeply"};
+    throw ConfigError({d});
   } catch (const YAML::Exception& e) {
+    // yaml-cpp's message for a tab in the indentation is "illegal map value"; name the tab.
+    size_t bol = 0;
+    for (int l = 0; l < e.mark.line && bol != std::string::npos; ++l) {
+      bol = text.find('\n', bol);
+      if (bol != std::string::npos) ++bol;
+    }
+    if (bol != std::string::npos && e.mark.line >= 0) {
+      const size_t first = text.find_first_not_of(' ', bol);
+      if (first != std::string::npos && text[first] == '\t')
+        throw ConfigError({Diagnostic{path, e.mark.line + 1, static_cast<int>(first - bol) + 1, "",
+                                      "invalid YAML: tab in indentation (indent with spaces)"}});
+    }
     Diagnostic d{path, e.mark.line + 1, e.mark.column + 1, "", "invalid YAML: " + e.msg};
     throw ConfigError({d});
   }
+  if (docs.size() > 1) {
+    // A second document would otherwise be silently ignored.
+    const YAML::Mark m = docs[1].Mark();
+    throw ConfigError({Diagnostic{path, m.line + 1, m.column + 1, "",
+                                  "a scenario file holds one YAML document; found a second one"}});
+  }
+  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
   if (root.IsNull() || !root.IsDefined())
     throw ConfigError({Diagnostic{path, 1, 1, "", "file is empty (expected a mapping)"}});
   if (!root.IsMap())
     throw ConfigError({Diagnostic{path, root.Mark().line + 1, root.Mark().column + 1, "",
-                                  "expected a mapping at the top level"}});
+                                  std::string("expected a mapping at the top level, got ") +
+                                      (root.IsSequence() ? "a list" : "'" + root.Scalar() + "'")}});
   return root;
 }
 

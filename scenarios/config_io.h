@@ -52,6 +52,9 @@ class ConfigError : public std::runtime_error {
   std::vector<Diagnostic> diagnostics_;
 };
 
+/// `v` as text for messages: up to 15 significant digits, "1000000" rather than "1e+06".
+std::string FormatNumber(double v);
+
 /// Closed/open numeric interval a field must lie in.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
@@ -104,14 +107,18 @@ class YamlReader {
       }
     }
     if (!found) {
-      if (meta.required) Error(f.node.Mark(), path, "required key is missing");
+      if (meta.required) {
+        Error(f.node.Mark(), path, "required key is missing");
+        failed_.insert(path);
+      }
       return;
     }
     f.present.insert(key);
     ReadValue(child, path, value, meta);
   }
 
-  /// Records an error on `key` (relative to the current struct) unless `ok`.
+  /// Records an error on `key` (relative to the current struct) unless `ok`. Skipped when the
+  /// value of `key` or of anything below it could not be read (its default would be checked).
   void Require(bool ok, const char* key, const std::string& message);
   /// True when `key` was given in the current mapping.
   bool Given(const char* key) const { return frames_.back().present.count(key) > 0; }
@@ -132,12 +139,16 @@ class YamlReader {
   }
   void CheckUnknownKeys(const Frame& f);
   void ErrorAt(const std::string& path, const std::string& message);
+  // A value that could not be read: reported at the value (at its key when the value is empty)
+  // and remembered, so that cross-field checks on it do not report follow-on errors.
+  void Fail(const YAML::Node& n, const std::string& path, const std::string& message);
+  bool FailedAtOrBelow(const std::string& path) const;
   static std::string Describe(const YAML::Node& n);
 
   template <class T>
   void ReadStruct(const YAML::Node& node, const std::string& path, T& obj) {
     if (!node.IsMap()) {
-      Error(node.Mark(), path, "expected a mapping, got " + Describe(node));
+      Fail(node, path, "expected a mapping, got " + Describe(node));
       return;
     }
     frames_.push_back(Frame{node, path, {}, {}});
@@ -159,8 +170,9 @@ class YamlReader {
   void ReadValue(const YAML::Node& n, const std::string& path, std::array<double, N>& v,
                  const Meta& meta) {
     if (!n.IsSequence() || n.size() != N) {
-      Error(n.Mark(), path,
-            "expected a list of " + std::to_string(N) + " numbers, got " + Describe(n));
+      Fail(n, path,
+           "expected a list of " + std::to_string(N) + " numbers, got " +
+               (n.IsSequence() ? "a list of " + std::to_string(n.size()) : Describe(n)));
       return;
     }
     for (size_t i = 0; i < N; ++i)
@@ -170,7 +182,7 @@ class YamlReader {
   void ReadValue(const YAML::Node& n, const std::string& path, std::vector<T>& v,
                  const Meta& meta) {
     if (!n.IsSequence()) {
-      Error(n.Mark(), path, "expected a list, got " + Describe(n));
+      Fail(n, path, "expected a list, got " + Describe(n));
       return;
     }
     v.clear();
@@ -191,6 +203,7 @@ class YamlReader {
   std::vector<Frame> frames_;
   std::vector<Diagnostic> diags_;
   std::map<std::string, YAML::Mark> marks_;
+  std::set<std::string> failed_;
 };
 
 /// Writes a config struct as YAML (every field, defaults included).

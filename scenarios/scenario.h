@@ -258,6 +258,10 @@ struct TreeParams {
     v.Field("canopy_radius_m", canopy_radius_m, {"[min, max] canopy radius", "m", Positive()});
     v.Field("canopy_height_m", canopy_height_m, {"[min, max] canopy vertical extent", "m", Positive()});
     v.Field("spacing_m", spacing_m, {"mean spacing of trees across a tree-line region", "m", Between(1, 50)});
+    v.Require(trunk_radius_m[0] <= trunk_radius_m[1], "trunk_radius_m", "min must be <= max");
+    v.Require(trunk_height_m[0] <= trunk_height_m[1], "trunk_height_m", "min must be <= max");
+    v.Require(canopy_radius_m[0] <= canopy_radius_m[1], "canopy_radius_m", "min must be <= max");
+    v.Require(canopy_height_m[0] <= canopy_height_m[1], "canopy_height_m", "min must be <= max");
   }
 };
 
@@ -331,7 +335,7 @@ struct VehicleSpec {
   double contact_patch_m = 0.05;
   double motor_max_torque_nm = 10.0;
   double brake_torque_nm = 60.0;
-  double speed_kp_nm_s = 25.0;
+  double speed_kp_nm_s = 40.0;
   double speed_ki_nm = 120.0;
   std::vector<MountSite> mounts = DefaultMounts();
   static std::vector<MountSite> DefaultMounts();
@@ -382,6 +386,13 @@ struct VehicleSpec {
               "must be behind the front axle and under the body");
     v.Require(wheel_track_m > chassis_width_m, "wheel_track_m",
               "wheels sit outside the body: must be > chassis_width_m");
+    for (size_t i = 0; i < mounts.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (mounts[j].name == mounts[i].name) {
+          const std::string key = "mounts[" + std::to_string(i) + "].name";
+          v.Require(false, key.c_str(), "duplicate mount name '" + mounts[i].name + "'");
+          break;
+        }
   }
 };
 
@@ -410,7 +421,7 @@ struct TrialSpec {
     v.Field("stop_duration_s", stop_duration_s, {"time stopped at each waypoint (>= 3 s: one lidar revolution)", "s", AtLeast(3)});
     v.Field("final_drive_m", final_drive_m, {"maximum drive into the above-ground class", "m", Between(0.5, 20)});
     v.Field("start_idle_s", start_idle_s, {"idle time before the first move", "s", AtLeast(0.5)});
-    v.Field("mallet_time_s", mallet_time_s, {"time of the rubber-mallet bangs (< start_idle_s)", "s", NonNegative()});
+    v.Field("mallet_time_s", mallet_time_s, {"time of the first rubber-mallet bang (bumper suite); the axle bang follows 0.5 s later", "s", NonNegative()});
     v.Field("end_idle_s", end_idle_s, {"recording time after the robot came to rest at the end", "s", NonNegative()});
     v.Field("bumper_threshold_n", bumper_threshold_n, {"bumper force that counts as a hit and brakes", "N", Positive()});
     v.Field("stall_speed_mps", stall_speed_mps, {"speed below which a commanded robot counts as stalled", "m/s", Positive()});
@@ -420,14 +431,15 @@ struct TrialSpec {
     v.Field("heading_kp", heading_kp, {"yaw-rate command per rad of heading error", "1/s", NonNegative()});
     v.Field("lateral_kp", lateral_kp, {"heading correction per m of cross-track error", "rad/m", NonNegative()});
     v.Field("max_duration_s", max_duration_s, {"safety limit on the trial length", "s", Positive()});
-    v.Require(mallet_time_s < start_idle_s, "mallet_time_s", "must be < start_idle_s");
+    v.Require(mallet_time_s + 0.5 < start_idle_s, "mallet_time_s",
+              "the two bangs (bumper, then axle 0.5 s later) must end before start_idle_s");
   }
 };
 
 /// Errors of the robot's own 2-D point-and-shoot pose estimate (gyro heading + wheel encoders).
 struct PoseEstimateSpec {
   double gyro_rate_hz = 100.0;
-  double gyro_bias_dps = 0.03;
+  double gyro_bias_dps = 0.01;
   double gyro_noise_dps = 0.05;
   double encoder_scale_error = 0.004;
   int encoder_ticks_per_rev = 4096;
@@ -436,7 +448,7 @@ struct PoseEstimateSpec {
   template <class V>
   void Visit(V& v) {
     v.Field("gyro_rate_hz", gyro_rate_hz, {"gyro sample rate", "Hz", Between(10, 2000)});
-    v.Field("gyro_bias_dps", gyro_bias_dps, {"constant gyro bias (sign drawn from the seed)", "deg/s", NonNegative()});
+    v.Field("gyro_bias_dps", gyro_bias_dps, {"residual gyro bias after the at-rest calibration (sign drawn from the seed)", "deg/s", NonNegative()});
     v.Field("gyro_noise_dps", gyro_noise_dps, {"white noise per gyro sample", "deg/s", NonNegative()});
     v.Field("encoder_scale_error", encoder_scale_error,
             {"relative error of the assumed wheel radius (sign per wheel from the seed)", "", Between(0, 0.2)});
@@ -444,6 +456,20 @@ struct PoseEstimateSpec {
     v.Field("initial_yaw_error_deg", initial_yaw_error_deg, {"heading error of the estimate at the start", "deg", Between(-30, 30)});
     v.Field("start_yaw_std_deg", start_yaw_std_deg,
             {"std of the robot's true start heading about the path direction (it was driven there by hand)", "deg", Between(0, 10)});
+  }
+};
+
+/// How the "person" marks the time labels (labels/intervals.csv).
+struct LabelSpec {
+  double min_moving_s = 0.5;
+  double min_contact_s = 0.4;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("min_moving_s", min_moving_s,
+            {"a ground moving interval is labelled only if its constant-velocity part lasts this long", "s", NonNegative()});
+    v.Field("min_contact_s", min_contact_s,
+            {"the above-ground sequence runs from first contact to rest, but at least this long "
+             "(a person marks a bumper impact with its ring-down)", "s", NonNegative()});
   }
 };
 
@@ -469,6 +495,7 @@ struct Scenario {
   VehicleSpec vehicle;
   TrialSpec trial;
   PoseEstimateSpec pose_estimate;
+  LabelSpec labels;
   PhysicsSpec physics;
   template <class V>
   void Visit(V& v) {
@@ -479,13 +506,15 @@ struct Scenario {
     v.Field("vehicle", vehicle, {"the LAGR vehicle"});
     v.Field("trial", trial, {"the data-collection procedure"});
     v.Field("pose_estimate", pose_estimate, {"errors of the robot's own pose estimate"});
+    v.Field("labels", labels, {"how the human time labels are marked"});
     v.Field("physics", physics, {"physics settings"});
     double strips = 0;
     for (size_t i = 0; i + 1 < locale.ground.size(); ++i) strips += locale.ground[i].length_m;
     if (!locale.ground.empty() && locale.ground.back().length_m > 0)
       strips += locale.ground.back().length_m;
     v.Require(strips <= locale.path_length_m + 1e-9, "locale.ground",
-              "strip lengths add up to more than path_length_m");
+              "strip lengths add up to " + FormatNumber(strips) + " m, more than path_length_m (" +
+                  FormatNumber(locale.path_length_m) + " m)");
     v.Require(locale.path_length_m >= 2 * trial.waypoint_spacing_m, "locale.path_length_m",
               "must be at least two waypoint spacings");
   }

@@ -1,0 +1,3 @@
+add_library(lagr_sensors odometry.cc trial_log_writer.cc simulate.cc)
+lagr_target_defaults(lagr_sensors)
+target_link_libraries(lagr_sensors PUBLIC lagr_sim opencv_imgcodecs)

@@ -1,12 +1,25 @@
 // lagrsim: the command line of the testbed.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
 
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "scenarios/scenario.h"
+#include "scenes/scene.h"
+#include "scenes/top_view.h"
+#include "sensors/simulate.h"
 
 namespace {
 
@@ -26,6 +39,133 @@ int Validate(const std::vector<std::string>& files) {
   return bad ? 1 : 0;
 }
 
+int Scene(const std::string& file, const std::string& png, int seed) {
+  try {
+    auto sc = lagr::scenarios::LoadScenario(file);
+    if (seed >= 0) sc.seed = static_cast<uint64_t>(seed);
+    const auto scene = lagr::scenes::BuildScene(sc);
+    std::printf("%s: grid %d x %d cells (%.2f m), %zu stems, %zu bushes, %zu trees, %zu waypoints\n",
+                sc.name.c_str(), scene.ground.nx, scene.ground.ny, scene.ground.cell,
+                scene.stems.size(), scene.bushes.size(), scene.trees.size(),
+                scene.path.waypoints_x.size());
+    if (!png.empty()) {
+      if (!cv::imwrite(png, lagr::scenes::DrawTopView(scene, 20))) {
+        std::fprintf(stderr, "error: cannot write %s\n", png.c_str());
+        return 1;
+      }
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+}
+
+// Progress on a terminal: one updating line; elsewhere a line every 25 %.
+class Progress {
+ public:
+  explicit Progress(std::string name) : name_(std::move(name)), tty_(isatty(2)) {}
+  void operator()(double t, double expected) {
+    const int pct = std::min(100, static_cast<int>(100 * t / std::max(1e-9, expected)));
+    if (tty_) {
+      std::fprintf(stderr, "\r[%s] simulated %.1f of ~%.0f s (%d%%)   ", name_.c_str(), t, expected, pct);
+    } else if (pct >= next_) {
+      std::fprintf(stderr, "[%s] %d%%\n", name_.c_str(), pct);
+      next_ = pct / 25 * 25 + 25;
+    }
+  }
+  void Done() {
+    if (tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  std::string name_;
+  bool tty_;
+  int next_ = 0;
+};
+
+int Simulate(const std::string& file, const std::string& out, int64_t seed, bool force) {
+  lagr::scenarios::Scenario sc;
+  try {
+    sc = lagr::scenarios::LoadScenario(file);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+  if (seed >= 0) sc.seed = static_cast<uint64_t>(seed);
+  try {
+    Progress prog(sc.name);
+    const auto r = lagr::sensors::SimulateToLog(sc, out, force, [&](double t, double e) { prog(t, e); });
+    prog.Done();
+    std::printf("%s", lagr::sim::TrialSummary::Header().c_str());
+    std::printf("%s", r.summary.Row(sc.name).c_str());
+    std::printf("wrote %s (%.1f s simulated in %.2f s, physics %.2f s: %.0fx real time)\n", out.c_str(),
+                r.summary.duration_s, r.wall_s, r.physics_s, r.summary.duration_s / std::max(1e-9, r.physics_s));
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", file.c_str(), e.what());
+    return 1;
+  }
+}
+
+// Simulates several scenarios in parallel into OUT/<name>/ and writes OUT/summary.md.
+int Batch(const std::vector<std::string>& files, const std::string& out, int threads, bool force) {
+  std::vector<lagr::scenarios::Scenario> scs;
+  int bad = 0;
+  for (const auto& f : files) {
+    try {
+      scs.push_back(lagr::scenarios::LoadScenario(f));
+    } catch (const ConfigError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      ++bad;
+    }
+  }
+  if (bad) return 1;
+  std::vector<std::string> rows(scs.size());
+  std::vector<std::string> errors(scs.size());
+  std::atomic<size_t> next{0};
+  std::mutex io;
+  auto worker = [&] {
+    for (size_t i; (i = next++) < scs.size();) {
+      const auto& sc = scs[i];
+      try {
+        const auto r = lagr::sensors::SimulateToLog(sc, (std::filesystem::path(out) / sc.name).string(), force);
+        rows[i] = r.summary.Row(sc.name);
+        std::lock_guard<std::mutex> lock(io);
+        std::fprintf(stderr, "[%zu/%zu] %s: %.1f s simulated in %.2f s (%s)\n", i + 1, scs.size(),
+                     sc.name.c_str(), r.summary.duration_s, r.wall_s, r.summary.end_reason.c_str());
+      } catch (const std::exception& e) {
+        errors[i] = files[i] + ": error: " + e.what();
+        std::lock_guard<std::mutex> lock(io);
+        std::fprintf(stderr, "%s\n", errors[i].c_str());
+      }
+    }
+  };
+  const int n = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
+                                          static_cast<int>(scs.size())));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  std::string table = lagr::sim::TrialSummary::Header();
+  for (const auto& r : rows) table += r;
+  std::printf("%s", table.c_str());
+  for (const auto& e : errors)
+    if (!e.empty()) return 1;
+  const auto path = std::filesystem::path(out) / "summary.md";
+  const auto tmp = std::filesystem::path(out) / ".summary.md.tmp";
+  {
+    std::ofstream f(tmp);
+    f << "# lagrsim: simulated thesis locales\n\n" << table;
+    if (!f) {
+      std::fprintf(stderr, "error: cannot write %s\n", tmp.c_str());
+      return 1;
+    }
+  }
+  std::filesystem::rename(tmp, path);
+  std::printf("wrote %s\n", path.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -38,7 +178,36 @@ int main(int argc, char** argv) {
 
   auto* schema = app.add_subcommand("schema", "print the reference of every scenario key (Markdown)");
 
+  std::string scene_file, scene_png;
+  int scene_seed = -1;
+  auto* scene = app.add_subcommand("scene", "generate a scenario's world and draw its top view");
+  scene->add_option("scenario", scene_file, "scenario YAML")->required();
+  scene->add_option("--png", scene_png, "write the top view here");
+  scene->add_option("--seed", scene_seed, "override the scenario's seed");
+
+  std::string sim_file, sim_out;
+  int64_t sim_seed = -1;
+  bool sim_force = false;
+  auto* simulate = app.add_subcommand("simulate", "simulate one scenario into a TrialLog folder");
+  simulate->add_option("scenario", sim_file, "scenario YAML")->required();
+  simulate->add_option("--out", sim_out, "TrialLog folder to create")->required();
+  simulate->add_option("--seed", sim_seed, "override the scenario's seed");
+  simulate->add_flag("--force", sim_force, "replace an existing folder");
+
+  std::vector<std::string> batch_files;
+  std::string batch_out;
+  int batch_threads = 0;
+  bool batch_force = false;
+  auto* batch = app.add_subcommand("batch", "simulate several scenarios in parallel into OUT/<name>/");
+  batch->add_option("scenarios", batch_files, "scenario YAML files")->required();
+  batch->add_option("--out", batch_out, "parent folder")->required();
+  batch->add_option("--threads", batch_threads, "worker threads (default: all cores)");
+  batch->add_flag("--force", batch_force, "replace existing folders");
+
   CLI11_PARSE(app, argc, argv);
+  if (*simulate) return Simulate(sim_file, sim_out, sim_seed, sim_force);
+  if (*batch) return Batch(batch_files, batch_out, batch_threads, batch_force);
+  if (*scene) return Scene(scene_file, scene_png, scene_seed);
   if (*validate) return Validate(validate_files);
   if (*schema) {
     std::cout << lagr::scenarios::ScenarioReferenceMarkdown();

@@ -7,6 +7,7 @@ PKGS=(
   libmujoco-dev libembree-dev libosmesa6-dev libopencv-dev libsvm-dev libyaml-cpp-dev
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libtorch-dev libopenblas0-pthread
   libsndfile1-dev libcli11-dev
+  libqhull-dev  # mujoco's CMake config names /usr/include/libqhull_r
 )
 missing=()
 for p in "${PKGS[@]}"; do

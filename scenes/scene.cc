@@ -1,0 +1,500 @@
+#include "scenes/scene.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "scenarios/rng.h"
+
+namespace lagr::scenes {
+namespace {
+
+using scenarios::IsGround;
+using scenarios::Rng;
+using scenarios::Scenario;
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Smooth random 1-D function with a given rms and typical wavelength (sum of cosines).
+class Wobble {
+ public:
+  Wobble(Rng& rng, double rms, double wavelength) {
+    constexpr int kTerms = 6;
+    const double amp = rms * std::sqrt(2.0 / kTerms);
+    for (int i = 0; i < kTerms; ++i) {
+      const double lambda = wavelength * rng.Uniform(0.5, 2.0);
+      terms_.push_back({2 * kPi / lambda, rng.Uniform(0, 2 * kPi), amp});
+    }
+  }
+  double operator()(double u) const {
+    double s = 0;
+    for (const auto& t : terms_) s += t.a * std::cos(t.k * u + t.phi);
+    return s;
+  }
+
+ private:
+  struct Term {
+    double k, phi, a;
+  };
+  std::vector<Term> terms_;
+};
+
+/// Gaussian random field with a radial power law |kappa|^-(w+1) between two spatial frequencies,
+/// scaled to the given rms: a 2-D surface whose 1-D transects follow ISO 8608's n^-w.
+cv::Mat RoughnessField(Rng& rng, int nx, int ny, double cell, double w, double n_lo, double n_hi,
+                       double rms) {
+  const int px = cv::getOptimalDFTSize(nx), py = cv::getOptimalDFTSize(ny);
+  cv::Mat noise(py, px, CV_64F);
+  for (int j = 0; j < py; ++j)
+    for (int i = 0; i < px; ++i) noise.at<double>(j, i) = rng.Normal();
+  cv::Mat spec;
+  cv::dft(noise, spec, cv::DFT_COMPLEX_OUTPUT);
+  for (int j = 0; j < py; ++j) {
+    const double ky = (j <= py / 2 ? j : j - py) / (py * cell);
+    for (int i = 0; i < px; ++i) {
+      const double kx = (i <= px / 2 ? i : i - px) / (px * cell);
+      const double k = std::hypot(kx, ky);
+      const double gain = (k >= n_lo && k <= n_hi) ? std::pow(k, -(w + 1) / 2) : 0.0;
+      auto& c = spec.at<cv::Vec2d>(j, i);
+      c[0] *= gain;
+      c[1] *= gain;
+    }
+  }
+  cv::Mat field;
+  cv::idft(spec, field, cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
+  field = field(cv::Rect(0, 0, nx, ny)).clone();
+  cv::Scalar mean, sd;
+  cv::meanStdDev(field, mean, sd);
+  if (sd[0] > 0) field = (field - mean[0]) * (rms / sd[0]);
+  return field;
+}
+
+double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, v)); }
+
+}  // namespace
+
+std::array<uint8_t, 3> ClassColorBgr(TerrainClass c) {
+  switch (c) {
+    case TerrainClass::kGrass: return {40, 170, 60};
+    case TerrainClass::kGrassLeaves: return {30, 120, 170};
+    case TerrainClass::kPavement: return {150, 150, 150};
+    case TerrainClass::kVegSoft: return {140, 230, 140};
+    case TerrainClass::kBramble: return {110, 40, 150};
+    case TerrainClass::kBush: return {20, 90, 20};
+    case TerrainClass::kTreeBig: return {20, 50, 90};
+  }
+  return {0, 0, 0};
+}
+
+bool HeightField::Contains(double x, double y) const {
+  return x >= x0 && x <= x1() && y >= y0 && y <= y1();
+}
+
+double HeightField::Height(double x, double y) const {
+  const double fx = Clamp((x - x0) / cell, 0, nx - 1.000001);
+  const double fy = Clamp((y - y0) / cell, 0, ny - 1.000001);
+  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+  const double u = fx - i, v = fy - j;
+  const size_t k = static_cast<size_t>(j) * nx + i;
+  return (1 - v) * ((1 - u) * z[k] + u * z[k + 1]) + v * ((1 - u) * z[k + nx] + u * z[k + nx + 1]);
+}
+
+Vec3 HeightField::Normal(double x, double y) const {
+  const double fx = Clamp((x - x0) / cell, 0, nx - 1.000001);
+  const double fy = Clamp((y - y0) / cell, 0, ny - 1.000001);
+  const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+  const double u = fx - i, v = fy - j;
+  const size_t k = static_cast<size_t>(j) * nx + i;
+  const double dzdx = ((1 - v) * (z[k + 1] - z[k]) + v * (z[k + nx + 1] - z[k + nx])) / cell;
+  const double dzdy = ((1 - u) * (z[k + nx] - z[k]) + u * (z[k + nx + 1] - z[k + 1])) / cell;
+  const double n = std::sqrt(dzdx * dzdx + dzdy * dzdy + 1);
+  return {-dzdx / n, -dzdy / n, 1 / n};
+}
+
+TerrainClass HeightField::GroundAt(double x, double y) const {
+  const int i = static_cast<int>(std::lround(Clamp((x - x0) / cell, 0, nx - 1)));
+  const int j = static_cast<int>(std::lround(Clamp((y - y0) / cell, 0, ny - 1)));
+  return static_cast<TerrainClass>(ground_class[static_cast<size_t>(j) * nx + i]);
+}
+
+bool HeightField::RegionAt(double x, double y, TerrainClass* cls) const {
+  const int i = static_cast<int>(std::lround(Clamp((x - x0) / cell, 0, nx - 1)));
+  const int j = static_cast<int>(std::lround(Clamp((y - y0) / cell, 0, ny - 1)));
+  const uint8_t r = region_class[static_cast<size_t>(j) * nx + i];
+  if (r == kNoRegion) return false;
+  if (cls) *cls = static_cast<TerrainClass>(r);
+  return true;
+}
+
+Scene BuildScene(const Scenario& sc) {
+  const auto& loc = sc.locale;
+  const auto& ter = loc.terrain;
+  const auto& veh = sc.vehicle;
+  const auto& ag = loc.above_ground;
+  const uint64_t seed = sc.seed;
+
+  Scene s;
+  s.locale_id = loc.id;
+  s.above_ground = ag.cls;
+  const double L = loc.path_length_m;
+  s.path.length_m = L;
+  s.path.region_front_x = L + veh.bumper_front_x_m + ag.gap_m;
+  for (double x = L; x > 1e-6; x -= sc.trial.waypoint_spacing_m) s.path.waypoints_x.push_back(x);
+  std::reverse(s.path.waypoints_x.begin(), s.path.waypoints_x.end());
+
+  // Grid.
+  HeightField& g = s.ground;
+  g.cell = ter.cell_m;
+  g.x0 = -ter.behind_m;
+  g.y0 = -ter.half_width_m;
+  const double x_end = s.path.region_front_x + ag.depth_m + ter.ahead_m;
+  g.nx = static_cast<int>(std::ceil((x_end - g.x0) / g.cell)) + 1;
+  g.ny = static_cast<int>(std::ceil(2 * ter.half_width_m / g.cell)) + 1;
+  const size_t ncell = static_cast<size_t>(g.nx) * g.ny;
+  g.z.assign(ncell, 0.f);
+  g.ground_class.assign(ncell, 0);
+  g.region_class.assign(ncell, HeightField::kNoRegion);
+  auto cx = [&](int i) { return g.x0 + i * g.cell; };
+  auto cy = [&](int j) { return g.y0 + j * g.cell; };
+
+  // Strip boundaries crossing the path, each with its own waviness. A strip must hold at least
+  // one whole moving interval with the whole vehicle (casters to front wheels) on it.
+  const size_t nstrips = loc.ground.size();
+  std::vector<double> nominal(nstrips > 0 ? nstrips - 1 : 0);
+  {
+    double acc = 0;
+    for (size_t i = 0; i + 1 < nstrips; ++i) nominal[i] = acc += loc.ground[i].length_m;
+  }
+  std::vector<Wobble> wob;
+  std::vector<double> bx(nominal.size());
+  std::vector<double> stops = {0.0};
+  for (double w : s.path.waypoints_x) stops.push_back(w);
+  const double half_track = veh.wheel_track_m / 2 + veh.wheel_width_m;
+  const double rear = veh.caster_x_m - veh.caster_radius_m, front = veh.wheel_radius_m;
+  auto crossing = [&](size_t i, double b, bool want_max) {
+    double v = want_max ? -1e9 : 1e9;
+    for (double y = -half_track; y <= half_track + 1e-9; y += half_track / 8) {
+      const double x = b + wob[i](y);
+      v = want_max ? std::max(v, x) : std::min(v, x);
+    }
+    return v;
+  };
+  auto strip_clean = [&](size_t k, double lo_b, double hi_b) {
+    for (size_t m = 0; m + 1 < stops.size(); ++m)
+      if (stops[m] + rear >= lo_b && stops[m + 1] + front <= hi_b) return true;
+    (void)k;
+    return false;
+  };
+  for (size_t i = 0; i < nominal.size(); ++i) {
+    Rng r(seed, "scenes.boundary", i);
+    wob.emplace_back(r, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
+  }
+  for (size_t i = 0; i < nominal.size(); ++i) {
+    Rng r(seed, "scenes.boundary_jitter", i);
+    bool ok = false;
+    for (int attempt = 0; attempt < 40 && !ok; ++attempt) {
+      const double j = attempt < 39 ? r.Uniform(-1, 1) * ter.boundary_jitter_m : 0.0;
+      const double b = nominal[i] + j;
+      const double lo = i == 0 ? -1e9 : crossing(i - 1, bx[i - 1], true);
+      ok = strip_clean(i, lo, crossing(i, b, false));
+      if (ok) bx[i] = b;
+    }
+    if (!ok) {
+      std::ostringstream m;
+      m << "locale " << loc.id << ": ground strip " << i << " ("
+        << scenarios::ClassName(loc.ground[i].cls)
+        << ") cannot hold a whole moving interval; make locale.ground[" << i
+        << "].length_m longer (>= " << 2 * sc.trial.waypoint_spacing_m + (front - rear) + 1.0
+        << " m)";
+      throw std::runtime_error(m.str());
+    }
+  }
+  if (!nominal.empty()) {
+    const size_t last = nominal.size() - 1;
+    if (!strip_clean(nstrips - 1, crossing(last, bx[last], true), 1e9)) {
+      std::ostringstream m;
+      m << "locale " << loc.id << ": the last ground strip ("
+        << scenarios::ClassName(loc.ground.back().cls)
+        << ") cannot hold a whole moving interval; shorten the strips before it";
+      throw std::runtime_error(m.str());
+    }
+  }
+  for (size_t i = 0; i < nominal.size(); ++i) s.path.boundaries_x.push_back(bx[i] + wob[i](0));
+
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      size_t strip = 0;
+      while (strip < bx.size() && cx(i) > bx[strip] + wob[strip](cy(j))) ++strip;
+      g.ground_class[static_cast<size_t>(j) * g.nx + i] =
+          static_cast<uint8_t>(loc.ground[strip].cls);
+    }
+  }
+
+  // Ground patches beside the path (clutter), with wavy outlines.
+  for (size_t p = 0; p < loc.patches.size(); ++p) {
+    const auto& ps = loc.patches[p];
+    Rng r(seed, "scenes.patches", p);
+    for (int k = 0; k < ps.count; ++k) {
+      const double rad = r.Uniform(ps.radius_m[0], ps.radius_m[1]);
+      const double side = r.Uniform() < 0.5 ? -1 : 1;
+      const double lo = half_track + ps.min_offset_m + rad;
+      const double yc = side * (lo + r.Uniform() * std::max(0.0, ps.max_offset_m - lo));
+      const double xc = r.Uniform(g.x0 + rad, x_end - rad);
+      double ph[3], am[3];
+      for (int q = 0; q < 3; ++q) ph[q] = r.Uniform(0, 2 * kPi), am[q] = r.Uniform(0, 0.12);
+      const int i0 = std::max(0, static_cast<int>((xc - 1.5 * rad - g.x0) / g.cell));
+      const int i1 = std::min(g.nx - 1, static_cast<int>((xc + 1.5 * rad - g.x0) / g.cell) + 1);
+      const int j0 = std::max(0, static_cast<int>((yc - 1.5 * rad - g.y0) / g.cell));
+      const int j1 = std::min(g.ny - 1, static_cast<int>((yc + 1.5 * rad - g.y0) / g.cell) + 1);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          const double dx = cx(i) - xc, dy = cy(j) - yc;
+          const double th = std::atan2(dy, dx);
+          double rr = rad;
+          for (int q = 0; q < 3; ++q) rr *= 1 + am[q] * std::cos((q + 2) * th + ph[q]);
+          if (dx * dx + dy * dy <= rr * rr && std::abs(cy(j)) > half_track + ps.min_offset_m)
+            g.ground_class[static_cast<size_t>(j) * g.nx + i] = static_cast<uint8_t>(ps.cls);
+        }
+    }
+  }
+
+  // Heights: smooth undulation plus class roughness blended across boundaries.
+  {
+    Rng r(seed, "scenes.undulation");
+    struct Wave {
+      double kx, ky, phi;
+    };
+    std::vector<Wave> waves;
+    for (int q = 0; q < 16; ++q) {
+      const double lambda = ter.undulation_wavelength_m * r.Uniform(1.0, 4.0);
+      const double th = r.Uniform(0, 2 * kPi);
+      waves.push_back({2 * kPi / lambda * std::cos(th), 2 * kPi / lambda * std::sin(th),
+                       r.Uniform(0, 2 * kPi)});
+    }
+    const double amp = ter.undulation_m * std::sqrt(2.0 / waves.size());
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        double h = 0;
+        for (const auto& w : waves) h += std::cos(w.kx * cx(i) + w.ky * cy(j) + w.phi);
+        g.z[static_cast<size_t>(j) * g.nx + i] = static_cast<float>(amp * h);
+      }
+    // Keep the start at height 0 so W's origin is on the ground.
+    const double z00 = g.Height(0, 0);
+    for (auto& z : g.z) z = static_cast<float>(z - z00);
+  }
+  const int blur = 2 * static_cast<int>(std::lround(0.15 / g.cell)) + 1;
+  for (auto cls : {TerrainClass::kGrass, TerrainClass::kGrassLeaves, TerrainClass::kPavement}) {
+    cv::Mat mask(g.ny, g.nx, CV_64F);
+    bool any = false;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const bool in = g.ground_class[static_cast<size_t>(j) * g.nx + i] == static_cast<uint8_t>(cls);
+        mask.at<double>(j, i) = in ? 1.0 : 0.0;
+        any |= in;
+      }
+    if (!any) continue;
+    const auto& gp = sc.classes.Ground(cls);
+    const double gd = gp.roughness_gd_n0_cm3 * 1e-6 * ter.roughness_scale, n0 = 0.1;
+    const double n_lo = 0.5, n_hi = 0.5 / g.cell;
+    // Variance of an ISO 8608 profile between n_lo and n_hi: integral of Gd(n0) (n/n0)^-w dn.
+    const double w = gp.roughness_w;
+    const double var = std::abs(w - 1) < 1e-9
+                           ? gd * n0 * std::log(n_hi / n_lo)
+                           : gd * std::pow(n0, w) * (std::pow(n_lo, 1 - w) - std::pow(n_hi, 1 - w)) / (w - 1);
+    Rng r(seed, "scenes.roughness", static_cast<uint64_t>(cls));
+    cv::Mat field = RoughnessField(r, g.nx, g.ny, g.cell, w, n_lo, n_hi, std::sqrt(var));
+    cv::blur(mask, mask, cv::Size(blur, blur), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        g.z[static_cast<size_t>(j) * g.nx + i] +=
+            static_cast<float>(mask.at<double>(j, i) * field.at<double>(j, i));
+  }
+
+  // The above-ground region at the end of the path.
+  Rng wr(seed, "scenes.region_outline");
+  const Wobble front_w(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
+  const Wobble back_w(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
+  const Wobble side_w(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
+  const double f0 = s.path.region_front_x;
+  auto front_x = [&](double y) { return f0 + front_w(y) - front_w(0); };
+  auto in_region = [&](double x, double y) {
+    return x >= front_x(y) && x <= front_x(y) + ag.depth_m + back_w(y) &&
+           std::abs(y) <= ag.width_m / 2 + side_w(x);
+  };
+  auto mark_disc = [&](double xc, double yc, double rad, TerrainClass cls) {
+    for (int j = std::max(0, static_cast<int>((yc - rad - g.y0) / g.cell));
+         j <= std::min(g.ny - 1, static_cast<int>((yc + rad - g.y0) / g.cell) + 1); ++j)
+      for (int i = std::max(0, static_cast<int>((xc - rad - g.x0) / g.cell));
+           i <= std::min(g.nx - 1, static_cast<int>((xc + rad - g.x0) / g.cell) + 1); ++i)
+        if (std::hypot(cx(i) - xc, cy(j) - yc) <= rad)
+          g.region_class[static_cast<size_t>(j) * g.nx + i] = static_cast<uint8_t>(cls);
+  };
+
+  // Stems in a region given by a predicate and a depth function (vegSoft, bramble).
+  auto place_stems = [&](TerrainClass cls, double bx0, double bx1, double by0, double by1,
+                         auto&& inside, auto&& depth_of, uint64_t stream) {
+    const auto& sp = sc.classes.Stems(cls);
+    Rng r(seed, "scenes.stems", stream);
+    const double max_depth = bx1 - bx0;
+    const double dmax = (sp.density_per_m2 + sp.density_gain_per_m2_per_m * max_depth) *
+                        ter.stem_density_scale;
+    const uint64_t n = r.Poisson(dmax * (bx1 - bx0) * (by1 - by0));
+    for (uint64_t k = 0; k < n; ++k) {
+      const double x = r.Uniform(bx0, bx1), y = r.Uniform(by0, by1);
+      const double u = r.Uniform();
+      const double h = r.Uniform(sp.height_m[0], sp.height_m[1]);
+      const double rad = r.Uniform(sp.radius_m[0], sp.radius_m[1]);
+      const double lean = r.Uniform(0, sp.lean_deg) * kPi / 180, az = r.Uniform(0, 2 * kPi);
+      if (!inside(x, y)) continue;
+      const double d = (sp.density_per_m2 + sp.density_gain_per_m2_per_m * depth_of(x, y)) *
+                       ter.stem_density_scale;
+      if (u * dmax > d) continue;
+      const double z = g.Height(x, y) - 0.02;
+      Stem st{cls, {x, y, z},
+              {x + h * std::sin(lean) * std::cos(az), y + h * std::sin(lean) * std::sin(az),
+               z + h * std::cos(lean)},
+              rad};
+      s.stems.push_back(st);
+    }
+  };
+
+  auto place_bush = [&](Rng& r, double xc, double yc, double rad) {
+    const auto& bp = sc.classes.bush;
+    Bush b;
+    b.base = {xc, yc, g.Height(xc, yc)};
+    b.radius = rad;
+    b.height = r.Uniform(bp.height_m[0], bp.height_m[1]);
+    b.core_radius = std::max(0.05, rad - bp.foliage_depth_m);
+    for (int q = 0; q < bp.lobes; ++q) {
+      const double lr = rad * r.Uniform(0.45, 0.65);
+      const double off = (rad - lr) * std::sqrt(r.Uniform());
+      const double th = r.Uniform(0, 2 * kPi);
+      const double lz = b.height * r.Uniform(0.25, 0.4);
+      b.lobes.push_back({{xc + off * std::cos(th), yc + off * std::sin(th),
+                          b.base[2] + b.height - lz},
+                         {lr, lr, lz}});
+    }
+    // The lobe that defines the outline on the robot's side.
+    b.lobes.push_back({{xc, yc, b.base[2] + b.height * 0.45}, {rad, rad, b.height * 0.45}});
+    mark_disc(xc, yc, rad, TerrainClass::kBush);
+    s.bushes.push_back(std::move(b));
+  };
+  auto place_tree = [&](Rng& r, double xc, double yc, double trunk_r) {
+    const auto& tp = sc.classes.tree_big;
+    Tree t;
+    t.base = {xc, yc, g.Height(xc, yc) - 0.05};
+    t.trunk_radius = trunk_r;
+    t.trunk_height = r.Uniform(tp.trunk_height_m[0], tp.trunk_height_m[1]);
+    const double cr = r.Uniform(tp.canopy_radius_m[0], tp.canopy_radius_m[1]);
+    const double ch = r.Uniform(tp.canopy_height_m[0], tp.canopy_height_m[1]);
+    t.canopy = {{xc + r.Uniform(-0.3, 0.3), yc + r.Uniform(-0.3, 0.3), t.base[2] + t.trunk_height + ch / 2},
+                {cr, cr * r.Uniform(0.8, 1.2), ch / 2}};
+    mark_disc(xc, yc, trunk_r, TerrainClass::kTreeBig);
+    s.trees.push_back(t);
+  };
+
+  switch (ag.cls) {
+    case TerrainClass::kVegSoft:
+    case TerrainClass::kBramble: {
+      const double bx0 = f0 - 3 * ter.boundary_wobble_m - 0.5;
+      const double bx1 = f0 + ag.depth_m + 3 * ter.boundary_wobble_m + 0.5;
+      const double by = ag.width_m / 2 + 3 * ter.boundary_wobble_m + 0.5;
+      place_stems(ag.cls, bx0, bx1, -by, by, in_region,
+                  [&](double x, double y) { return std::max(0.0, x - front_x(y)); }, 0);
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i)
+          if (in_region(cx(i), cy(j)))
+            g.region_class[static_cast<size_t>(j) * g.nx + i] = static_cast<uint8_t>(ag.cls);
+      break;
+    }
+    case TerrainClass::kBush: {
+      Rng r(seed, "scenes.bushes");
+      const auto& bp = sc.classes.bush;
+      const double mean_r = (bp.radius_m[0] + bp.radius_m[1]) / 2;
+      for (double row = 0; row < ag.depth_m; row += 1.7 * mean_r) {
+        // The centre-line bush of the first row is the one the robot drives into.
+        for (int side = 0; side < 2; ++side)
+          for (double y = side == 0 ? 0.0 : -1.7 * mean_r; std::abs(y) <= ag.width_m / 2;
+               y += side == 0 ? 1.7 * mean_r : -1.7 * mean_r) {
+            const double rad = r.Uniform(bp.radius_m[0], bp.radius_m[1]);
+            const bool target = row == 0 && y == 0.0;
+            const double yy = target ? 0.0 : y + r.Uniform(-0.2, 0.2) * mean_r;
+            const double xx = front_x(yy) + row + rad + (target ? 0.0 : r.Uniform(0, 0.3));
+            place_bush(r, xx, yy, rad);
+          }
+      }
+      break;
+    }
+    case TerrainClass::kTreeBig: {
+      Rng r(seed, "scenes.trees");
+      const auto& tp = sc.classes.tree_big;
+      for (double row = 0; row < ag.depth_m; row += tp.spacing_m) {
+        for (int side = 0; side < 2; ++side)
+          for (double y = side == 0 ? 0.0 : -tp.spacing_m; std::abs(y) <= ag.width_m / 2;
+               y += side == 0 ? tp.spacing_m : -tp.spacing_m) {
+            const double tr = r.Uniform(tp.trunk_radius_m[0], tp.trunk_radius_m[1]);
+            const bool target = row == 0 && y == 0.0;
+            const double yy = target ? 0.0 : y + r.Uniform(-0.3, 0.3) * tp.spacing_m;
+            const double xx = front_x(yy) + row + tr + (target ? 0.0 : r.Uniform(0, 1.0));
+            place_tree(r, xx, yy, tr);
+          }
+      }
+      break;
+    }
+    default:
+      break;
+  }
+
+  // Off-path above-ground objects, kept clear of the path and of each other.
+  struct Disc {
+    double x, y, r;
+  };
+  std::vector<Disc> taken;
+  for (size_t p = 0; p < loc.off_path.size(); ++p) {
+    const auto& op = loc.off_path[p];
+    Rng r(seed, "scenes.off_path", p);
+    for (int k = 0; k < op.count; ++k) {
+      for (int attempt = 0; attempt < 50; ++attempt) {
+        double rad;
+        switch (op.cls) {
+          case TerrainClass::kTreeBig:
+            rad = r.Uniform(sc.classes.tree_big.trunk_radius_m[0], sc.classes.tree_big.trunk_radius_m[1]);
+            break;
+          case TerrainClass::kBush:
+            rad = r.Uniform(sc.classes.bush.radius_m[0], sc.classes.bush.radius_m[1]);
+            break;
+          default:
+            rad = r.Uniform(0.8, 2.0);
+        }
+        const double side = r.Uniform() < 0.5 ? -1 : 1;
+        const double lo = half_track + op.min_offset_m + rad;
+        const double yc = side * (lo + r.Uniform() * std::max(0.0, op.max_offset_m - lo));
+        const double xc = r.Uniform(0.5, L);
+        // Nothing grows through the pavement.
+        bool clash = in_region(xc, yc) || g.GroundAt(xc, yc) == TerrainClass::kPavement;
+        for (const auto& d : taken) clash |= std::hypot(d.x - xc, d.y - yc) < d.r + rad + 0.5;
+        if (clash) continue;
+        taken.push_back({xc, yc, rad});
+        if (op.cls == TerrainClass::kTreeBig) {
+          place_tree(r, xc, yc, rad);
+        } else if (op.cls == TerrainClass::kBush) {
+          place_bush(r, xc, yc, rad);
+        } else {
+          auto inside = [&](double x, double y) { return std::hypot(x - xc, y - yc) <= rad; };
+          place_stems(op.cls, xc - rad, xc + rad, yc - rad, yc + rad, inside,
+                      [&](double x, double y) { return std::max(0.0, rad - std::hypot(x - xc, y - yc)); },
+                      1000 + p * 100 + k);
+          mark_disc(xc, yc, rad, op.cls);
+        }
+        break;
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace lagr::scenes

@@ -1,0 +1,34 @@
+#include "sensors/simulate.h"
+
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+
+#include "scenes/scene.h"
+#include "sensors/odometry.h"
+#include "sensors/trial_log_writer.h"
+#include "sim/labels.h"
+
+namespace lagr::sensors {
+
+SimulationResult SimulateToLog(const scenarios::Scenario& sc, const std::string& out_dir,
+                               bool overwrite, const sim::ProgressFn& progress) {
+  using Clock = std::chrono::steady_clock;
+  if (!overwrite && std::filesystem::exists(out_dir))
+    throw std::runtime_error(out_dir + ": already exists (pass --force to replace it)");
+  const auto t0 = Clock::now();
+  const scenes::Scene scene = scenes::BuildScene(sc);
+  PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m, sc.physics.timestep_s, sc.seed);
+  const auto t1 = Clock::now();
+  const sim::Timeline tl = sim::RunTrial(sc, scene, est, progress);
+  const auto t2 = Clock::now();
+  const auto labels = sim::MakeHumanLabels(tl, scene, sc.labels);
+  WriteTrialLog({&sc, &scene, &tl, &labels}, out_dir, overwrite);
+  SimulationResult r;
+  r.summary = sim::Summarize(tl, scene, labels);
+  r.physics_s = std::chrono::duration<double>(t2 - t1).count();
+  r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace lagr::sensors

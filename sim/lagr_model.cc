@@ -1,0 +1,142 @@
+#include "sim/lagr_model.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace lagr::sim {
+namespace {
+
+struct Xml {
+  std::ostringstream s;
+  Xml() { s.precision(10); }
+};
+
+}  // namespace
+
+std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
+                      const StartPose& start) {
+  const auto& v = sc.vehicle;
+  const double r = v.wheel_radius_m;
+  const double half_track = v.wheel_track_m / 2;
+  const double g = 9.81;
+  // Unsprung mass per wheel and the static load on each front wheel (share of the chassis
+  // weight carried by the front axle from the lever arms of the casters and the centre of mass).
+  const double m_unsprung = v.axle_mass_kg + v.wheel_mass_kg;
+  const double com_x = 0.5 * (v.chassis_front_x_m + v.chassis_rear_x_m) + 0.05;
+  const double front_share = std::clamp(1.0 - com_x / v.caster_x_m, 0.1, 0.9);
+  const double front_load = v.chassis_mass_kg * g * front_share / 2;
+  // Pre-load the suspension spring so the chassis rests at its nominal height.
+  const double sag = front_load / v.suspension_stiffness_n_per_m;
+  // Tyre contact as MuJoCo soft contact: the time constant of the wheel-hop resonance.
+  const double w_hop = std::sqrt(v.tyre_stiffness_n_per_m / m_unsprung);
+  const double tc = std::max(1.0 / w_hop, 2.0 * sc.physics.timestep_s);
+  const double tc_caster = std::max(0.02, 2.0 * sc.physics.timestep_s);
+  const double fric = sc.classes.grass.friction;
+
+  Xml x;
+  auto& o = x.s;
+  o << "<mujoco model=\"lagr_" << scene.locale_id << "\">\n";
+  o << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n";
+  o << "  <option timestep=\"" << sc.physics.timestep_s << "\" iterations=\""
+    << sc.physics.solver_iterations << "\" gravity=\"0 0 -" << g << "\"/>\n";
+  o << "  <size njmax=\"400\" nconmax=\"100\"/>\n";
+  o << "  <visual><global offwidth=\"720\" offheight=\"487\"/></visual>\n";
+  o << "  <worldbody>\n";
+  o << "    <light directional=\"true\" pos=\"0 0 10\" dir=\"0.3 0.2 -1\"/>\n";
+  for (int p = 0; p < 4; ++p)
+    o << "    <body name=\"" << names::kProxy[p] << "\" mocap=\"true\" pos=\"0 0 -1\">"
+      << "<geom name=\"" << names::kProxy[p]
+      << "\" type=\"box\" size=\"0.3 0.3 0.05\" pos=\"0 0 -0.05\" contype=\"0\" conaffinity=\"0\""
+      << " group=\"3\" rgba=\"0.5 0.5 0.5 0.2\"/></body>\n";
+  for (size_t i = 0; i < scene.trees.size(); ++i) {
+    const auto& t = scene.trees[i];
+    o << "    <geom name=\"" << names::kTrunkPrefix << i << "\" type=\"capsule\" fromto=\""
+      << t.base[0] << " " << t.base[1] << " " << t.base[2] << " " << t.base[0] << " " << t.base[1]
+      << " " << t.base[2] + t.trunk_height << "\" size=\"" << t.trunk_radius
+      << "\" contype=\"0\" conaffinity=\"1\" rgba=\"0.35 0.25 0.15 1\"/>\n";
+  }
+  const double cy = std::cos(start.yaw_rad / 2), sy = std::sin(start.yaw_rad / 2);
+  o << "    <body name=\"" << names::kChassis << "\" pos=\"0 0 " << scene.ground.Height(0, 0)
+    << "\" quat=\"" << cy << " 0 0 " << sy << "\">\n";
+  o << "      <freejoint name=\"root\"/>\n";
+  const double bx = 0.5 * (v.chassis_front_x_m + v.chassis_rear_x_m);
+  const double hx = 0.5 * (v.chassis_front_x_m - v.chassis_rear_x_m);
+  const double hy = 0.5 * v.chassis_width_m;
+  const double hz = 0.5 * (v.chassis_z_m[1] - v.chassis_z_m[0]);
+  const double bz = 0.5 * (v.chassis_z_m[1] + v.chassis_z_m[0]);
+  const double m = v.chassis_mass_kg;
+  o << "      <inertial pos=\"" << com_x << " 0 " << bz - 0.05 << "\" mass=\"" << m
+    << "\" diaginertia=\"" << m / 3 * (hy * hy + hz * hz) << " " << m / 3 * (hx * hx + hz * hz)
+    << " " << m / 3 * (hx * hx + hy * hy) << "\"/>\n";
+  o << "      <geom name=\"" << names::kBodyBox << "\" type=\"box\" pos=\"" << bx << " 0 " << bz
+    << "\" size=\"" << hx << " " << hy << " " << hz
+    << "\" contype=\"1\" conaffinity=\"0\" mass=\"0\" rgba=\"0.15 0.15 0.18 1\"/>\n";
+  const double bbx = v.bumper_front_x_m - v.bumper_depth_m / 2;
+  const double bbz = 0.5 * (v.bumper_z_m[0] + v.bumper_z_m[1]);
+  o << "      <geom name=\"" << names::kBumper << "\" type=\"box\" pos=\"" << bbx << " 0 " << bbz
+    << "\" size=\"" << v.bumper_depth_m / 2 << " " << v.bumper_width_m / 2 << " "
+    << 0.5 * (v.bumper_z_m[1] - v.bumper_z_m[0])
+    << "\" contype=\"1\" conaffinity=\"0\" mass=\"0\" rgba=\"0.8 0.6 0.1 1\"/>\n";
+  o << "      <geom name=\"mast\" type=\"cylinder\" fromto=\"" << v.mast_x_m << " 0 "
+    << v.chassis_z_m[1] << " " << v.mast_x_m << " 0 " << v.mast_height_m
+    << "\" size=\"0.03\" contype=\"0\" conaffinity=\"0\" mass=\"0\" rgba=\"0.3 0.3 0.3 1\"/>\n";
+  for (int s = 0; s < 2; ++s) {
+    const double side = s == 0 ? 1 : -1;
+    o << "      <geom name=\"" << names::kCaster[s] << "\" type=\"sphere\" size=\""
+      << v.caster_radius_m << "\" pos=\"" << v.caster_x_m << " " << side * v.caster_track_m / 2
+      << " " << v.caster_radius_m << "\" contype=\"0\" conaffinity=\"0\" mass=\"0\"/>\n";
+  }
+  for (int s = 0; s < 2; ++s) {
+    const double side = s == 0 ? 1 : -1;
+    o << "      <body name=\"" << names::kAxle[s] << "\" pos=\"0 " << side * half_track << " "
+      << r << "\">\n";
+    o << "        <joint name=\"" << names::kSuspension[s]
+      << "\" type=\"slide\" axis=\"0 0 1\" stiffness=\"" << v.suspension_stiffness_n_per_m
+      << "\" springref=\"" << -sag << "\" damping=\"" << v.suspension_damping_ns_per_m
+      << "\" range=\"" << -v.suspension_travel_m << " " << v.suspension_travel_m << "\"/>\n";
+    o << "        <inertial pos=\"0 0 0\" mass=\"" << v.axle_mass_kg
+      << "\" diaginertia=\"0.01 0.01 0.01\"/>\n";
+    for (const auto& site : v.mounts) {
+      if (site.body != names::kAxle[s]) continue;
+      o << "        <site name=\"site_" << site.name << "\" pos=\"" << site.pos_m[0] << " "
+        << site.pos_m[1] - side * half_track << " " << site.pos_m[2] - r << "\" size=\"0.02\"/>\n";
+    }
+    o << "        <body name=\"" << names::kWheel[s] << "\">\n";
+    o << "          <joint name=\"" << names::kWheel[s] << "\" type=\"hinge\" axis=\"0 1 0\"/>\n";
+    const double iw = 0.5 * v.wheel_mass_kg * r * r;
+    o << "          <inertial pos=\"0 0 0\" mass=\"" << v.wheel_mass_kg << "\" diaginertia=\""
+      << iw / 2 << " " << iw << " " << iw / 2 << "\"/>\n";
+    o << "          <geom name=\"" << names::kWheel[s] << "\" type=\"sphere\" size=\"" << r
+      << "\" contype=\"0\" conaffinity=\"0\" mass=\"0\" rgba=\"0.1 0.1 0.1 1\"/>\n";
+    o << "        </body>\n";
+    o << "      </body>\n";
+  }
+  for (const auto& site : v.mounts) {
+    if (site.body != "chassis") continue;
+    o << "      <site name=\"site_" << site.name << "\" pos=\"" << site.pos_m[0] << " "
+      << site.pos_m[1] << " " << site.pos_m[2] << "\" size=\"0.02\"/>\n";
+  }
+  o << "      <site name=\"bumper_center\" pos=\"" << v.bumper_front_x_m << " 0 " << bbz
+    << "\" size=\"0.02\"/>\n";
+  o << "    </body>\n";
+  o << "  </worldbody>\n";
+  o << "  <contact>\n";
+  for (int s = 0; s < 2; ++s) {
+    o << "    <pair geom1=\"" << names::kWheel[s] << "\" geom2=\"" << names::kProxy[s]
+      << "\" condim=\"3\" friction=\"" << fric << " " << fric << " 0.005 0.0001 0.0001\" solref=\""
+      << tc << " " << v.tyre_damping_ratio * 2 << "\"/>\n";
+    o << "    <pair geom1=\"" << names::kCaster[s] << "\" geom2=\"" << names::kProxy[2 + s]
+      << "\" condim=\"1\" solref=\"" << tc_caster << " 1\"/>\n";
+  }
+  o << "  </contact>\n";
+  o << "  <actuator>\n";
+  for (int s = 0; s < 2; ++s)
+    o << "    <motor name=\"" << names::kDrive[s] << "\" joint=\"" << names::kWheel[s]
+      << "\" gear=\"1\" ctrlrange=\"" << -v.brake_torque_nm << " " << v.brake_torque_nm
+      << "\"/>\n";
+  o << "  </actuator>\n";
+  o << "</mujoco>\n";
+  return o.str();
+}
+
+}  // namespace lagr::sim

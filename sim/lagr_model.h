@@ -1,0 +1,46 @@
+#pragma once
+// The LAGR vehicle in MuJoCo and the MJCF of a locale.
+//
+// The vehicle: a sprung chassis (body box, front bumper, mast) on a free joint; two driven
+// front wheels, each on an unsprung axle stub with a vertical suspension slide; two rear
+// casters fixed to the chassis and frictionless (an ideal swivel offers no lateral resistance).
+// Wheels and casters are spheres; each touches its own terrain proxy, a mocap box whose top
+// face is placed every step on the scene's height field under the wheel (averaged over the
+// tyre's contact patch), so MuJoCo's implicit contact solver handles tyre stiffness and
+// friction on exactly the ground Embree and OSMesa see. Tree trunks are static capsules the
+// body and bumper collide with. Vegetation compliance (stems, bushes) is applied as forces by
+// vegetation.h.
+#include <string>
+
+#include "scenarios/scenario.h"
+#include "scenes/scene.h"
+
+namespace lagr::sim {
+
+/// Names shared by the MJCF builder and the code that reads the model.
+namespace names {
+inline constexpr const char* kChassis = "chassis";
+inline constexpr const char* kBumper = "bumper";
+inline constexpr const char* kBodyBox = "body";
+inline constexpr const char* kWheel[2] = {"wheel_left", "wheel_right"};
+inline constexpr const char* kAxle[2] = {"axle_left", "axle_right"};
+inline constexpr const char* kSuspension[2] = {"susp_left", "susp_right"};
+inline constexpr const char* kCaster[2] = {"caster_left", "caster_right"};
+inline constexpr const char* kDrive[2] = {"drive_left", "drive_right"};
+/// Proxy order: wheel_left, wheel_right, caster_left, caster_right.
+inline constexpr const char* kProxy[4] = {"proxy_wheel_left", "proxy_wheel_right",
+                                          "proxy_caster_left", "proxy_caster_right"};
+inline constexpr const char* kTrunkPrefix = "trunk_";
+}  // namespace names
+
+/// Initial pose of the vehicle frame V in W: at the start (0, 0), with heading `yaw_rad`.
+struct StartPose {
+  double yaw_rad = 0;
+};
+
+/// Builds the MJCF text of the vehicle in `scene`. Mount sites become MuJoCo sites named
+/// "site_<name>". Throws std::runtime_error on an inconsistent vehicle.
+std::string BuildMjcf(const scenarios::Scenario& scenario, const scenes::Scene& scene,
+                      const StartPose& start);
+
+}  // namespace lagr::sim

@@ -1,0 +1,42 @@
+#pragma once
+// The data-collection trial of SPEC.md §3 in MuJoCo: a straight line, stops every 2 m back from
+// the boundary with the above-ground class, constant speed between stops, then up to 4 m into
+// the above-ground class, braking on a bumper hit and giving up on a stall.
+#include <functional>
+#include <memory>
+
+#include "scenarios/scenario.h"
+#include "scenes/scene.h"
+#include "sim/timeline.h"
+
+namespace lagr::sim {
+
+/// The robot's own pose estimate, fed every physics step with what its gyro and wheel encoders
+/// would see. Implemented in sensors/ (odometry with drift); the controller drives on it.
+class OnboardEstimator {
+ public:
+  virtual ~OnboardEstimator() = default;
+  /// Called once before the first step, with the true start heading.
+  virtual void Reset(double true_yaw_rad) = 0;
+  /// Called every physics step `step` (t = step * dt) with the true body yaw rate (rad/s) and
+  /// the true wheel joint angles (rad, left and right).
+  virtual void Update(int64_t step, double true_yaw_rate, const double wheel_angle[2]) = 0;
+  virtual double x() const = 0;
+  virtual double y() const = 0;
+  virtual double yaw() const = 0;
+  /// The low-level controller's speed output, m/s.
+  virtual double speed() const = 0;
+};
+
+/// Progress callback: simulated time and the trial's expected length, s.
+using ProgressFn = std::function<void(double t, double t_expected)>;
+
+/// Runs the trial in `scene` and returns its timeline. Throws MujocoError on a MuJoCo error or
+/// warning, std::runtime_error when the trial exceeds trial.max_duration_s.
+Timeline RunTrial(const scenarios::Scenario& scenario, const scenes::Scene& scene,
+                  OnboardEstimator& estimator, const ProgressFn& progress = nullptr);
+
+/// The expected duration of the procedure (no obstacles), s; for progress display.
+double ExpectedDuration(const scenarios::Scenario& scenario, const scenes::Scene& scene);
+
+}  // namespace lagr::sim

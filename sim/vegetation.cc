@@ -1,0 +1,188 @@
+#include "sim/vegetation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "scenarios/rng.h"
+
+namespace lagr::sim {
+
+using scenarios::TerrainClass;
+
+VegetationModel::VegetationModel(const scenarios::Scenario& sc, const scenes::Scene& scene)
+    : sc_(sc), scene_(scene), stems_(scene.stems.size()) {
+  const auto& g = scene.ground;
+  hx0_ = g.x0;
+  hy0_ = g.y0;
+  hnx_ = static_cast<int>((g.x1() - g.x0) / hash_cell_) + 2;
+  hny_ = static_cast<int>((g.y1() - g.y0) / hash_cell_) + 2;
+  hash_.resize(static_cast<size_t>(hnx_) * hny_);
+  for (size_t i = 0; i < scene.stems.size(); ++i) {
+    const auto& st = scene.stems[i];
+    // Where the stem crosses the bumper's mid height (it leans).
+    const int cx = std::clamp(static_cast<int>((st.base[0] - hx0_) / hash_cell_), 0, hnx_ - 1);
+    const int cy = std::clamp(static_cast<int>((st.base[1] - hy0_) / hash_cell_), 0, hny_ - 1);
+    hash_[static_cast<size_t>(cy) * hnx_ + cx].push_back(static_cast<int>(i));
+  }
+  bush_prev_pen_.assign(scene.bushes.size(), 0.0);
+  bush_touched_.assign(scene.bushes.size(), false);
+}
+
+void VegetationModel::QueryStems(const PlanarPose& p, std::vector<int>* out) const {
+  const auto& v = sc_.vehicle;
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  // Bumper front point in W; search a disc around it that covers the bumper and stem leans.
+  const double bx = p.x + c * v.bumper_front_x_m, by = p.y + s * v.bumper_front_x_m;
+  const double rad = v.bumper_width_m / 2 + 1.0;
+  const int i0 = std::max(0, static_cast<int>((bx - rad - hx0_) / hash_cell_));
+  const int i1 = std::min(hnx_ - 1, static_cast<int>((bx + rad - hx0_) / hash_cell_));
+  const int j0 = std::max(0, static_cast<int>((by - rad - hy0_) / hash_cell_));
+  const int j1 = std::min(hny_ - 1, static_cast<int>((by + rad - hy0_) / hash_cell_));
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i)
+      for (int id : hash_[static_cast<size_t>(j) * hnx_ + i]) out->push_back(id);
+}
+
+VegetationForce VegetationModel::Update(double t, const PlanarPose& p, double travelled,
+                                        double speed, std::vector<Event>* events) {
+  const auto& v = sc_.vehicle;
+  VegetationForce f;
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  auto to_v = [&](double x, double y) {
+    const double dx = x - p.x, dy = y - p.y;
+    return std::array<double, 2>{c * dx + s * dy, -s * dx + c * dy};
+  };
+  const double xb = v.bumper_front_x_m, hw = v.bumper_width_m / 2;
+  const double zb = 0.5 * (v.bumper_z_m[0] + v.bumper_z_m[1]);
+  double fx = 0, moment = 0, bumper = 0;
+  auto add_event = [&](const char* kind, int cls, double x, double y, double z, double value) {
+    events->push_back({t, kind, std::string(scenarios::ClassName(static_cast<TerrainClass>(cls))),
+                       x, y, z, value});
+  };
+
+  // New stem contacts at the bumper face.
+  std::vector<int> cand;
+  QueryStems(p, &cand);
+  for (int id : cand) {
+    auto& rt = stems_[id];
+    if (rt.state != StemState::kFree) continue;
+    const auto& st = scene_.stems[id];
+    const double h = st.tip[2] - st.base[2];
+    const double u = std::clamp((zb + 0.02) / std::max(h, 1e-3), 0.0, 1.0);
+    const double sx = st.base[0] + u * (st.tip[0] - st.base[0]);
+    const double sy = st.base[1] + u * (st.tip[1] - st.base[1]);
+    const auto q = to_v(sx, sy);
+    if (std::abs(q[1]) <= hw && q[0] <= xb && q[0] >= xb - 0.25 && h > v.bumper_z_m[0]) {
+      rt.state = StemState::kBent;
+      active_.push_back(id);
+      add_event("stem_contact", static_cast<int>(st.cls), sx, sy, st.base[2] + u * h, 0);
+    }
+  }
+
+  // Advance the active stems.
+  size_t keep = 0;
+  for (size_t a = 0; a < active_.size(); ++a) {
+    const int id = active_[a];
+    auto& rt = stems_[id];
+    const auto& st = scene_.stems[id];
+    const auto& sp = sc_.classes.Stems(st.cls);
+    const double h = st.tip[2] - st.base[2];
+    const double u = std::clamp((zb + 0.02) / std::max(h, 1e-3), 0.0, 1.0);
+    const auto q = to_v(st.base[0] + u * (st.tip[0] - st.base[0]),
+                        st.base[1] + u * (st.tip[1] - st.base[1]));
+    double force = 0, arm_y = q[1];
+    bool on_bumper = false;
+    switch (rt.state) {
+      case StemState::kBent: {
+        const double defl = xb - q[0];
+        if (std::abs(q[1]) > hw + 0.05 || defl < 0) {
+          rt.state = StemState::kGone;
+        } else if (defl > sp.override_deflection_m) {
+          rt.peak = sp.stiffness_n_per_m * sp.override_deflection_m;
+          scenarios::Rng r(sc_.seed, "sim.vegetation.entangle", static_cast<uint64_t>(id));
+          if (r.Uniform() < sp.entangle_probability) {
+            rt.state = StemState::kEntangled;
+            rt.anchor_s = travelled;
+            add_event("stem_entangle", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2], rt.peak);
+          } else {
+            rt.state = StemState::kScraping;
+            add_event("stem_override", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2], rt.peak);
+          }
+        } else {
+          force = sp.stiffness_n_per_m * defl;
+          on_bumper = true;
+          ++f.bent;
+        }
+        break;
+      }
+      case StemState::kScraping:
+        if (q[0] < v.chassis_rear_x_m) {
+          rt.state = StemState::kGone;
+        } else {
+          force = sp.scrape_drag_ratio * rt.peak * (speed > 0.005 ? 1.0 : speed / 0.005);
+          force = std::max(0.0, force);
+          ++f.scraping;
+        }
+        break;
+      case StemState::kEntangled: {
+        const double pull = sp.entangle_stiffness_n_per_m * (travelled - rt.anchor_s);
+        if (sp.entangle_break_n > 0 && pull > sp.entangle_break_n) {
+          rt.state = StemState::kGone;
+          add_event("stem_snap", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2], pull);
+        } else {
+          force = std::max(0.0, pull);
+          ++f.entangled;
+        }
+        break;
+      }
+      default:
+        break;
+    }
+    if (rt.state != StemState::kGone && rt.state != StemState::kFree) active_[keep++] = id;
+    if (force > 0) {
+      fx -= force;
+      moment -= force * arm_y;  // force along -x at lateral offset y: moment about z = -y * F
+      if (on_bumper) bumper += force;
+      f.cls = static_cast<int>(st.cls);
+    }
+  }
+  active_.resize(keep);
+
+  // Bushes: penetration of the bumper line into the bush outline along V's x.
+  for (size_t b = 0; b < scene_.bushes.size(); ++b) {
+    const auto& bush = scene_.bushes[b];
+    const auto q = to_v(bush.base[0], bush.base[1]);
+    if (q[0] - bush.radius > xb + 0.05 || q[0] + bush.radius < xb - 1.0) continue;
+    const double dy = std::max(0.0, std::abs(q[1]) - hw);
+    if (dy >= bush.radius) continue;
+    const double pen = xb - (q[0] - std::sqrt(bush.radius * bush.radius - dy * dy));
+    const double rate = (pen - bush_prev_pen_[b]);
+    bush_prev_pen_[b] = pen;
+    if (pen <= 0) continue;
+    if (!bush_touched_[b]) {
+      bush_touched_[b] = true;
+      add_event("stem_contact", static_cast<int>(TerrainClass::kBush), bush.base[0], bush.base[1], bush.base[2], 0);
+    }
+    const auto& bp = sc_.classes.bush;
+    const double shell = bush.radius - bush.core_radius;
+    double force = bp.foliage_stiffness_n_per_m * std::min(pen, shell) +
+                   bp.core_stiffness_n_per_m * std::max(0.0, pen - shell);
+    const double vel = rate / sc_.physics.timestep_s;
+    force += bp.damping_ns_per_m * vel * (pen > shell ? 1.0 : 0.2);
+    force = std::max(0.0, force);
+    const double arm = std::clamp(q[1], -hw, hw);
+    fx -= force;
+    moment -= force * arm;
+    bumper += force;
+    f.cls = static_cast<int>(TerrainClass::kBush);
+  }
+
+  f.force_v = {fx, 0};
+  f.bumper_push_n = bumper;
+  // Equivalent application point on the bumper line for the net force and moment.
+  const double y_eq = std::abs(fx) > 1e-9 ? std::clamp(moment / fx, -hw, hw) : 0.0;
+  f.point_v = {xb, y_eq, zb};
+  return f;
+}
+
+}  // namespace lagr::sim
