@@ -1,0 +1,12 @@
+# The hardware-agnostic perception core. It must not link MuJoCo, Embree, OSMesa, nor sim/,
+# scenes/, sensors/ (DESIGN.md boundary 1): checked at configure time below and by a test.
+add_library(lagr_perception trial_log.cc)
+lagr_target_defaults(lagr_perception)
+target_link_libraries(lagr_perception PUBLIC lagr_scenarios yaml-cpp)
+
+get_target_property(_lagr_perception_libs lagr_perception LINK_LIBRARIES)
+foreach(_lib IN LISTS _lagr_perception_libs)
+  if(_lib MATCHES "mujoco|embree|OSMesa|osmesa|lagr_sim|lagr_scenes|lagr_sensors")
+    message(FATAL_ERROR "perception/ must not link ${_lib} (DESIGN.md boundary 1)")
+  endif()
+endforeach()

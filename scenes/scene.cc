@@ -282,9 +282,6 @@ Scene BuildScene(const Scenario& sc) {
         for (const auto& w : waves) h += std::cos(w.kx * cx(i) + w.ky * cy(j) + w.phi);
         g.z[static_cast<size_t>(j) * g.nx + i] = static_cast<float>(amp * h);
       }
-    // Keep the start at height 0 so W's origin is on the ground.
-    const double z00 = g.Height(0, 0);
-    for (auto& z : g.z) z = static_cast<float>(z - z00);
   }
   const int blur = 2 * static_cast<int>(std::lround(0.15 / g.cell)) + 1;
   for (auto cls : {TerrainClass::kGrass, TerrainClass::kGrassLeaves, TerrainClass::kPavement}) {
@@ -312,6 +309,12 @@ Scene BuildScene(const Scenario& sc) {
       for (int i = 0; i < g.nx; ++i)
         g.z[static_cast<size_t>(j) * g.nx + i] +=
             static_cast<float>(mask.at<double>(j, i) * field.at<double>(j, i));
+  }
+
+  // Keep the start at height 0 so W's origin is on the ground.
+  {
+    const double z00 = g.Height(0, 0);
+    for (auto& z : g.z) z = static_cast<float>(z - z00);
   }
 
   // The above-ground region at the end of the path.

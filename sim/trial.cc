@@ -14,6 +14,9 @@ namespace {
 
 using scenarios::TerrainClass;
 constexpr double kPi = 3.14159265358979323846;
+// Brake lock gains (N m/rad, N m s/rad): stiff enough to hold on a slope, stable at 1 ms.
+constexpr double kBrakeStiffness = 2000.0;
+constexpr double kBrakeDamping = 40.0;
 
 double WrapAngle(double a) {
   while (a > kPi) a -= 2 * kPi;
@@ -163,6 +166,8 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
   double v_cmd = 0, phase_t0 = 0, rest_since = -1, travelled = 0, final_start_x = 0;
   double final_est_start = 0, stall_since = -1;
   double integ[2] = {0, 0};
+  double brake_lock[2] = {0, 0};  // wheel angle held by the brakes
+  bool braking[2] = {false, false};
   const double wheel_angle0[2] = {d->qpos[id.wheel_jnt_qpos[0]], d->qpos[id.wheel_jnt_qpos[1]]};
   double prev_axle_v[2][3] = {{0, 0, 0}, {0, 0, 0}};
   MovingInterval cur_move;
@@ -309,9 +314,14 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
     for (int s = 0; s < 2; ++s) {
       const double w = d->qvel[id.wheel_jnt_dof[s]];
       if (brake) {
+        // Holding brake: a stiff lock on the wheel angle where it engaged.
+        const double ang = d->qpos[id.wheel_jnt_qpos[s]];
+        if (!braking[s]) braking[s] = true, brake_lock[s] = ang;
         integ[s] = 0;
-        torque[s] = -std::clamp(40.0 * w, -v.brake_torque_nm, v.brake_torque_nm);
+        torque[s] = std::clamp(-kBrakeStiffness * (ang - brake_lock[s]) - kBrakeDamping * w,
+                               -v.brake_torque_nm, v.brake_torque_nm);
       } else {
+        braking[s] = false;
         const double ref = (v_cmd + (s == 0 ? -1 : 1) * w_cmd * half_track) / r;
         const double e = ref - w;
         integ[s] = std::clamp(integ[s] + e * dt, -v.motor_max_torque_nm / std::max(1e-9, v.speed_ki_nm),

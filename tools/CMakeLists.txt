@@ -1,3 +1,8 @@
 add_executable(lagrsim lagrsim_main.cc)
 lagr_target_defaults(lagrsim)
 target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_sensors opencv_imgcodecs Threads::Threads)
+
+add_executable(lagrsim_bench bench_physics.cc)
+lagr_target_defaults(lagrsim_bench)
+target_link_libraries(lagrsim_bench PRIVATE lagr_sensors)
+target_compile_definitions(lagrsim_bench PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

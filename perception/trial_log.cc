@@ -1,0 +1,139 @@
+#include "perception/trial_log.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace lagr::perception {
+namespace {
+
+[[noreturn]] void Fail(const std::string& file, int line, const std::string& msg) {
+  throw TrialLogError(file + (line > 0 ? ":" + std::to_string(line) : "") + ": error: " + msg);
+}
+
+double Num(const std::string& file, int line, const std::string& field, const std::string& s) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v))
+    Fail(file, line, field + ": expected a finite number, got '" + s + "'");
+  return v;
+}
+
+/// Reads a CSV with a fixed header; calls row(fields, line) for each data row.
+template <class F>
+void ReadCsv(const std::string& path, const std::string& header, F&& row) {
+  std::ifstream in(path);
+  if (!in) Fail(path, 0, "cannot open file");
+  std::string line;
+  if (!std::getline(in, line)) Fail(path, 1, "file is empty (expected header '" + header + "')");
+  if (line != header) Fail(path, 1, "expected header '" + header + "', got '" + line + "'");
+  size_t ncol = 1;
+  for (char c : header) ncol += c == ',';
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    if (f.size() != ncol)
+      Fail(path, n, "expected " + std::to_string(ncol) + " fields, got " + std::to_string(f.size()));
+    row(f, n);
+  }
+}
+
+template <class T>
+T Get(const YAML::Node& n, const char* key, const std::string& file) {
+  const YAML::Node v = n[key];
+  if (!v) Fail(file, n.Mark().line + 1, std::string("missing key '") + key + "'");
+  try {
+    return v.as<T>();
+  } catch (const YAML::Exception&) {
+    Fail(file, v.Mark().line + 1, std::string("key '") + key + "' has the wrong type");
+  }
+}
+
+}  // namespace
+
+TrialLog ReadTrialLog(const std::string& dir) {
+  TrialLog log;
+  log.dir = dir;
+  const std::string ty = dir + "/trial.yaml";
+  YAML::Node root;
+  try {
+    std::ifstream in(ty);
+    if (!in) Fail(ty, 0, "cannot open file (is this a TrialLog folder?)");
+    root = YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    Fail(ty, e.mark.line + 1, "invalid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) Fail(ty, 1, "expected a mapping");
+  if (Get<std::string>(root, "format", ty) != "lagrsim-triallog")
+    Fail(ty, root["format"].Mark().line + 1, "format must be 'lagrsim-triallog'");
+  log.version = Get<int>(root, "version", ty);
+  if (log.version != 1)
+    Fail(ty, root["version"].Mark().line + 1,
+         "unsupported TrialLog version " + std::to_string(log.version) + " (this reader knows 1)");
+  const YAML::Node loc = root["locale"];
+  if (!loc || !loc.IsMap()) Fail(ty, 0, "missing mapping 'locale'");
+  log.locale_id = Get<std::string>(loc, "id", ty);
+  log.locale_role = Get<std::string>(loc, "role", ty);
+  const YAML::Node robot = root["robot"];
+  if (!robot || !robot.IsMap()) Fail(ty, 0, "missing mapping 'robot'");
+  log.wheel_track_m = Get<double>(robot, "wheel_track_m", ty);
+  log.wheel_radius_m = Get<double>(robot, "wheel_radius_m", ty);
+  log.bumper_front_x_m = Get<double>(robot, "bumper_front_x_m", ty);
+  if (!(log.wheel_track_m > 0)) Fail(ty, robot.Mark().line + 1, "robot.wheel_track_m must be > 0");
+  const YAML::Node proc = root["procedure"];
+  if (!proc || !proc.IsMap()) Fail(ty, 0, "missing mapping 'procedure'");
+  log.speed_mps = Get<double>(proc, "speed_mps", ty);
+  log.waypoint_spacing_m = Get<double>(proc, "waypoint_spacing_m", ty);
+  log.duration_s = Get<double>(root, "duration_s", ty);
+  if (const YAML::Node end = root["end"]) log.end_reason = Get<std::string>(end, "reason", ty);
+  for (const auto& s : root["stops"]) {
+    Stop st{Get<int>(s, "index", ty), Get<int>(s, "waypoint", ty), Get<double>(s, "t_start", ty),
+            Get<double>(s, "t_end", ty), Get<double>(s, "x", ty), Get<double>(s, "y", ty),
+            Get<double>(s, "yaw", ty)};
+    if (!(st.t_start <= st.t_end)) Fail(ty, s.Mark().line + 1, "stop with t_start > t_end");
+    log.stops.push_back(st);
+  }
+  for (const auto& m : root["moving_intervals"]) {
+    MovingInterval mv{Get<int>(m, "index", ty), Get<int>(m, "to_waypoint", ty),
+                      Get<double>(m, "t_start", ty), Get<double>(m, "t_end", ty),
+                      Get<double>(m, "t_cv_start", ty), Get<double>(m, "t_cv_end", ty)};
+    if (!(mv.t_start <= mv.t_cv_start && mv.t_cv_start <= mv.t_cv_end && mv.t_cv_end <= mv.t_end))
+      Fail(ty, m.Mark().line + 1, "moving interval times must satisfy t_start <= t_cv_start <= t_cv_end <= t_end");
+    log.moves.push_back(mv);
+  }
+
+  const std::string pp = dir + "/pose.csv";
+  ReadCsv(pp, "t,x,y,yaw,speed", [&](const std::vector<std::string>& f, int n) {
+    PoseSample p{Num(pp, n, "t", f[0]), Num(pp, n, "x", f[1]), Num(pp, n, "y", f[2]),
+                 Num(pp, n, "yaw", f[3]), Num(pp, n, "speed", f[4])};
+    if (!log.pose.empty() && !(p.t > log.pose.back().t)) Fail(pp, n, "t must increase");
+    log.pose.push_back(p);
+  });
+  if (log.pose.empty()) Fail(pp, 2, "no pose samples");
+
+  const std::string lp = dir + "/labels/intervals.csv";
+  ReadCsv(lp, "t_start,t_end,class", [&](const std::vector<std::string>& f, int n) {
+    const double t0 = Num(lp, n, "t_start", f[0]), t1 = Num(lp, n, "t_end", f[1]);
+    const auto cls = scenarios::ParseClass(f[2]);
+    if (!cls) Fail(lp, n, "unknown class '" + f[2] + "' (expected one of: " + scenarios::AllClassNames() + ")");
+    if (!(t0 < t1)) Fail(lp, n, "t_start must be < t_end");
+    if (t0 < log.pose.front().t - 1e-9 || t1 > log.duration_s + 1e-9)
+      Fail(lp, n, "interval [" + f[0] + ", " + f[1] + "] lies outside the recording [" +
+                      std::to_string(log.pose.front().t) + ", " + std::to_string(log.duration_s) + "]");
+    log.labels.push_back({t0, t1, *cls});
+  });
+  return log;
+}
+
+}  // namespace lagr::perception

@@ -1,0 +1,9 @@
+locale:
+  id: wood1-7
+  ground:
+    - {class: grass}
+  above_ground: {class: bramble}
+trial:
+  speed_mps: 0.4
+trial:
+  speed_mps: 0.6

@@ -1,0 +1,4 @@
+locale:
+  id: wood1-7
+  ground: []
+  above_ground: {class: bramble}

@@ -1,0 +1,5 @@
+locale:
+  id: ""
+  ground:
+    - {class: grass}
+  above_ground: {class: bramble}

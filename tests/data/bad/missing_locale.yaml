@@ -1,0 +1,2 @@
+name: wood1-7
+seed: 7

@@ -1,0 +1,5 @@
+locale:
+  role: current
+  ground:
+    - {class: grass}
+  above_ground: {class: bramble}

@@ -1,0 +1,1 @@
+# wood1-7: to be written

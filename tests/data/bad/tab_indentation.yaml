@@ -1,0 +1,2 @@
+locale:
+	id: wood1-7

@@ -1,0 +1,133 @@
+#include "sim/trial.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scenes/scene.h"
+#include "sensors/odometry.h"
+#include "sim/labels.h"
+#include "sim/trial_summary.h"
+
+namespace lagr::sim {
+namespace {
+
+using scenarios::TerrainClass;
+
+// A short trial (6 m, three stops) ending in `above` on grass.
+scenarios::Scenario Short(TerrainClass above) {
+  scenarios::Scenario sc;
+  sc.seed = 7;
+  sc.locale.id = "short";
+  sc.locale.path_length_m = 6;
+  sc.locale.ground = {{TerrainClass::kGrass, 0}};
+  sc.locale.above_ground.cls = above;
+  sc.locale.above_ground.depth_m = above == TerrainClass::kBush ? 2.5 : 6;
+  sc.locale.terrain.behind_m = 2;
+  sc.locale.terrain.half_width_m = 6;
+  return sc;
+}
+
+struct TrialRun {
+  scenes::Scene scene;
+  Timeline tl;
+  std::vector<LabelInterval> labels;
+  TrialSummary sum;
+};
+
+TrialRun Simulate(const scenarios::Scenario& sc) {
+  TrialRun r;
+  r.scene = scenes::BuildScene(sc);
+  sensors::PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m, sc.physics.timestep_s, sc.seed);
+  r.tl = RunTrial(sc, r.scene, est);
+  r.labels = MakeHumanLabels(r.tl, r.scene, sc.labels);
+  r.sum = Summarize(r.tl, r.scene, r.labels);
+  return r;
+}
+
+void ExpectProcedure(const TrialRun& r) {
+  EXPECT_EQ(r.sum.stops, 3);
+  EXPECT_NEAR(r.sum.spacing_min_m, 2.0, 0.05);
+  EXPECT_NEAR(r.sum.spacing_max_m, 2.0, 0.05);
+  EXPECT_GE(r.sum.stop_duration_min_s, 3.0);
+  EXPECT_GT(r.sum.cv_time_s, 3.0);
+  EXPECT_NEAR(r.sum.cv_window_speed_min, 0.5, 0.02);
+  EXPECT_NEAR(r.sum.cv_window_speed_max, 0.5, 0.02);
+}
+
+TEST(TrialTest, TreeTrunkStopsTheRobotAtOnceWithABumperHit) {
+  const TrialRun r = Simulate(Short(TerrainClass::kTreeBig));
+  ExpectProcedure(r);
+  EXPECT_EQ(r.sum.end_reason, "bumper");
+  EXPECT_LT(r.sum.contact_to_rest_m, 0.03);
+  EXPECT_GT(r.sum.peak_bumper_n, 80);
+  ASSERT_FALSE(r.labels.empty());
+  EXPECT_EQ(r.labels.back().cls, TerrainClass::kTreeBig);
+}
+
+TEST(TrialTest, BushStopsTheRobotWithinCentimetres) {
+  const TrialRun r = Simulate(Short(TerrainClass::kBush));
+  ExpectProcedure(r);
+  EXPECT_EQ(r.sum.end_reason, "bumper");
+  EXPECT_GT(r.sum.contact_to_rest_m, 0.005);
+  EXPECT_LT(r.sum.contact_to_rest_m, 0.10);
+}
+
+TEST(TrialTest, RobotDrivesTheFullDistanceThroughSoftVegetation) {
+  const TrialRun r = Simulate(Short(TerrainClass::kVegSoft));
+  ExpectProcedure(r);
+  EXPECT_EQ(r.sum.end_reason, "distance");
+  EXPECT_NEAR(r.sum.final_drive_m, 4.0, 0.1);
+  ASSERT_FALSE(r.labels.empty());
+  EXPECT_EQ(r.labels.back().cls, TerrainClass::kVegSoft);
+}
+
+TEST(TrialTest, BrambleSlowsAndStopsTheRobotWithinAFewMetres) {
+  const TrialRun r = Simulate(Short(TerrainClass::kBramble));
+  ExpectProcedure(r);
+  EXPECT_TRUE(r.sum.end_reason == "stall" || r.sum.end_reason == "bumper") << r.sum.end_reason;
+  EXPECT_GT(r.sum.final_drive_m, 0.5);
+  EXPECT_LT(r.sum.final_drive_m, 3.9);
+  // It slowed down inside the bramble before stopping.
+  const double t_contact = r.tl.t_first_contact;
+  ASSERT_GE(t_contact, 0);
+  double v_after = 1;
+  for (const auto& s : r.tl.samples)
+    if (s.t > t_contact + 1.0 && s.phase == Phase::kFinalDrive) v_after = std::min<double>(v_after, s.v_forward);
+  EXPECT_LT(v_after, 0.3);
+}
+
+TEST(TrialTest, SameSeedGivesTheSameTimeline) {
+  const auto sc = Short(TerrainClass::kBramble);
+  const TrialRun a = Simulate(sc), b = Simulate(sc);
+  ASSERT_EQ(a.tl.samples.size(), b.tl.samples.size());
+  for (size_t i = 0; i < a.tl.samples.size(); i += 97) {
+    EXPECT_EQ(a.tl.samples[i].x, b.tl.samples[i].x);
+    EXPECT_EQ(a.tl.samples[i].est_yaw, b.tl.samples[i].est_yaw);
+  }
+  EXPECT_EQ(a.tl.events.size(), b.tl.events.size());
+}
+
+TEST(TrialTest, PoseEstimateDriftsButStaysClose) {
+  auto sc = Short(TerrainClass::kTreeBig);
+  const TrialRun r = Simulate(sc);
+  EXPECT_GT(r.sum.final_pose_error_m, 1e-4);
+  EXPECT_LT(r.sum.final_pose_error_m, 0.3);
+  // A larger gyro bias drifts more.
+  sc.pose_estimate.gyro_bias_dps = 0.5;
+  const TrialRun worse = Simulate(sc);
+  EXPECT_GT(worse.sum.final_pose_error_m, 3 * r.sum.final_pose_error_m);
+}
+
+TEST(TrialTest, LabelsCoverGroundIntervalsAndTheFinalInteraction) {
+  const TrialRun r = Simulate(Short(TerrainClass::kVegSoft));
+  ASSERT_GE(r.labels.size(), 2u);
+  for (size_t i = 0; i + 1 < r.labels.size(); ++i) {
+    EXPECT_EQ(r.labels[i].cls, TerrainClass::kGrass);
+    EXPECT_LE(r.labels[i].t_end, r.labels[i + 1].t_start);
+  }
+  EXPECT_NEAR(r.labels.back().t_start, r.tl.t_first_contact, 1e-9);
+}
+
+}  // namespace
+}  // namespace lagr::sim
