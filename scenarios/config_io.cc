@@ -1,6 +1,7 @@
 #include "scenarios/config_io.h"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -40,6 +41,23 @@ bool IsYamlNonFinite(const std::string& s) {
                                                "-.INF"};
   return kNames.count(s) > 0;
 }
+
+// Records where each YAML document starts; ignores everything else.
+struct DocumentStarts : YAML::EventHandler {
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 }  // namespace
 
@@ -346,30 +364,47 @@ std::vector<Diagnostic> SortedByPosition(std::vector<Diagnostic> d) {
 }
 
 YAML::Node LoadYamlFile(const std::string& path) {
+  auto fail = [&path](int line, int col, const std::string& message) {
+    throw ConfigError({Diagnostic{path, line, col, "", message}});
+  };
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ConfigError({Diagnostic{path, 0, 0, "", "cannot open file: Is a directory"}});
+  if (std::filesystem::is_directory(path, ec)) fail(0, 0, "cannot open file: Is a directory");
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    Diagnostic d{path, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno)};
-    throw ConfigError({d});
-  }
+  if (!in) fail(0, 0, std::string("cannot open file: ") + std::strerror(errno));
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
   // yaml-cpp stops at a NUL byte with a misleading message; report it plainly.
   if (const size_t nul = text.find('\0'); nul != std::string::npos) {
-    const size_t line_start = text.rfind('\n', nul);
-    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n'));
-    const int col = static_cast<int>(nul - (line_start == std::string::npos ? 0 : line_start + 1)) + 1;
-    throw ConfigError({Diagnostic{path, line, col, "", "file contains a NUL byte (not a text file)"}});
+    const size_t bol = text.rfind('\n', nul);
+    fail(1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n')),
+         static_cast<int>(nul - (bol == std::string::npos ? 0 : bol + 1)) + 1,
+         "file contains a NUL byte (not a text file)");
   }
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    // Find where the documents start. Not with YAML::LoadAll: yaml-cpp 0.7 loops forever,
+    // allocating, on a stray ',' outside a flow collection (e.g. "[a],"): it starts empty
+    // documents at the same place again and again.
+    DocumentStarts starts;
+    std::istringstream in_text(text);
+    YAML::Parser parser(in_text);
+    for (int i = 0; i < 3 && parser.HandleNextDocument(starts); ++i) {
+    }
+    for (size_t i = 1; i < starts.marks.size(); ++i) {
+      const YAML::Mark& m = starts.marks[i];
+      if (m.pos != starts.marks[i - 1].pos) continue;
+      const bool inside = m.pos >= 0 && static_cast<size_t>(m.pos) < text.size();
+      fail(m.line + 1, m.column + 1,
+           "invalid YAML: unexpected " + (inside ? "'" + text.substr(m.pos, 1) + "'" : "end"));
+    }
+    // A second document would otherwise be silently ignored.
+    if (starts.marks.size() > 1)
+      fail(starts.marks[1].line + 1, starts.marks[1].column + 1,
+           "a scenario file holds one YAML document; found a second one");
+    root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
-    Diagnostic d{path, e.mark.line + 1, e.mark.column + 1, "", "invalid YAML: nested too deeply"};
-    throw ConfigError({d});
+    fail(e.mark.line + 1, e.mark.column + 1, "invalid YAML: nested too deeply");
   } catch (const YAML::Exception& e) {
     // yaml-cpp's message for a tab in the indentation is "illegal map value"; name the tab.
     size_t bol = 0;
@@ -380,25 +415,16 @@ YAML::Node LoadYamlFile(const std::string& path) {
     if (bol != std::string::npos && e.mark.line >= 0) {
       const size_t first = text.find_first_not_of(' ', bol);
       if (first != std::string::npos && text[first] == '\t')
-        throw ConfigError({Diagnostic{path, e.mark.line + 1, static_cast<int>(first - bol) + 1, "",
-                                      "invalid YAML: tab in indentation (indent with spaces)"}});
+        fail(e.mark.line + 1, static_cast<int>(first - bol) + 1,
+             "invalid YAML: tab in indentation (indent with spaces)");
     }
-    Diagnostic d{path, e.mark.line + 1, e.mark.column + 1, "", "invalid YAML: " + e.msg};
-    throw ConfigError({d});
+    fail(e.mark.line + 1, e.mark.column + 1, "invalid YAML: " + e.msg);
   }
-  if (docs.size() > 1) {
-    // A second document would otherwise be silently ignored.
-    const YAML::Mark m = docs[1].Mark();
-    throw ConfigError({Diagnostic{path, m.line + 1, m.column + 1, "",
-                                  "a scenario file holds one YAML document; found a second one"}});
-  }
-  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
-  if (root.IsNull() || !root.IsDefined())
-    throw ConfigError({Diagnostic{path, 1, 1, "", "file is empty (expected a mapping)"}});
+  if (root.IsNull() || !root.IsDefined()) fail(1, 1, "file is empty (expected a mapping)");
   if (!root.IsMap())
-    throw ConfigError({Diagnostic{path, root.Mark().line + 1, root.Mark().column + 1, "",
-                                  std::string("expected a mapping at the top level, got ") +
-                                      (root.IsSequence() ? "a list" : "'" + root.Scalar() + "'")}});
+    fail(root.Mark().line + 1, root.Mark().column + 1,
+         std::string("expected a mapping at the top level, got ") +
+             (root.IsSequence() ? "a list" : "'" + root.Scalar() + "'"));
   return root;
 }
 

@@ -1,0 +1,1 @@
+{locale: {id: wood1-7, ground: [{class: grass}], above_ground: {class: bramble}}},
