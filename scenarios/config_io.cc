@@ -36,9 +36,9 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 
 // YAML 1.2 spells infinity and NaN .inf, -.inf, .nan (strtod does not know these).
 bool IsYamlNonFinite(const std::string& s) {
-  static const std::set<std::string> kNames = {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF",
-                                               "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf",
-                                               "-.INF"};
+  static const std::set<std::string> kNames = {".nan",  ".NaN",  ".NAN",  ".inf",
+                                               ".Inf",  ".INF",  "+.inf", "+.Inf",
+                                               "+.INF", "-.inf", "-.Inf", "-.INF"};
   return kNames.count(s) > 0;
 }
 
@@ -246,8 +246,8 @@ void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, int& v,
     Fail(n, path, "expected an integer, got '" + s + "'");
     return;
   }
-  const bool too_big = errno == ERANGE || x < std::numeric_limits<int>::min() ||
-                       x > std::numeric_limits<int>::max();
+  const bool too_big =
+      errno == ERANGE || x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max();
   if (too_big && meta.range.Describe().empty()) {
     Fail(n, path, "does not fit in a 32-bit integer, got " + s);
     return;

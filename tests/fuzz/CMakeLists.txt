@@ -1,8 +1,8 @@
 # Fuzzing of the scenario loader.
 #
-# scenario_loader_replay (always built, any compiler) feeds the fuzz target every file of
-# tests/data/bad/ and scenarios/locales/ plus 2000 deterministic mutations of each; it runs as
-# the ctest test fuzz_replay_scenario_loader.
+# scenario_loader_replay (always built, any compiler) feeds the fuzz target every scenario file
+# (*.yaml) of tests/data/bad/ and scenarios/locales/ plus 2000 deterministic mutations of each;
+# it runs as the ctest test fuzz_replay_scenario_loader.
 #
 # With clang and -DLAGR_FUZZ=ON, scenario_loader_fuzz is the libFuzzer binary (ASan + UBSan),
 # linked with its own instrumented copy of the scenario library:
@@ -14,9 +14,9 @@ option(LAGR_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 add_executable(scenario_loader_replay scenario_loader_replay.cc scenario_loader_fuzz.cc)
 lagr_target_defaults(scenario_loader_replay)
-target_link_libraries(scenario_loader_replay PRIVATE lagr_scenarios)
+target_link_libraries(scenario_loader_replay PRIVATE lagr_scenarios Threads::Threads)
 add_test(NAME fuzz_replay_scenario_loader
-  COMMAND scenario_loader_replay --mutations 2000
+  COMMAND scenario_loader_replay --mutations 2000 --ext .yaml
           ${PROJECT_SOURCE_DIR}/tests/data/bad ${PROJECT_SOURCE_DIR}/scenarios/locales)
 set_tests_properties(fuzz_replay_scenario_loader PROPERTIES TIMEOUT 300 LABELS fuzz)
 

@@ -18,20 +18,31 @@
 
 namespace {
 
-// One scratch file per process, removed at exit.
-const std::string& ScratchPath() {
-  static const std::string path = [] {
-    char tmpl[] = "/tmp/lagr_scenario_fuzz_XXXXXX";
-    const int fd = mkstemp(tmpl);
+// One scratch file per thread (the replay runs several), removed when the thread ends; in
+// $TMPDIR, else /dev/shm (a RAM disk: the file is rewritten for every input), else /tmp.
+class ScratchFile {
+ public:
+  ScratchFile() {
+    const char* dir = std::getenv("TMPDIR");
+    if (!dir || !*dir) dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
+    path_ = std::string(dir) + "/lagr_scenario_fuzz_XXXXXX";
+    const int fd = mkstemp(path_.data());
     if (fd < 0) {
       std::perror("mkstemp");
       std::abort();
     }
     close(fd);
-    std::atexit([] { std::remove(ScratchPath().c_str()); });
-    return std::string(tmpl);
-  }();
-  return path;
+  }
+  ~ScratchFile() { std::remove(path_.c_str()); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+const std::string& ScratchPath() {
+  thread_local ScratchFile file;
+  return file.path();
 }
 
 void WriteFile(const std::string& path, const char* data, size_t size) {
@@ -71,8 +82,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // Accepted: the effective configuration must read back to itself.
   WriteFile(path, first.data(), first.size());
   try {
-    const std::string second =
-        lagr::scenarios::ScenarioToYaml(lagr::scenarios::LoadScenario(path));
+    const std::string second = lagr::scenarios::ScenarioToYaml(lagr::scenarios::LoadScenario(path));
     if (second != first) Bug("round trip changed the scenario", first + "\n---\n" + second);
   } catch (const std::exception& e) {
     Bug("written scenario does not load", first + "\n---\n" + e.what());

@@ -1,7 +1,8 @@
 // Replays inputs through the scenario-loader fuzz target without libFuzzer, so that every build
 // (any compiler, no sanitizer runtime needed) exercises it as a plain ctest test:
-//   scenario_loader_replay [--mutations N] [--seed S] PATH...
-// Every regular file in each PATH (a file or a directory, not recursive) is fed as is, then N
+//   scenario_loader_replay [--mutations N] [--seed S] [--ext .yaml] PATH...
+// Every regular file in each PATH (a file, or a directory: not recursive, and only names ending
+// in the --ext suffix when one is given) is fed as is, then N
 // deterministic mutations of it (byte flips, truncations, insertions, deletions, duplicated
 // spans, interesting tokens). A bug aborts inside LLVMFuzzerTestOneInput; the input that did it
 // is then saved as scenario_loader_replay.crash in the working directory.
@@ -9,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +20,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "scenarios/rng.h"
@@ -29,11 +32,13 @@ namespace {
 namespace fs = std::filesystem;
 
 // Tokens that tend to reach the loader's special cases.
+// clang-format off
 constexpr const char* kTokens[] = {
     ":", " ", "\n", "\t", "-", "- ", "[", "]", "{", "}", ",", "#", "&a", "*a", "!!str ", "~",
     "'", "\"", "---\n", "...\n", "? ", "|", ">", "\\", "\0", ".nan", "-.inf", "1e400", "-0",
     "0x10", "99999999999999999999", "18446744073709551616", "class", "locale", "ground",
     "above_ground", "length_m", "bramble", "grass", "treeBig", "mounts", "pos_m", "seed"};
+// clang-format on
 
 std::string Mutate(const std::string& in, lagr::scenarios::Rng& rng) {
   std::string s = in;
@@ -80,9 +85,9 @@ std::string ReadFile(const fs::path& p) {
   return ss.str();
 }
 
-// The input being fed, for the abort handler.
-const std::string* g_current = nullptr;
-char g_where[512] = "";
+// The input being fed by this thread, for the abort handler (which runs on the aborting thread).
+thread_local const std::string* g_current = nullptr;
+thread_local char g_where[512] = "";
 
 extern "C" void SaveCrashInput(int) {
   // Only async-signal-safe calls here.
@@ -112,6 +117,7 @@ void Feed(const std::string& s, const fs::path& file, int mutation) {
 int main(int argc, char** argv) {
   int mutations = 2000;
   uint64_t seed = 20240601;
+  std::string ext;
   std::vector<fs::path> files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -119,10 +125,13 @@ int main(int argc, char** argv) {
       mutations = std::atoi(argv[++i]);
     } else if (a == "--seed" && i + 1 < argc) {
       seed = std::strtoull(argv[++i], nullptr, 10);
+    } else if (a == "--ext" && i + 1 < argc) {
+      ext = argv[++i];
     } else if (fs::is_directory(a)) {
       std::vector<fs::path> in_dir;
       for (const auto& e : fs::directory_iterator(a))
-        if (e.is_regular_file()) in_dir.push_back(e.path());
+        if (e.is_regular_file() && (ext.empty() || e.path().extension() == ext))
+          in_dir.push_back(e.path());
       std::sort(in_dir.begin(), in_dir.end());
       files.insert(files.end(), in_dir.begin(), in_dir.end());
     } else if (fs::is_regular_file(a)) {
@@ -132,19 +141,32 @@ int main(int argc, char** argv) {
     }
   }
   if (files.empty()) {
-    std::fprintf(stderr, "usage: %s [--mutations N] [--seed S] PATH...\n(no input files)\n",
+    std::fprintf(stderr,
+                 "usage: %s [--mutations N] [--seed S] [--ext .yaml] PATH...\n(no input files)\n",
                  argv[0]);
     return 2;
   }
   std::signal(SIGABRT, SaveCrashInput);
-  long runs = 0;
-  for (size_t f = 0; f < files.size(); ++f) {
-    const std::string original = ReadFile(files[f]);
-    Feed(original, files[f], -1);
-    ++runs;
-    lagr::scenarios::Rng rng(seed, files[f].filename().string(), 0);
-    for (int m = 0; m < mutations; ++m, ++runs) Feed(Mutate(original, rng), files[f], m);
-  }
-  std::printf("scenario_loader_replay: %zu files, %ld inputs, no failures\n", files.size(), runs);
+  // Files are shared out over the cores; each file's mutations depend only on the file name and
+  // the seed, so the inputs are the same whatever the number of threads.
+  std::atomic<size_t> next{0};
+  std::atomic<long> runs{0};
+  auto worker = [&] {
+    for (size_t f = next++; f < files.size(); f = next++) {
+      const std::string original = ReadFile(files[f]);
+      Feed(original, files[f], -1);
+      lagr::scenarios::Rng rng(seed, files[f].filename().string(), 0);
+      for (int m = 0; m < mutations; ++m) Feed(Mutate(original, rng), files[f], m);
+      runs += 1 + mutations;
+    }
+  };
+  const unsigned n_threads =
+      std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), files.size()));
+  std::vector<std::thread> threads;
+  for (unsigned t = 1; t < n_threads; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  std::printf("scenario_loader_replay: %zu files, %ld inputs, %u threads, no failures\n",
+              files.size(), runs.load(), n_threads);
   return 0;
 }

@@ -225,7 +225,8 @@ TEST_F(ConfigIoTest, ConfigErrorJoinsDiagnosticsOnePerLine) {
   } catch (const ConfigError& e) {
     ASSERT_EQ(e.diagnostics().size(), 2u);
     EXPECT_EQ(std::string(e.what()), path + ":1:8: error: count: expected an integer, got 'x'\n" +
-                                         path + ":2:8: error: label: expected a string, got a list");
+                                         path +
+                                         ":2:8: error: label: expected a string, got a list");
     EXPECT_EQ(e.diagnostics()[1].key, "label");
     EXPECT_EQ(e.diagnostics()[1].line, 2);
     EXPECT_EQ(e.diagnostics()[1].col, 8);
@@ -278,10 +279,10 @@ TEST_F(ConfigIoTest, EmptyValueReportedAtItsKey) {
 
 TEST_F(ConfigIoTest, UnknownKeySuggestions) {
   // Close to a known key: one suggestion; far from all: the full list.
-  EXPECT_EQ(ToyErrors("main: {nmae: a}\n"),
-            (std::vector<std::string>{
-                "F:1:7: error: main.name: required key is missing",
-                "F:1:8: error: main.nmae: unknown key (did you mean 'name'?)"}));
+  EXPECT_EQ(
+      ToyErrors("main: {nmae: a}\n"),
+      (std::vector<std::string>{"F:1:7: error: main.name: required key is missing",
+                                "F:1:8: error: main.nmae: unknown key (did you mean 'name'?)"}));
   EXPECT_EQ(ToyErrors("main: {name: a, weight: 3}\n"),
             (std::vector<std::string>{"F:1:17: error: main.weight: unknown key (expected one "
                                       "of: mass_kg, name)"}));

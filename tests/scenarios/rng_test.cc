@@ -103,9 +103,7 @@ TEST(Rng, NormalMeanZeroStdOne) {
 
 TEST(Rng, PoissonMeans) {
   // Tolerances are about 6 standard errors of the mean (sqrt(mean / kDraws)).
-  const struct {
-    double mean, tol;
-  } cases[] = {{0.5, 0.015}, {5.0, 0.045}, {80.0, 0.17}};
+  const struct { double mean, tol; } cases[] = {{0.5, 0.015}, {5.0, 0.045}, {80.0, 0.17}};
   for (const auto& c : cases) {
     Rng r(3, "poisson", static_cast<uint64_t>(c.mean * 10));
     double sum = 0, sum2 = 0;

@@ -116,9 +116,10 @@ TEST(LoadScenario, NulByte) {
                      ("lagr_scenario_test_nul_" + std::to_string(::getpid()) + ".yaml");
   {
     std::ofstream out(p, std::ios::binary);
-    const std::string text("locale: {id: x, ground: [{class: grass}], above_ground: {class: "
-                           "bramble}}\nseed: 2\0\n",
-                           84);
+    const std::string text(
+        "locale: {id: x, ground: [{class: grass}], above_ground: {class: "
+        "bramble}}\nseed: 2\0\n",
+        84);
     out << text;
   }
   EXPECT_EQ(LoadError(p.string()),
