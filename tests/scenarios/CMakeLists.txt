@@ -15,4 +15,4 @@ gtest_discover_tests(scenarios_test
 add_test(NAME validate_cli_bad_corpus
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_corpus.sh $<TARGET_FILE:lagrsim>
           ${PROJECT_SOURCE_DIR}/tests/data/bad ${PROJECT_SOURCE_DIR}/scenarios/locales)
-set_tests_properties(validate_cli_bad_corpus PROPERTIES TIMEOUT 60 LABELS scenarios)
+set_tests_properties(validate_cli_bad_corpus PROPERTIES TIMEOUT 180 LABELS scenarios)

@@ -3,8 +3,10 @@
 #include "scenarios/scenario.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -116,11 +118,9 @@ TEST(LoadScenario, NulByte) {
                      ("lagr_scenario_test_nul_" + std::to_string(::getpid()) + ".yaml");
   {
     std::ofstream out(p, std::ios::binary);
-    const std::string text(
-        "locale: {id: x, ground: [{class: grass}], above_ground: {class: "
-        "bramble}}\nseed: 2\0\n",
-        84);
-    out << text;
+    using namespace std::string_literals;
+    out << "locale: {id: x, ground: [{class: grass}], above_ground: {class: bramble}}\n"
+           "seed: 2\0\n"s;
   }
   EXPECT_EQ(LoadError(p.string()),
             p.string() + ":2:8: error: file contains a NUL byte (not a text file)");
