@@ -475,12 +475,16 @@ struct LabelSpec {
 
 /// Physics settings.
 struct PhysicsSpec {
-  double timestep_s = 0.001;
+  double timestep_s = 0.002;
   int solver_iterations = 30;
   double timeline_rate_hz = 100.0;
   template <class V>
   void Visit(V& v) {
-    v.Field("timestep_s", timestep_s, {"MuJoCo time step", "s", Between(0.0001, 0.005)});
+    v.Field("timestep_s", timestep_s,
+            {"MuJoCo time step; 2 ms resolves the vehicle's rigid-body modes (body ~3-4 Hz, wheel "
+             "hop ~16 Hz) with a wide margin; vibration and sound above them are synthesised by "
+             "the sensor models from the timeline",
+             "s", Between(0.0001, 0.005)});
     v.Field("solver_iterations", solver_iterations, {"MuJoCo constraint solver iterations", "", Between(1, 1000)});
     v.Field("timeline_rate_hz", timeline_rate_hz, {"rate of truth/state.csv", "Hz", Between(1, 1000)});
   }

@@ -46,7 +46,7 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
   for (int p = 0; p < 4; ++p)
     o << "    <body name=\"" << names::kProxy[p] << "\" mocap=\"true\" pos=\"0 0 -1\">"
       << "<geom name=\"" << names::kProxy[p]
-      << "\" type=\"box\" size=\"0.3 0.3 0.05\" pos=\"0 0 -0.05\" contype=\"0\" conaffinity=\"0\""
+      << "\" type=\"plane\" size=\"0.3 0.3 0.05\" contype=\"0\" conaffinity=\"0\""
       << " group=\"3\" rgba=\"0.5 0.5 0.5 0.2\"/></body>\n";
   for (size_t i = 0; i < scene.trees.size(); ++i) {
     const auto& t = scene.trees[i];
