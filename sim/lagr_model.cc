@@ -4,6 +4,12 @@
 #include <sstream>
 
 namespace lagr::sim {
+
+std::string names::WheelProxyName(int side, int ground_class) {
+  return std::string(side == 0 ? "proxy_wheel_left_" : "proxy_wheel_right_") +
+         std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(ground_class)));
+}
+
 namespace {
 
 struct Xml {
@@ -31,7 +37,6 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
   const double w_hop = std::sqrt(v.tyre_stiffness_n_per_m / m_unsprung);
   const double tc = std::max(1.0 / w_hop, 2.0 * sc.physics.timestep_s);
   const double tc_caster = std::max(0.02, 2.0 * sc.physics.timestep_s);
-  const double fric = sc.classes.grass.friction;
 
   Xml x;
   auto& o = x.s;
@@ -43,11 +48,15 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
   o << "  <visual><global offwidth=\"720\" offheight=\"487\"/></visual>\n";
   o << "  <worldbody>\n";
   o << "    <light directional=\"true\" pos=\"0 0 10\" dir=\"0.3 0.2 -1\"/>\n";
-  for (int p = 0; p < 4; ++p)
-    o << "    <body name=\"" << names::kProxy[p] << "\" mocap=\"true\" pos=\"0 0 -1\">"
-      << "<geom name=\"" << names::kProxy[p]
+  auto proxy = [&](const std::string& name) {
+    o << "    <body name=\"" << name << "\" mocap=\"true\" pos=\"0 0 -5\">"
+      << "<geom name=\"" << name
       << "\" type=\"plane\" size=\"0.3 0.3 0.05\" contype=\"0\" conaffinity=\"0\""
       << " group=\"3\" rgba=\"0.5 0.5 0.5 0.2\"/></body>\n";
+  };
+  for (int s = 0; s < 2; ++s)
+    for (int c = 0; c < 3; ++c) proxy(names::WheelProxyName(s, c));
+  for (int s = 0; s < 2; ++s) proxy(names::kCasterProxy[s]);
   for (size_t i = 0; i < scene.trees.size(); ++i) {
     const auto& t = scene.trees[i];
     o << "    <geom name=\"" << names::kTrunkPrefix << i << "\" type=\"capsule\" fromto=\""
@@ -122,10 +131,13 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
   o << "  </worldbody>\n";
   o << "  <contact>\n";
   for (int s = 0; s < 2; ++s) {
-    o << "    <pair geom1=\"" << names::kWheel[s] << "\" geom2=\"" << names::kProxy[s]
-      << "\" condim=\"3\" friction=\"" << fric << " " << fric << " 0.005 0.0001 0.0001\" solref=\""
-      << tc << " " << v.tyre_damping_ratio * 2 << "\"/>\n";
-    o << "    <pair geom1=\"" << names::kCaster[s] << "\" geom2=\"" << names::kProxy[2 + s]
+    for (int c = 0; c < 3; ++c) {
+      const double fric = sc.classes.Ground(static_cast<scenarios::TerrainClass>(c)).friction;
+      o << "    <pair geom1=\"" << names::kWheel[s] << "\" geom2=\"" << names::WheelProxyName(s, c)
+        << "\" condim=\"3\" friction=\"" << fric << " " << fric << " 0.005 0.0001 0.0001\" solref=\""
+        << tc << " " << v.tyre_damping_ratio * 2 << "\"/>\n";
+    }
+    o << "    <pair geom1=\"" << names::kCaster[s] << "\" geom2=\"" << names::kCasterProxy[s]
       << "\" condim=\"1\" solref=\"" << tc_caster << " 1\"/>\n";
   }
   o << "  </contact>\n";

@@ -4,10 +4,12 @@
 // The vehicle: a sprung chassis (body box, front bumper, mast) on a free joint; two driven
 // front wheels, each on an unsprung axle stub with a vertical suspension slide; two rear
 // casters fixed to the chassis and frictionless (an ideal swivel offers no lateral resistance).
-// Wheels and casters are spheres; each touches its own terrain proxy, a mocap box whose top
-// face is placed every step on the scene's height field under the wheel (averaged over the
-// tyre's contact patch), so MuJoCo's implicit contact solver handles tyre stiffness and
-// friction on exactly the ground Embree and OSMesa see. Tree trunks are static capsules the
+// Wheels and casters are spheres; each touches its own terrain proxy, a mocap plane placed
+// every step on the scene's height field under the wheel (the plane through the tyre's contact
+// patch), so MuJoCo's implicit contact solver handles tyre stiffness and friction on exactly the
+// ground Embree and OSMesa see. Each wheel has one proxy per ground class, with that class's
+// friction; only the proxy of the class under the wheel is placed, the others are parked far
+// below. Casters are frictionless and need one proxy each. Tree trunks are static capsules the
 // body and bumper collide with. Vegetation compliance (stems, bushes) is applied as forces by
 // vegetation.h.
 #include <string>
@@ -27,9 +29,10 @@ inline constexpr const char* kAxle[2] = {"axle_left", "axle_right"};
 inline constexpr const char* kSuspension[2] = {"susp_left", "susp_right"};
 inline constexpr const char* kCaster[2] = {"caster_left", "caster_right"};
 inline constexpr const char* kDrive[2] = {"drive_left", "drive_right"};
-/// Proxy order: wheel_left, wheel_right, caster_left, caster_right.
-inline constexpr const char* kProxy[4] = {"proxy_wheel_left", "proxy_wheel_right",
-                                          "proxy_caster_left", "proxy_caster_right"};
+inline constexpr const char* kCasterProxy[2] = {"proxy_caster_left", "proxy_caster_right"};
+/// Name of wheel `side`'s proxy for ground class index `ground_class` (0 grass, 1 grass-leaves,
+/// 2 pavement).
+std::string WheelProxyName(int side, int ground_class);
 inline constexpr const char* kTrunkPrefix = "trunk_";
 }  // namespace names
 

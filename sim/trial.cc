@@ -50,7 +50,8 @@ void QuatFromNormal(const scenes::Vec3& n, mjtNum q[4]) {
 struct Ids {
   int chassis, bumper_geom, body_geom, first_trunk_geom = -1, ntrunks = 0;
   int wheel_body[2], axle_body[2], wheel_jnt_qpos[2], wheel_jnt_dof[2], susp_qpos[2];
-  int wheel_geom[2], caster_geom[2], proxy_mocap[4], proxy_geom[4], act[2];
+  int wheel_geom[2], caster_geom[2], act[2];
+  int wheel_proxy_mocap[2][3], wheel_proxy_geom[2][3], caster_proxy_mocap[2], caster_proxy_geom[2];
 };
 
 }  // namespace
@@ -92,10 +93,17 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
     id.caster_geom[s] = env->Id(mjOBJ_GEOM, names::kCaster[s]);
     id.act[s] = env->Id(mjOBJ_ACTUATOR, names::kDrive[s]);
   }
-  for (int p = 0; p < 4; ++p) {
-    id.proxy_mocap[p] = m->body_mocapid[env->Id(mjOBJ_BODY, names::kProxy[p])];
-    id.proxy_geom[p] = env->Id(mjOBJ_GEOM, names::kProxy[p]);
+  for (int s = 0; s < 2; ++s) {
+    for (int c = 0; c < 3; ++c) {
+      const std::string n = names::WheelProxyName(s, c);
+      id.wheel_proxy_mocap[s][c] = m->body_mocapid[env->Id(mjOBJ_BODY, n)];
+      id.wheel_proxy_geom[s][c] = env->Id(mjOBJ_GEOM, n);
+    }
+    id.caster_proxy_mocap[s] = m->body_mocapid[env->Id(mjOBJ_BODY, names::kCasterProxy[s])];
+    id.caster_proxy_geom[s] = env->Id(mjOBJ_GEOM, names::kCasterProxy[s]);
   }
+  // Where each contact element's proxy sits (the active one for wheels), for the timeline.
+  double proxy_xy[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
   if (!scene.trees.empty()) {
     id.first_trunk_geom = env->Id(mjOBJ_GEOM, std::string(names::kTrunkPrefix) + "0");
     id.ntrunks = static_cast<int>(scene.trees.size());
@@ -128,9 +136,21 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
       const double gx = (hx1 - hx0) / span, gy = (hy1 - hy0) / span;
       const double gn = std::sqrt(gx * gx + gy * gy + 1);
       const scenes::Vec3 n = {-gx / gn, -gy / gn, 1 / gn};
-      mjtNum* mp = d->mocap_pos + 3 * id.proxy_mocap[p];
+      proxy_xy[p][0] = cx, proxy_xy[p][1] = cy;
+      int mocap;
+      if (p < 2) {
+        const int active = static_cast<int>(hf.GroundAt(cx, cy));
+        for (int c = 0; c < 3; ++c) {
+          mjtNum* parked = d->mocap_pos + 3 * id.wheel_proxy_mocap[p][c];
+          parked[0] = cx, parked[1] = cy, parked[2] = h - 5.0;
+        }
+        mocap = id.wheel_proxy_mocap[p][active];
+      } else {
+        mocap = id.caster_proxy_mocap[p - 2];
+      }
+      mjtNum* mp = d->mocap_pos + 3 * mocap;
       mp[0] = cx, mp[1] = cy, mp[2] = h;
-      QuatFromNormal(n, d->mocap_quat + 4 * id.proxy_mocap[p]);
+      QuatFromNormal(n, d->mocap_quat + 4 * mocap);
     }
   };
 
@@ -399,19 +419,19 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
       smp.torque[s] = static_cast<float>(torque[s]);
     }
     for (int p = 0; p < 4; ++p) {
-      const mjtNum* mp = d->mocap_pos + 3 * id.proxy_mocap[p];
-      smp.contact[p].cls = static_cast<uint8_t>(hf.GroundAt(mp[0], mp[1]));
-      smp.contact[p].x = static_cast<float>(mp[0]);
-      smp.contact[p].y = static_cast<float>(mp[1]);
+      smp.contact[p].cls = static_cast<uint8_t>(hf.GroundAt(proxy_xy[p][0], proxy_xy[p][1]));
+      smp.contact[p].x = static_cast<float>(proxy_xy[p][0]);
+      smp.contact[p].y = static_cast<float>(proxy_xy[p][1]);
     }
     double trunk_push = 0;
     for (int c = 0; c < d->ncon; ++c) {
       const mjContact& con = d->contact[c];
       mjtNum f6[6];
       mj_contactForce(m, d, c, f6);
-      for (int p = 0; p < 4; ++p)
-        if (con.geom1 == id.proxy_geom[p] || con.geom2 == id.proxy_geom[p])
-          smp.contact[p].normal_n += static_cast<float>(f6[0]);
+      for (int p = 0; p < 4; ++p) {
+        const int g = p < 2 ? id.wheel_geom[p] : id.caster_geom[p - 2];
+        if (con.geom1 == g || con.geom2 == g) smp.contact[p].normal_n += static_cast<float>(f6[0]);
+      }
       const bool trunk1 = id.ntrunks && con.geom1 >= id.first_trunk_geom &&
                           con.geom1 < id.first_trunk_geom + id.ntrunks;
       const bool trunk2 = id.ntrunks && con.geom2 >= id.first_trunk_geom &&
