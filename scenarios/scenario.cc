@@ -1,5 +1,13 @@
 #include "scenarios/scenario.h"
 
+#include <filesystem>
+
+#include "scenarios/suite.h"
+
+#ifndef LAGR_SCENARIOS_DIR
+#error "LAGR_SCENARIOS_DIR must name the bundled scenarios/ folder"
+#endif
+
 namespace lagr::scenarios {
 
 const GroundClassParams& ClassParams::Ground(TerrainClass c) const {
@@ -20,22 +28,40 @@ const StemClassParams& ClassParams::Stems(TerrainClass c) const {
 std::vector<MountSite> VehicleSpec::DefaultMounts() {
   // Positions estimated from the thesis's Figures 3.4-3.7.
   return {
-      {"snowball", "chassis", {-0.30, 0.0, 1.20}},
-      {"vt500-axle", "chassis", {0.05, 0.22, 0.24}},
-      {"vt500-bumper", "chassis", {0.38, 0.0, 0.42}},
-      {"imu", "chassis", {-0.30, 0.0, 0.85}},
-      {"axle-suite", "axle_left", {0.0, 0.24, 0.195}},
-      {"bumper-suite", "chassis", {0.36, 0.0, 0.26}},
-      {"lidar", "chassis", {-0.10, 0.0, 1.05}},
-      {"camera-left", "chassis", {-0.05, 0.06, 1.12}},
-      {"camera-right", "chassis", {-0.05, -0.06, 1.12}},
+      {"snowball", "chassis", "mast", {-0.30, 0.0, 1.20}},
+      {"vt500-axle", "chassis", "chassis", {0.05, 0.22, 0.24}},
+      {"vt500-bumper", "chassis", "bumper", {0.38, 0.0, 0.40}},
+      {"imu", "chassis", "mast", {-0.30, 0.0, 0.85}},
+      {"axle-suite", "axle_left", "axle", {0.0, 0.24, 0.195}},
+      {"bumper-suite", "chassis", "bumper", {0.36, 0.0, 0.26}},
+      {"lidar", "chassis", "mast", {-0.10, 0.0, 1.05}},
+      {"camera-left", "chassis", "mast", {-0.05, 0.06, 1.12}},
+      {"camera-right", "chassis", "mast", {-0.05, -0.06, 1.12}},
   };
 }
 
-Scenario LoadScenario(const std::string& path) {
+std::string ResolveSuitePath(const std::string& scenario_path, const std::string& suite) {
+  namespace fs = std::filesystem;
+  if (suite.empty()) return "";
+  const fs::path p(suite);
+  if (p.is_absolute()) return suite;
+  const fs::path beside = fs::path(scenario_path).parent_path() / p;
+  if (fs::exists(beside)) return beside.lexically_normal().string();
+  return (fs::path(LAGR_SCENARIOS_DIR) / "suites" / p).lexically_normal().string();
+}
+
+Scenario LoadScenario(const std::string& path, SuiteSpec* suite_out) {
   Scenario s;
   LoadConfigFile(path, s);
   if (s.name.empty()) s.name = s.locale.id;
+  // The suite is checked with the scenario, so a bad suite fails before anything runs.
+  const std::string sp = ResolveSuitePath(path, s.suite);
+  if (!sp.empty()) {
+    std::vector<std::string> mounts;
+    for (const auto& m : s.vehicle.mounts) mounts.push_back(m.name);
+    SuiteSpec suite = LoadSuite(sp, mounts);
+    if (suite_out) *suite_out = std::move(suite);
+  }
   return s;
 }
 

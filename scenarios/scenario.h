@@ -6,6 +6,7 @@
 // vehicle frame V has its origin at the centre of the front wheel axle projected on the ground,
 // x forward, y left, z up (SPEC.md §3).
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -294,14 +295,19 @@ struct ClassParams {
 struct MountSite {
   std::string name;
   std::string body = "chassis";
+  std::string structure = "chassis";
   Vec3 pos_m = {0, 0, 0};
   template <class V>
   void Visit(V& v) {
     v.Field("name", name, {"site name, referenced by sensor suites", "", {}, true});
     v.Field("body", body, {"rigid part it moves with: chassis, axle_left or axle_right"});
+    v.Field("structure", structure,
+            {"structural vibration path to it: axle (before the suspension), chassis, bumper or mast"});
     v.Field("pos_m", pos_m, {"position in the vehicle frame V at rest", "m"});
     v.Require(body == "chassis" || body == "axle_left" || body == "axle_right", "body",
               "must be chassis, axle_left or axle_right; got '" + body + "'");
+    v.Require(structure == "axle" || structure == "chassis" || structure == "bumper" || structure == "mast",
+              "structure", "must be axle, chassis, bumper or mast; got '" + structure + "'");
   }
 };
 
@@ -375,6 +381,17 @@ struct VehicleSpec {
     v.Field("speed_kp_nm_s", speed_kp_nm_s, {"wheel-speed loop proportional gain", "N m s/rad", Positive()});
     v.Field("speed_ki_nm", speed_ki_nm, {"wheel-speed loop integral gain", "N m/rad", NonNegative()});
     v.Field("mounts", mounts, {"named sensor mount sites"});
+    for (size_t i = 0; i < mounts.size(); ++i) {
+      const auto& p = mounts[i].pos_m;
+      const bool inside = p[0] >= chassis_rear_x_m - 0.1 && p[0] <= bumper_front_x_m + 0.05 &&
+                          std::abs(p[1]) <= wheel_track_m / 2 + wheel_width_m && p[2] >= 0.0 &&
+                          p[2] <= mast_height_m + 0.3;
+      v.Require(inside, ("mounts[" + std::to_string(i) + "].pos_m").c_str(),
+                "mount site '" + mounts[i].name + "' lies outside the vehicle (x in [" +
+                    FormatNumber(chassis_rear_x_m - 0.1) + ", " + FormatNumber(bumper_front_x_m + 0.05) +
+                    "], |y| <= " + FormatNumber(wheel_track_m / 2 + wheel_width_m) + ", z in [0, " +
+                    FormatNumber(mast_height_m + 0.3) + "] m)");
+    }
     v.Require(chassis_rear_x_m < chassis_front_x_m, "chassis_rear_x_m", "must be < chassis_front_x_m");
     v.Require(chassis_z_m[0] < chassis_z_m[1], "chassis_z_m", "bottom must be < top");
     v.Require(bumper_z_m[0] < bumper_z_m[1], "bumper_z_m", "bottom must be < top");
@@ -490,10 +507,13 @@ struct PhysicsSpec {
   }
 };
 
+struct SuiteSpec;
+
 /// A whole scenario file.
 struct Scenario {
   std::string name;
   uint64_t seed = 1;
+  std::string suite = "thesis19.yaml";
   LocaleSpec locale;
   ClassParams classes;
   VehicleSpec vehicle;
@@ -505,6 +525,9 @@ struct Scenario {
   void Visit(V& v) {
     v.Field("name", name, {"scenario name (defaults to the locale id)"});
     v.Field("seed", seed, {"seed of every random stream"});
+    v.Field("suite", suite,
+            {"proprioceptive sensor suite file, relative to this file or to scenarios/suites/; "
+             "empty = no proprioceptive signals"});
     v.Field("locale", locale, {"the locale", "", {}, true});
     v.Field("classes", classes, {"per-class geometry and mechanics"});
     v.Field("vehicle", vehicle, {"the LAGR vehicle"});
@@ -524,8 +547,12 @@ struct Scenario {
   }
 };
 
-/// Loads and validates a scenario file; throws ConfigError listing every problem.
-Scenario LoadScenario(const std::string& path);
+/// Loads and validates a scenario file and its sensor suite (`suite_out`, when given); throws
+/// ConfigError listing every problem.
+Scenario LoadScenario(const std::string& path, SuiteSpec* suite_out = nullptr);
+/// Where `scenario_path`'s suite file is: relative to the scenario's folder if it exists there,
+/// else in the bundled scenarios/suites/. Empty when the scenario names no suite.
+std::string ResolveSuitePath(const std::string& scenario_path, const std::string& suite);
 /// The scenario as YAML, every field included (the effective configuration of a run).
 std::string ScenarioToYaml(const Scenario& s);
 /// Markdown reference of every scenario key with its default, unit, range and meaning.

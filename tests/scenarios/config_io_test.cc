@@ -131,6 +131,7 @@ locale:
     cell_m: 0.1
 classes:
   treeBig: {trunk_radius_m: [0.2, 0.3]}
+suite: ""  # a custom mount list: the thesis suite's sites are gone
 vehicle:
   mounts:
     - {name: lidar, body: axle_right, pos_m: [-0.1, 0, 1.05]}
@@ -308,7 +309,7 @@ locale:
 trial:
   speed_mps: 0.30000000000000004
 )"));
-  s.vehicle.mounts[3].pos_m = {1.0 / 3.0, -2e-9, 1e6};
+  s.vehicle.mounts[3].pos_m = {1.0 / 3.0 - 0.5, -2e-9, 0.1 + 1.0 / 7.0};
   s.classes.bush.lobes = 7;
   const std::string first = ToYaml(s);
   const Scenario back = LoadScenario(Write(first, "back.yaml"));

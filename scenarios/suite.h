@@ -1,0 +1,163 @@
+#pragma once
+// Proprioceptive sensor suites (SPEC.md §4): DAQ boards, sensor types and sensors. A suite is
+// its own YAML file (scenarios/suites/), referenced by a scenario's `suite` key; the thesis's 19
+// signals are scenarios/suites/thesis19.yaml. Types are defined in the suite file too, so a user
+// can add a type, move a sensor to another mount site, or add a sensor in YAML alone.
+//
+// Units: air sensors measure sound pressure in Pa, solid sensors acceleration in g along their
+// axis (a unit vector in the vehicle frame V). A sensor's output is `gain` times the measured
+// quantity, in the sensor's output unit; `range` is its full scale in that unit (output clips
+// there, and the WAV file stores output / range).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "scenarios/config_io.h"
+
+namespace lagr::scenarios {
+
+struct VehicleSpec;
+
+/// A data-acquisition board with its own clock.
+struct BoardSpec {
+  std::string name;
+  double rate_hz = 44100;
+  double clock_offset_s = 0;
+  double clock_drift_ppm = 0;
+  int bits = 24;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("name", name, {"board name", "", {}, true});
+    v.Field("rate_hz", rate_hz, {"sample rate", "Hz", {0, 1e6, true, false}});
+    v.Field("clock_offset_s", clock_offset_s,
+            {"board clock minus robot clock at the trial start", "s", Between(-100, 100)});
+    v.Field("clock_drift_ppm", clock_drift_ppm, {"board clock rate error", "ppm", Between(-1000, 1000)});
+    v.Field("bits", bits, {"ADC resolution over the sensor's full range", "", Between(4, 32)});
+  }
+};
+
+/// A kind of transducer.
+struct SensorTypeSpec {
+  std::string name;
+  std::string medium = "solid";
+  double bandwidth_hz = 1000;
+  int lowpass_order = 2;
+  double highpass_hz = 0;
+  double resonance_hz = 0;
+  double resonance_q = 5;
+  double noise_density = 1e-4;
+  double range = 3;
+  double gain = 1;
+  std::string unit = "g";
+  bool remove_gravity = false;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("name", name, {"type name, referenced by sensors", "", {}, true});
+    v.Field("medium", medium, {"air (measures sound pressure, Pa) or solid (acceleration, g)"});
+    v.Field("bandwidth_hz", bandwidth_hz, {"upper -3 dB frequency", "Hz", Positive()});
+    v.Field("lowpass_order", lowpass_order, {"order of the Butterworth roll-off above the bandwidth", "", Between(1, 8)});
+    v.Field("highpass_hz", highpass_hz, {"lower -3 dB frequency (AC coupling, piezo load); 0 = DC", "Hz", NonNegative()});
+    v.Field("resonance_hz", resonance_hz, {"element resonance inside the band (piezo disc); 0 = none", "Hz", NonNegative()});
+    v.Field("resonance_q", resonance_q, {"quality factor of that resonance", "", Between(0.5, 100)});
+    v.Field("noise_density", noise_density,
+            {"input-referred white noise density, in Pa or g per sqrt(Hz)", "unit/sqrt(Hz)", NonNegative()});
+    v.Field("range", range, {"full scale of the output, in the output unit", "", Positive()});
+    v.Field("gain", gain, {"output per measured unit (1 for calibrated sensors)", "", Positive()});
+    v.Field("unit", unit, {"output unit written to trial.yaml (g, Pa, V)"});
+    v.Field("remove_gravity", remove_gravity, {"subtract gravity's static part (the IMU's z)"});
+    v.Require(medium == "air" || medium == "solid", "medium", "must be air or solid; got '" + medium + "'");
+    v.Require(highpass_hz < bandwidth_hz, "highpass_hz", "must be below bandwidth_hz");
+  }
+};
+
+/// One signal of the suite.
+struct SensorSpec {
+  std::string name;
+  std::string type;
+  std::string mount;
+  std::string board;
+  std::array<double, 3> axis = {0, 0, 1};
+  double bandwidth_hz = 0;
+  double range = 0;
+  double gain = 0;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("name", name, {"signal name, e.g. adxl-axle-up (the WAV file's name)", "", {}, true});
+    v.Field("type", type, {"a type of the suite's `types`", "", {}, true});
+    v.Field("mount", mount, {"a mount site of the vehicle (vehicle.mounts)", "", {}, true});
+    v.Field("board", board, {"a board of the suite's `boards`", "", {}, true});
+    v.Field("axis", axis, {"sensing axis in the vehicle frame V (solid sensors; normalised)"});
+    v.Field("bandwidth_hz", bandwidth_hz, {"overrides the type's bandwidth; 0 = the type's", "Hz", NonNegative()});
+    v.Field("range", range, {"overrides the type's range; 0 = the type's", "", NonNegative()});
+    v.Field("gain", gain, {"overrides the type's gain; 0 = the type's", "", NonNegative()});
+  }
+};
+
+/// A whole suite file.
+struct SuiteSpec {
+  std::string name;
+  std::vector<BoardSpec> boards;
+  std::vector<SensorTypeSpec> types;
+  std::vector<SensorSpec> sensors;
+  /// Mount sites the sensors may use (set before reading; not a YAML field).
+  std::vector<std::string> mount_names;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("name", name, {"suite name"});
+    v.Field("boards", boards, {"data-acquisition boards", "", {}, true});
+    v.Field("types", types, {"sensor types", "", {}, true});
+    v.Field("sensors", sensors, {"the signals", "", {}, true});
+    CheckReferences(v);
+  }
+  const BoardSpec& Board(const std::string& n) const;
+  const SensorTypeSpec& Type(const std::string& n) const;
+
+ private:
+  template <class V>
+  void CheckReferences(V& v);
+};
+
+/// Loads a suite file; sensors must use one of `mount_names`. Throws ConfigError.
+SuiteSpec LoadSuite(const std::string& path, const std::vector<std::string>& mount_names);
+
+template <class V>
+void SuiteSpec::CheckReferences(V& v) {
+  auto dup = [&](const auto& list, const char* what) {
+    for (size_t i = 0; i < list.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (list[i].name == list[j].name)
+          v.Require(false, (std::string(what) + "[" + std::to_string(i) + "].name").c_str(),
+                    "duplicate name '" + list[i].name + "' (also " + what + "[" + std::to_string(j) + "])");
+  };
+  dup(boards, "boards");
+  dup(types, "types");
+  dup(sensors, "sensors");
+  for (size_t i = 0; i < sensors.size(); ++i) {
+    const auto& s = sensors[i];
+    const std::string p = "sensors[" + std::to_string(i) + "].";
+    const SensorTypeSpec* t = nullptr;
+    for (const auto& x : types)
+      if (x.name == s.type) t = &x;
+    const BoardSpec* b = nullptr;
+    for (const auto& x : boards)
+      if (x.name == s.board) b = &x;
+    std::string tn, bn;
+    for (const auto& x : types) tn += (tn.empty() ? "" : ", ") + x.name;
+    for (const auto& x : boards) bn += (bn.empty() ? "" : ", ") + x.name;
+    v.Require(t != nullptr, (p + "type").c_str(), "unknown sensor type '" + s.type + "' (types: " + tn + ")");
+    v.Require(b != nullptr, (p + "board").c_str(), "unknown board '" + s.board + "' (boards: " + bn + ")");
+    bool mount_ok = mount_names.empty();
+    for (const auto& m : mount_names) mount_ok |= m == s.mount;
+    v.Require(mount_ok, (p + "mount").c_str(), "unknown mount site '" + s.mount + "' (not in vehicle.mounts)");
+    const double n2 = s.axis[0] * s.axis[0] + s.axis[1] * s.axis[1] + s.axis[2] * s.axis[2];
+    v.Require(n2 > 1e-12, (p + "axis").c_str(), "must not be the zero vector");
+    if (t && b) {
+      const double bw = s.bandwidth_hz > 0 ? s.bandwidth_hz : t->bandwidth_hz;
+      v.Require(bw < b->rate_hz / 2, (p + "bandwidth_hz").c_str(),
+                "bandwidth " + FormatNumber(bw) + " Hz is not below the Nyquist frequency " +
+                    FormatNumber(b->rate_hz / 2) + " Hz of board '" + b->name + "'");
+    }
+  }
+}
+
+}  // namespace lagr::scenarios

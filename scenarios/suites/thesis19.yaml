@@ -1,0 +1,52 @@
+# The thesis's 19 proprioceptive signals (thesis Tables 3.4 and 5.4, SPEC.md §4).
+# Transducer numbers from the data sheets summarised in shared/SIGNALS.md §5; board clocks are
+# this testbed's choice (each board free-running, synchronised afterwards from the mallet bangs).
+name: thesis19
+boards:
+  - {name: snowball-usb, rate_hz: 44100, clock_offset_s: 0.217, clock_drift_ppm: 35, bits: 16}
+  - {name: audio-interface, rate_hz: 44100, clock_offset_s: -0.431, clock_drift_ppm: -20, bits: 24}
+  - {name: lagr-lowlevel, rate_hz: 400, clock_offset_s: 0, clock_drift_ppm: 0, bits: 16}
+  - {name: labjack, rate_hz: 12500, clock_offset_s: 0.773, clock_drift_ppm: 55, bits: 16}
+  - {name: ni9234, rate_hz: 51200, clock_offset_s: 1.337, clock_drift_ppm: -40, bits: 24}
+types:
+  # Blue Snowball: studio condenser, ~20 dB SPL self-noise, 10 kHz bandwidth (thesis Table 3.4).
+  - {name: condenser_mic, medium: air, bandwidth_hz: 10000, lowpass_order: 4, highpass_hz: 40,
+     noise_density: 2.0e-6, range: 20, unit: Pa}
+  # VT500Water electret lavalier: ~34 dB SPL self-noise over 20 kHz.
+  - {name: electret_mic, medium: air, bandwidth_hz: 20000, lowpass_order: 4, highpass_hz: 50,
+     noise_density: 7.0e-6, range: 20, unit: Pa}
+  # Xsens MTi accelerometer: 100 Hz bandwidth after its internal low-pass, gravity removed.
+  - {name: imu_accel, medium: solid, bandwidth_hz: 100, lowpass_order: 4, noise_density: 2.0e-4,
+     range: 5, unit: g, remove_gravity: true}
+  # ADXL335 on an Adafruit breakout: 500 Hz (RC single pole), +-3 g, 150-300 ug/sqrt(Hz).
+  - {name: mems_accel, medium: solid, bandwidth_hz: 500, lowpass_order: 1, noise_density: 2.0e-4,
+     range: 3, unit: g}
+  # SF-20 piezo contact microphone: disc resonance ~3 kHz, 200 Hz high-pass from its load,
+  # uncalibrated gain (V per g).
+  - {name: piezo_contact, medium: solid, bandwidth_hz: 10000, lowpass_order: 2, highpass_hz: 200,
+     resonance_hz: 3000, resonance_q: 4, noise_density: 3.0e-5, range: 1.0, gain: 0.25, unit: V}
+  # Measurement Specialties 7100A IEPE, 10 g and 50 g, conditioned to 10 kHz.
+  - {name: iepe_accel_10g, medium: solid, bandwidth_hz: 10000, lowpass_order: 2, highpass_hz: 0.5,
+     noise_density: 8.0e-6, range: 10, unit: g}
+  - {name: iepe_accel_50g, medium: solid, bandwidth_hz: 10000, lowpass_order: 2, highpass_hz: 0.5,
+     noise_density: 3.0e-5, range: 50, unit: g}
+sensors:
+  - {name: snowball, type: condenser_mic, mount: snowball, board: snowball-usb}
+  - {name: imu-xAccel, type: imu_accel, mount: imu, board: lagr-lowlevel, axis: [1, 0, 0]}
+  - {name: imu-yAccel, type: imu_accel, mount: imu, board: lagr-lowlevel, axis: [0, 1, 0]}
+  - {name: imu-zAccel, type: imu_accel, mount: imu, board: lagr-lowlevel, axis: [0, 0, 1]}
+  - {name: vt500-axle, type: electret_mic, mount: vt500-axle, board: audio-interface}
+  - {name: adxl-axle-forward, type: mems_accel, mount: axle-suite, board: labjack, axis: [1, 0, 0]}
+  - {name: adxl-axle-up, type: mems_accel, mount: axle-suite, board: labjack, axis: [0, 0, 1]}
+  - {name: contact-axle-up, type: piezo_contact, mount: axle-suite, board: ni9234, axis: [0, 0, 1]}
+  - {name: iepe10g-axle-up, type: iepe_accel_10g, mount: axle-suite, board: ni9234, axis: [0, 0, 1]}
+  - {name: iepe50g-axle-up, type: iepe_accel_50g, mount: axle-suite, board: ni9234, axis: [0, 0, 1]}
+  - {name: vt500-bumper, type: electret_mic, mount: vt500-bumper, board: audio-interface}
+  - {name: adxl-bumper-forward, type: mems_accel, mount: bumper-suite, board: labjack, axis: [1, 0, 0]}
+  - {name: adxl-bumper-up, type: mems_accel, mount: bumper-suite, board: labjack, axis: [0, 0, 1]}
+  - {name: contact-bumper-forward, type: piezo_contact, mount: bumper-suite, board: ni9234, axis: [1, 0, 0]}
+  - {name: contact-bumper-up, type: piezo_contact, mount: bumper-suite, board: ni9234, axis: [0, 0, 1]}
+  - {name: iepe10g-bumper-forward, type: iepe_accel_10g, mount: bumper-suite, board: ni9234, axis: [1, 0, 0]}
+  - {name: iepe10g-bumper-up, type: iepe_accel_10g, mount: bumper-suite, board: ni9234, axis: [0, 0, 1]}
+  - {name: iepe50g-bumper-forward, type: iepe_accel_50g, mount: bumper-suite, board: ni9234, axis: [1, 0, 0]}
+  - {name: iepe50g-bumper-up, type: iepe_accel_50g, mount: bumper-suite, board: ni9234, axis: [0, 0, 1]}
