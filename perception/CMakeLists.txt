@@ -4,6 +4,14 @@ add_library(lagr_perception trial_log.cc)
 lagr_target_defaults(lagr_perception)
 target_link_libraries(lagr_perception PUBLIC lagr_scenarios yaml-cpp)
 
+# Proprioceptive signals (proprio/*.wav): libsndfile.
+if(NOT TARGET PkgConfig::SNDFILE)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET GLOBAL sndfile)
+endif()
+target_sources(lagr_perception PRIVATE proprio_io.cc)
+target_link_libraries(lagr_perception PUBLIC PkgConfig::SNDFILE)
+
 get_target_property(_lagr_perception_libs lagr_perception LINK_LIBRARIES)
 foreach(_lib IN LISTS _lagr_perception_libs)
   if(_lib MATCHES "mujoco|embree|OSMesa|osmesa|lagr_sim|lagr_scenes|lagr_sensors")

@@ -50,6 +50,29 @@ std::string ResolveSuitePath(const std::string& scenario_path, const std::string
   return (fs::path(LAGR_SCENARIOS_DIR) / "suites" / p).lexically_normal().string();
 }
 
+namespace {
+
+// A scenario's suite file that exists neither beside it nor among the bundled suites: reported
+// at the scenario's `suite` value, naming every place looked in.
+Diagnostic MissingSuite(const std::string& path, const std::string& suite, const std::string& sp) {
+  namespace fs = std::filesystem;
+  Diagnostic d{path, 0, 0, "suite", "suite file '" + suite + "' not found"};
+  if (fs::path(suite).is_absolute())
+    d.message += " (" + sp + ")";
+  else
+    d.message += " beside the scenario (" +
+                 (fs::path(path).parent_path() / suite).lexically_normal().string() +
+                 ") or in the bundled suites (" + sp + ")";
+  const YAML::Node root = LoadYamlFile(path);
+  if (const YAML::Node n = root["suite"]; n && n.Mark().line >= 0) {
+    d.line = n.Mark().line + 1;
+    d.col = n.Mark().column + 1;
+  }
+  return d;
+}
+
+}  // namespace
+
 Scenario LoadScenario(const std::string& path, SuiteSpec* suite_out) {
   Scenario s;
   LoadConfigFile(path, s);
@@ -57,9 +80,18 @@ Scenario LoadScenario(const std::string& path, SuiteSpec* suite_out) {
   // The suite is checked with the scenario, so a bad suite fails before anything runs.
   const std::string sp = ResolveSuitePath(path, s.suite);
   if (!sp.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::exists(sp, ec)) throw ConfigError({MissingSuite(path, s.suite, sp)});
     std::vector<std::string> mounts;
     for (const auto& m : s.vehicle.mounts) mounts.push_back(m.name);
     SuiteSpec suite = LoadSuite(sp, mounts);
+    std::vector<Diagnostic> diags;
+    for (const auto& b : suite.boards)
+      if (b.rate_hz > s.proprio.master_rate_hz)
+        diags.push_back({path, 0, 0, "proprio.master_rate_hz",
+                         "must be >= every board's rate: board '" + b.name + "' of " + sp + " samples at " +
+                             FormatNumber(b.rate_hz) + " Hz, above " + FormatNumber(s.proprio.master_rate_hz) + " Hz"});
+    if (!diags.empty()) throw ConfigError(diags);
     if (suite_out) *suite_out = std::move(suite);
   }
   return s;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "scenarios/config_io.h"
+#include "scenarios/proprio_spec.h"
 #include "scenarios/terrain_class.h"
 
 namespace lagr::scenarios {
@@ -521,6 +522,7 @@ struct Scenario {
   PoseEstimateSpec pose_estimate;
   LabelSpec labels;
   PhysicsSpec physics;
+  ProprioSpec proprio;
   template <class V>
   void Visit(V& v) {
     v.Field("name", name, {"scenario name (defaults to the locale id)"});
@@ -535,6 +537,7 @@ struct Scenario {
     v.Field("pose_estimate", pose_estimate, {"errors of the robot's own pose estimate"});
     v.Field("labels", labels, {"how the human time labels are marked"});
     v.Field("physics", physics, {"physics settings"});
+    v.Field("proprio", proprio, {"models of the proprioceptive signals"});
     double strips = 0;
     for (size_t i = 0; i + 1 < locale.ground.size(); ++i) strips += locale.ground[i].length_m;
     if (!locale.ground.empty() && locale.ground.back().length_m > 0)

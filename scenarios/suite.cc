@@ -19,6 +19,7 @@ const SensorTypeSpec& SuiteSpec::Type(const std::string& n) const {
 SuiteSpec LoadSuite(const std::string& path, const std::vector<std::string>& mount_names) {
   SuiteSpec s;
   s.mount_names = mount_names;
+  s.check_mounts = true;
   LoadConfigFile(path, s);
   return s;
 }

@@ -10,6 +10,7 @@
 // there, and the WAV file stores output / range).
 #include <array>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "scenarios/config_io.h"
@@ -66,7 +67,11 @@ struct SensorTypeSpec {
     v.Field("unit", unit, {"output unit written to trial.yaml (g, Pa, V)"});
     v.Field("remove_gravity", remove_gravity, {"subtract gravity's static part (the IMU's z)"});
     v.Require(medium == "air" || medium == "solid", "medium", "must be air or solid; got '" + medium + "'");
-    v.Require(highpass_hz < bandwidth_hz, "highpass_hz", "must be below bandwidth_hz");
+    // On bandwidth_hz: an unreadable highpass_hz defaults to 0 and passes; an unreadable
+    // bandwidth_hz skips the check.
+    v.Require(highpass_hz < bandwidth_hz, "bandwidth_hz",
+              "must be above highpass_hz (" + FormatNumber(highpass_hz) + " Hz), got " +
+                  FormatNumber(bandwidth_hz) + " Hz");
   }
 };
 
@@ -90,6 +95,13 @@ struct SensorSpec {
     v.Field("bandwidth_hz", bandwidth_hz, {"overrides the type's bandwidth; 0 = the type's", "Hz", NonNegative()});
     v.Field("range", range, {"overrides the type's range; 0 = the type's", "", NonNegative()});
     v.Field("gain", gain, {"overrides the type's gain; 0 = the type's", "", NonNegative()});
+    bool file_name_ok = !name.empty() && name[0] != '.';
+    for (char c : name)
+      file_name_ok &= (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '-' || c == '_' || c == '.';
+    v.Require(file_name_ok, "name",
+              "must be usable as a file name (letters, digits, '-', '_', '.'; not starting with "
+              "'.'), got '" + name + "'");
   }
 };
 
@@ -99,8 +111,10 @@ struct SuiteSpec {
   std::vector<BoardSpec> boards;
   std::vector<SensorTypeSpec> types;
   std::vector<SensorSpec> sensors;
-  /// Mount sites the sensors may use (set before reading; not a YAML field).
+  /// Mount sites the sensors may use, checked when `check_mounts` (set before reading; not YAML
+  /// fields).
   std::vector<std::string> mount_names;
+  bool check_mounts = false;
   template <class V>
   void Visit(V& v) {
     v.Field("name", name, {"suite name"});
@@ -115,9 +129,26 @@ struct SuiteSpec {
  private:
   template <class V>
   void CheckReferences(V& v);
+  // True when the reader reported `key` itself (e.g. a value it could not read, which then
+  // holds its default): checks against it would only report follow-on errors.
+  template <class V>
+  static bool Reported(const V& v, const std::string& key) {
+    if constexpr (requires { v.diagnostics(); })
+      for (const auto& d : v.diagnostics())
+        if (d.key == key) return true;
+    return false;
+  }
+  template <class T>
+  static const std::string& Name(const T& x) {
+    if constexpr (std::is_same_v<T, std::string>)
+      return x;
+    else
+      return x.name;
+  }
 };
 
-/// Loads a suite file; sensors must use one of `mount_names`. Throws ConfigError.
+/// Loads a suite file; sensors must use one of `mount_names` (an empty list admits none).
+/// Throws ConfigError naming `path`.
 SuiteSpec LoadSuite(const std::string& path, const std::vector<std::string>& mount_names);
 
 template <class V>
@@ -132,26 +163,48 @@ void SuiteSpec::CheckReferences(V& v) {
   dup(boards, "boards");
   dup(types, "types");
   dup(sensors, "sensors");
+  // A list that could not be read, or an entry without a name (names are required and must
+  // not be empty), may hold the name a sensor refers to: do not call that name unknown.
+  auto incomplete = [&](const auto& list, const char* what) {
+    if (Reported(v, what)) return true;
+    for (const auto& x : list)
+      if (x.name.empty()) return true;
+    return false;
+  };
+  const bool types_incomplete = incomplete(types, "types");
+  const bool boards_incomplete = incomplete(boards, "boards");
   for (size_t i = 0; i < sensors.size(); ++i) {
     const auto& s = sensors[i];
     const std::string p = "sensors[" + std::to_string(i) + "].";
     const SensorTypeSpec* t = nullptr;
-    for (const auto& x : types)
-      if (x.name == s.type) t = &x;
+    std::string tp;  // key path of the type
+    for (size_t k = 0; k < types.size(); ++k)
+      if (types[k].name == s.type) t = &types[k], tp = "types[" + std::to_string(k) + "].";
     const BoardSpec* b = nullptr;
-    for (const auto& x : boards)
-      if (x.name == s.board) b = &x;
-    std::string tn, bn;
-    for (const auto& x : types) tn += (tn.empty() ? "" : ", ") + x.name;
-    for (const auto& x : boards) bn += (bn.empty() ? "" : ", ") + x.name;
-    v.Require(t != nullptr, (p + "type").c_str(), "unknown sensor type '" + s.type + "' (types: " + tn + ")");
-    v.Require(b != nullptr, (p + "board").c_str(), "unknown board '" + s.board + "' (boards: " + bn + ")");
-    bool mount_ok = mount_names.empty();
+    std::string bp;
+    for (size_t k = 0; k < boards.size(); ++k)
+      if (boards[k].name == s.board) b = &boards[k], bp = "boards[" + std::to_string(k) + "].";
+    auto names = [](const auto& list, const char* what) {
+      std::string r;
+      for (const auto& x : list) r += (r.empty() ? std::string(what) + ": " : ", ") + Name(x);
+      return r.empty() ? std::string(what) + " is empty" : r;
+    };
+    v.Require(t != nullptr || types_incomplete, (p + "type").c_str(),
+              "unknown sensor type '" + s.type + "' (" + names(types, "types") + ")");
+    v.Require(b != nullptr || boards_incomplete, (p + "board").c_str(),
+              "unknown board '" + s.board + "' (" + names(boards, "boards") + ")");
+    bool mount_ok = !check_mounts;
     for (const auto& m : mount_names) mount_ok |= m == s.mount;
-    v.Require(mount_ok, (p + "mount").c_str(), "unknown mount site '" + s.mount + "' (not in vehicle.mounts)");
+    v.Require(mount_ok, (p + "mount").c_str(),
+              "unknown mount site '" + s.mount + "' (" + names(mount_names, "vehicle.mounts") + ")");
     const double n2 = s.axis[0] * s.axis[0] + s.axis[1] * s.axis[1] + s.axis[2] * s.axis[2];
     v.Require(n2 > 1e-12, (p + "axis").c_str(), "must not be the zero vector");
-    if (t && b) {
+    if (t && s.bandwidth_hz > 0)
+      v.Require(s.bandwidth_hz > t->highpass_hz, (p + "bandwidth_hz").c_str(),
+                "must be above the highpass_hz " + FormatNumber(t->highpass_hz) + " Hz of type '" +
+                    t->name + "', got " + FormatNumber(s.bandwidth_hz) + " Hz");
+    if (t && b && (s.bandwidth_hz > 0 || !Reported(v, tp + "bandwidth_hz")) &&
+        !Reported(v, bp + "rate_hz")) {
       const double bw = s.bandwidth_hz > 0 ? s.bandwidth_hz : t->bandwidth_hz;
       v.Require(bw < b->rate_hz / 2, (p + "bandwidth_hz").c_str(),
                 "bandwidth " + FormatNumber(bw) + " Hz is not below the Nyquist frequency " +

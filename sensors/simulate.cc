@@ -11,8 +11,9 @@
 
 namespace lagr::sensors {
 
-SimulationResult SimulateToLog(const scenarios::Scenario& sc, const std::string& out_dir,
-                               bool overwrite, const sim::ProgressFn& progress) {
+SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::SuiteSpec* suite,
+                               const std::string& out_dir, bool overwrite,
+                               const sim::ProgressFn& progress, int threads) {
   using Clock = std::chrono::steady_clock;
   if (!overwrite && std::filesystem::exists(out_dir))
     throw std::runtime_error(out_dir + ": already exists (pass --force to replace it)");
@@ -20,14 +21,24 @@ SimulationResult SimulateToLog(const scenarios::Scenario& sc, const std::string&
   const scenes::Scene scene = scenes::BuildScene(sc);
   PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m, sc.physics.timestep_s, sc.seed);
   const auto t1 = Clock::now();
-  const sim::Timeline tl = sim::RunTrial(sc, scene, est, progress);
+  // Progress: physics first, then the signal synthesis, as one fraction of the whole.
+  const double t_phys = sim::ExpectedDuration(sc, scene);
+  const sim::Timeline tl = sim::RunTrial(sc, scene, est, [&](double t, double e) {
+    if (progress) progress(0.5 * t / std::max(1e-9, e) * t_phys, t_phys);
+  });
   const auto t2 = Clock::now();
   const auto labels = sim::MakeHumanLabels(tl, scene, sc.labels);
-  WriteTrialLog({&sc, &scene, &tl, &labels}, out_dir, overwrite);
+  TrialProducts products{&sc, &scene, &tl, &labels, suite, threads, nullptr};
+  if (progress)
+    products.progress = [&](double done, double total) {
+      progress((0.5 + 0.5 * done / std::max(1e-9, total)) * t_phys, t_phys);
+    };
+  WriteTrialLog(products, out_dir, overwrite);
   SimulationResult r;
   r.summary = sim::Summarize(tl, scene, labels);
   r.physics_s = std::chrono::duration<double>(t2 - t1).count();
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.proprio_s = std::chrono::duration<double>(Clock::now() - t2).count();
   return r;
 }
 

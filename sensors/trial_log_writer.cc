@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "scenes/top_view.h"
+#include "sensors/proprio_synth.h"
 
 namespace lagr::sensors {
 namespace fs = std::filesystem;
@@ -55,6 +56,9 @@ void WriteContents(const TrialProducts& p, const fs::path& dir) {
     return tl.samples[i];
   };
 
+  ProprioResult proprio;
+  if (p.suite && !p.suite->sensors.empty())
+    proprio = SynthesizeProprio(sc, *p.suite, tl, (dir / "proprio").string(), p.threads, p.progress);
   {
     File f(dir / "trial.yaml");
     auto& o = *f;
@@ -92,6 +96,27 @@ void WriteContents(const TrialProducts& p, const fs::path& dir) {
         << ", t_start: " << Fmt("%.3f", m.t_start) << ", t_end: " << Fmt("%.3f", m.t_end)
         << ", t_cv_start: " << Fmt("%.3f", m.t_cv_start) << ", t_cv_end: " << Fmt("%.3f", m.t_cv_end)
         << "}\n";
+    if (p.suite && !p.suite->sensors.empty()) {
+      o << "sensors:  # proprio/<name>.wav: float samples = output / range, at the board's rate and clock\n";
+      for (size_t i = 0; i < p.suite->sensors.size(); ++i) {
+        const auto& s = p.suite->sensors[i];
+        const auto& t = p.suite->Type(s.type);
+        const auto& b = p.suite->Board(s.board);
+        scenarios::Vec3 mp{0, 0, 0};
+        for (const auto& m : sc.vehicle.mounts)
+          if (m.name == s.mount) mp = m.pos_m;
+        const double n = std::sqrt(s.axis[0] * s.axis[0] + s.axis[1] * s.axis[1] + s.axis[2] * s.axis[2]);
+        o << "  - {name: " << s.name << ", type: " << s.type << ", medium: " << t.medium
+          << ", unit: " << t.unit << ", range: " << scenarios::FormatNumber(s.range > 0 ? s.range : t.range)
+          << ", gain: " << scenarios::FormatNumber(s.gain > 0 ? s.gain : t.gain) << ", mount: " << s.mount
+          << ", mount_pos_m: [" << Fmt("%.4f", mp[0]) << ", " << Fmt("%.4f", mp[1]) << ", " << Fmt("%.4f", mp[2])
+          << "], axis: [" << Fmt("%.4f", s.axis[0] / n) << ", " << Fmt("%.4f", s.axis[1] / n) << ", "
+          << Fmt("%.4f", s.axis[2] / n) << "], bandwidth_hz: "
+          << scenarios::FormatNumber(s.bandwidth_hz > 0 ? s.bandwidth_hz : t.bandwidth_hz) << ", board: " << b.name
+          << ", rate_hz: " << scenarios::FormatNumber(b.rate_hz) << ", samples: " << proprio.signals[i].samples
+          << ", clipped: " << proprio.signals[i].clipped << ", file: proprio/" << s.name << ".wav}\n";
+      }
+    }
     o << "files:\n";
     o << "  pose: pose.csv\n";
     o << "  labels: labels/intervals.csv\n";
@@ -101,6 +126,27 @@ void WriteContents(const TrialProducts& p, const fs::path& dir) {
     o << "  truth_objects: truth/objects.csv\n";
     o << "  truth_scenario: truth/scenario.yaml\n";
     o << "  truth_map: truth/scene_map.png\n";
+    if (p.suite && !p.suite->sensors.empty()) {
+      o << "  proprio_clocks: proprio/clocks.yaml\n";
+      o << "  truth_clocks: truth/clocks.yaml\n";
+    }
+  }
+  if (p.suite && !p.suite->sensors.empty()) {
+    File known(dir / "proprio" / "clocks.yaml");
+    File truth(dir / "truth" / "clocks.yaml");
+    *known << "# what is known about the DAQ boards; their offsets and drifts must be recovered\n"
+              "# from the rubber-mallet bangs at the trial start\nboards:\n";
+    *truth << "# the true board clocks: t_board = clock_offset_s + (1 + clock_drift_ppm * 1e-6) * t_robot\n"
+              "boards:\n";
+    for (const auto& b : p.suite->boards) {
+      std::string sig;
+      for (const auto& s : p.suite->sensors)
+        if (s.board == b.name) sig += (sig.empty() ? "" : ", ") + s.name;
+      *known << "  - {name: " << b.name << ", rate_hz: " << scenarios::FormatNumber(b.rate_hz)
+             << ", bits: " << b.bits << ", signals: [" << sig << "]}\n";
+      *truth << "  - {name: " << b.name << ", clock_offset_s: " << scenarios::FormatNumber(b.clock_offset_s)
+             << ", clock_drift_ppm: " << scenarios::FormatNumber(b.clock_drift_ppm) << "}\n";
+    }
   }
   {
     File f(dir / "pose.csv");

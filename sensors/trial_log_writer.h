@@ -1,10 +1,12 @@
 #pragma once
 // Writes a TrialLog (docs/triallog.md) atomically: everything goes into a temporary folder
 // beside the destination, which is renamed into place only when complete.
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "scenarios/scenario.h"
+#include "scenarios/suite.h"
 #include "scenes/scene.h"
 #include "sim/labels.h"
 #include "sim/timeline.h"
@@ -20,6 +22,9 @@ struct TrialProducts {
   const scenes::Scene* scene;
   const sim::Timeline* timeline;
   const std::vector<sim::LabelInterval>* labels;
+  const scenarios::SuiteSpec* suite = nullptr;  ///< proprioceptive sensors; none when null
+  int threads = 0;                              ///< synthesis workers (0 = all cores)
+  std::function<void(double, double)> progress; ///< synthesis progress (done, total), s
 };
 
 /// Writes the TrialLog of `p` into `dir`. Refuses an existing `dir` unless `overwrite`.

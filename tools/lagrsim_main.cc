@@ -84,10 +84,11 @@ class Progress {
   int next_ = 0;
 };
 
-int Simulate(const std::string& file, const std::string& out, int64_t seed, bool force) {
+int Simulate(const std::string& file, const std::string& out, int64_t seed, bool force, int threads) {
   lagr::scenarios::Scenario sc;
+  lagr::scenarios::SuiteSpec suite;
   try {
-    sc = lagr::scenarios::LoadScenario(file);
+    sc = lagr::scenarios::LoadScenario(file, &suite);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;
@@ -95,12 +96,14 @@ int Simulate(const std::string& file, const std::string& out, int64_t seed, bool
   if (seed >= 0) sc.seed = static_cast<uint64_t>(seed);
   try {
     Progress prog(sc.name);
-    const auto r = lagr::sensors::SimulateToLog(sc, out, force, [&](double t, double e) { prog(t, e); });
+    const auto r = lagr::sensors::SimulateToLog(sc, sc.suite.empty() ? nullptr : &suite, out, force,
+                                                [&](double t, double e) { prog(t, e); }, threads);
     prog.Done();
     std::printf("%s", lagr::sim::TrialSummary::Header().c_str());
     std::printf("%s", r.summary.Row(sc.name).c_str());
-    std::printf("wrote %s (%.1f s simulated in %.2f s, physics %.2f s: %.0fx real time)\n", out.c_str(),
-                r.summary.duration_s, r.wall_s, r.physics_s, r.summary.duration_s / std::max(1e-9, r.physics_s));
+    std::printf("wrote %s (%.1f s simulated in %.2f s: physics %.2f s, %.0fx real time; log and signals %.2f s)\n",
+                out.c_str(), r.summary.duration_s, r.wall_s, r.physics_s,
+                r.summary.duration_s / std::max(1e-9, r.physics_s), r.proprio_s);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", file.c_str(), e.what());
@@ -111,10 +114,12 @@ int Simulate(const std::string& file, const std::string& out, int64_t seed, bool
 // Simulates several scenarios in parallel into OUT/<name>/ and writes OUT/summary.md.
 int Batch(const std::vector<std::string>& files, const std::string& out, int threads, bool force) {
   std::vector<lagr::scenarios::Scenario> scs;
+  std::vector<lagr::scenarios::SuiteSpec> suites;
   int bad = 0;
   for (const auto& f : files) {
     try {
-      scs.push_back(lagr::scenarios::LoadScenario(f));
+      suites.emplace_back();
+      scs.push_back(lagr::scenarios::LoadScenario(f, &suites.back()));
     } catch (const ConfigError& e) {
       std::fprintf(stderr, "%s\n", e.what());
       ++bad;
@@ -129,7 +134,9 @@ int Batch(const std::vector<std::string>& files, const std::string& out, int thr
     for (size_t i; (i = next++) < scs.size();) {
       const auto& sc = scs[i];
       try {
-        const auto r = lagr::sensors::SimulateToLog(sc, (std::filesystem::path(out) / sc.name).string(), force);
+        const auto r = lagr::sensors::SimulateToLog(sc, sc.suite.empty() ? nullptr : &suites[i],
+                                                    (std::filesystem::path(out) / sc.name).string(), force,
+                                                    nullptr, 1);
         rows[i] = r.summary.Row(sc.name);
         std::lock_guard<std::mutex> lock(io);
         std::fprintf(stderr, "[%zu/%zu] %s: %.1f s simulated in %.2f s (%s)\n", i + 1, scs.size(),
@@ -188,11 +195,13 @@ int main(int argc, char** argv) {
   std::string sim_file, sim_out;
   int64_t sim_seed = -1;
   bool sim_force = false;
+  int sim_threads = 0;
   auto* simulate = app.add_subcommand("simulate", "simulate one scenario into a TrialLog folder");
   simulate->add_option("scenario", sim_file, "scenario YAML")->required();
   simulate->add_option("--out", sim_out, "TrialLog folder to create")->required();
   simulate->add_option("--seed", sim_seed, "override the scenario's seed");
   simulate->add_flag("--force", sim_force, "replace an existing folder");
+  simulate->add_option("--threads", sim_threads, "signal-synthesis threads (default: all cores)");
 
   std::vector<std::string> batch_files;
   std::string batch_out;
@@ -205,7 +214,7 @@ int main(int argc, char** argv) {
   batch->add_flag("--force", batch_force, "replace existing folders");
 
   CLI11_PARSE(app, argc, argv);
-  if (*simulate) return Simulate(sim_file, sim_out, sim_seed, sim_force);
+  if (*simulate) return Simulate(sim_file, sim_out, sim_seed, sim_force, sim_threads);
   if (*batch) return Batch(batch_files, batch_out, batch_threads, batch_force);
   if (*scene) return Scene(scene_file, scene_png, scene_seed);
   if (*validate) return Validate(validate_files);

@@ -10,25 +10,27 @@ boards:
   - {name: ni9234, rate_hz: 51200, clock_offset_s: 1.337, clock_drift_ppm: -40, bits: 24}
 types:
   # Blue Snowball: studio condenser, ~20 dB SPL self-noise, 10 kHz bandwidth (thesis Table 3.4).
-  - {name: condenser_mic, medium: air, bandwidth_hz: 10000, lowpass_order: 4, highpass_hz: 40,
+  - {name: condenser_mic, medium: air, bandwidth_hz: 10000, lowpass_order: 6, highpass_hz: 40,
      noise_density: 2.0e-6, range: 20, unit: Pa}
   # VT500Water electret lavalier: ~34 dB SPL self-noise over 20 kHz.
-  - {name: electret_mic, medium: air, bandwidth_hz: 20000, lowpass_order: 4, highpass_hz: 50,
+  - {name: electret_mic, medium: air, bandwidth_hz: 20000, lowpass_order: 6, highpass_hz: 50,
      noise_density: 7.0e-6, range: 20, unit: Pa}
   # Xsens MTi accelerometer: 100 Hz bandwidth after its internal low-pass, gravity removed.
   - {name: imu_accel, medium: solid, bandwidth_hz: 100, lowpass_order: 4, noise_density: 2.0e-4,
      range: 5, unit: g, remove_gravity: true}
-  # ADXL335 on an Adafruit breakout: 500 Hz (RC single pole), +-3 g, 150-300 ug/sqrt(Hz).
-  - {name: mems_accel, medium: solid, bandwidth_hz: 500, lowpass_order: 1, noise_density: 2.0e-4,
+  # ADXL335 on an Adafruit breakout: 500 Hz, +-3 g, 150-300 ug/sqrt(Hz); the RC pole plus the
+  # anti-alias filter in front of the LabJack give a 6th-order roll-off.
+  - {name: mems_accel, medium: solid, bandwidth_hz: 500, lowpass_order: 6, noise_density: 2.0e-4,
      range: 3, unit: g}
   # SF-20 piezo contact microphone: disc resonance ~3 kHz, 200 Hz high-pass from its load,
   # uncalibrated gain (V per g).
-  - {name: piezo_contact, medium: solid, bandwidth_hz: 10000, lowpass_order: 2, highpass_hz: 200,
+  - {name: piezo_contact, medium: solid, bandwidth_hz: 10000, lowpass_order: 6, highpass_hz: 200,
      resonance_hz: 3000, resonance_q: 4, noise_density: 3.0e-5, range: 1.0, gain: 0.25, unit: V}
-  # Measurement Specialties 7100A IEPE, 10 g and 50 g, conditioned to 10 kHz.
-  - {name: iepe_accel_10g, medium: solid, bandwidth_hz: 10000, lowpass_order: 2, highpass_hz: 0.5,
+  # Measurement Specialties 7100A IEPE, 10 g and 50 g, conditioned to 10 kHz (6th-order
+  # conditioning filter ahead of the NI 9234).
+  - {name: iepe_accel_10g, medium: solid, bandwidth_hz: 10000, lowpass_order: 6, highpass_hz: 0.5,
      noise_density: 8.0e-6, range: 10, unit: g}
-  - {name: iepe_accel_50g, medium: solid, bandwidth_hz: 10000, lowpass_order: 2, highpass_hz: 0.5,
+  - {name: iepe_accel_50g, medium: solid, bandwidth_hz: 10000, lowpass_order: 6, highpass_hz: 0.5,
      noise_density: 3.0e-5, range: 50, unit: g}
 sensors:
   - {name: snowball, type: condenser_mic, mount: snowball, board: snowball-usb}

@@ -5,6 +5,7 @@ lagr_target_defaults(scenarios_test)
 target_link_libraries(scenarios_test PRIVATE lagr_scenarios GTest::gtest_main)
 target_compile_definitions(scenarios_test
   PRIVATE LAGR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_compile_definitions(scenarios_test PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(scenarios_test
   TEST_PREFIX "scenarios."
   DISCOVERY_TIMEOUT 30
@@ -16,3 +17,10 @@ add_test(NAME validate_cli_bad_corpus
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_corpus.sh $<TARGET_FILE:lagrsim>
           ${PROJECT_SOURCE_DIR}/tests/data/bad ${PROJECT_SOURCE_DIR}/scenarios/locales)
 set_tests_properties(validate_cli_bad_corpus PROPERTIES TIMEOUT 180 LABELS scenarios)
+
+# The same for the bad-suite corpus (tests/data/bad_suites/: NAME.scenario.yaml naming NAME.yaml),
+# and every bundled suite of scenarios/suites/ must validate.
+add_test(NAME validate_cli_bad_suites
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_suite_corpus.sh $<TARGET_FILE:lagrsim>
+          ${PROJECT_SOURCE_DIR}/tests/data/bad_suites ${PROJECT_SOURCE_DIR}/scenarios/suites)
+set_tests_properties(validate_cli_bad_suites PROPERTIES TIMEOUT 180 LABELS scenarios)

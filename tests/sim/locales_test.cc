@@ -41,9 +41,10 @@ class LocaleTest : public ::testing::TestWithParam<Expect> {};
 
 TEST_P(LocaleTest, RunsTheThesisProcedure) {
   const Expect& e = GetParam();
-  const auto sc = scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/" + e.id + ".yaml");
+  scenarios::SuiteSpec suite;
+  const auto sc = scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/" + e.id + ".yaml", &suite);
   const fs::path out = Tmp(e.id);
-  const auto r = sensors::SimulateToLog(sc, out.string(), false);
+  const auto r = sensors::SimulateToLog(sc, &suite, out.string(), false);
   const auto& s = r.summary;
   EXPECT_NEAR(s.spacing_min_m, 2.0, 0.05);
   EXPECT_NEAR(s.spacing_max_m, 2.0, 0.05);
@@ -87,13 +88,15 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(DeterminismTest, SameScenarioAndSeedGiveByteIdenticalTrialLogs) {
-  const auto sc = scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/wood1-7.yaml");
+  scenarios::SuiteSpec suite;
+  const auto sc = scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/wood1-7.yaml", &suite);
   const fs::path a = Tmp("det_a"), b = Tmp("det_b"), c = Tmp("det_c");
-  sensors::SimulateToLog(sc, a.string(), false);
-  sensors::SimulateToLog(sc, b.string(), false);
+  // Same seed at 1 and 2 synthesis threads: byte-identical, signals included.
+  sensors::SimulateToLog(sc, &suite, a.string(), false, nullptr, 1);
+  sensors::SimulateToLog(sc, &suite, b.string(), false, nullptr, 2);
   auto other = sc;
   other.seed += 1;
-  sensors::SimulateToLog(other, c.string(), false);
+  sensors::SimulateToLog(other, &suite, c.string(), false, nullptr, 2);
   size_t files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(a)) {
     if (!entry.is_regular_file()) continue;
@@ -101,7 +104,7 @@ TEST(DeterminismTest, SameScenarioAndSeedGiveByteIdenticalTrialLogs) {
     EXPECT_EQ(Slurp(entry.path()), Slurp(b / rel)) << rel;
     ++files;
   }
-  EXPECT_GE(files, 9u);
+  EXPECT_GE(files, 9u + 19u);
   EXPECT_NE(Slurp(a / "truth" / "objects.csv"), Slurp(c / "truth" / "objects.csv"));
   EXPECT_NE(Slurp(a / "pose.csv"), Slurp(c / "pose.csv"));
   fs::remove_all(a.parent_path());

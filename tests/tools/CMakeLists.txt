@@ -3,3 +3,10 @@ add_test(NAME cli_simulate_behaviour
 set_tests_properties(cli_simulate_behaviour PROPERTIES LABELS "cli" TIMEOUT 600)
 add_test(NAME docs_scenario_reference_up_to_date
          COMMAND bash -c "diff <($<TARGET_FILE:lagrsim> schema) <(sed -n '/^| key |/,$p' ${PROJECT_SOURCE_DIR}/docs/scenario_reference.md)")
+
+# Figures and audio of proprioceptive signals (tools/proprio_figures).
+include(${PROJECT_SOURCE_DIR}/tools/figures.cmake)
+add_executable(figures_test proprio_figures_test.cc)
+lagr_target_defaults(figures_test)
+target_link_libraries(figures_test PRIVATE lagr_figures GTest::gtest_main)
+gtest_discover_tests(figures_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS figures)

@@ -1,0 +1,374 @@
+#include "perception/proprio_io.h"
+
+#include <sndfile.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+namespace lagr::perception {
+namespace {
+
+namespace fs = std::filesystem;
+using scenarios::ConfigError;
+using scenarios::Diagnostic;
+using scenarios::FormatNumber;
+
+std::string Join(const std::vector<std::string>& lines) {
+  std::string s;
+  for (size_t i = 0; i < lines.size(); ++i) s += (i ? "\n" : "") + lines[i];
+  return s;
+}
+
+// trial.yaml holds many other keys (read by ReadTrialLog); only `sensors:` is read here.
+struct SensorsSection {
+  std::vector<SensorInfo> sensors;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("sensors", sensors, scenarios::Meta{"proprioceptive sensors", "", {}, true});
+  }
+};
+struct ClocksFile {
+  std::vector<BoardInfo> boards;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("boards", boards, scenarios::Meta{"acquisition boards", "", {}, true});
+  }
+};
+
+// Loads a YAML file and reads `obj` from it; appends the diagnostics as text to `errors`.
+// `only_key`: read just this top-level key of the file (absent: nothing to read, returns false).
+template <class T>
+bool ReadYaml(const std::string& path, T& obj, std::vector<std::string>& errors,
+              const char* only_key = nullptr) {
+  YAML::Node root;
+  try {
+    root = scenarios::LoadYamlFile(path);
+  } catch (const ConfigError& e) {
+    errors.push_back(e.what());
+    return false;
+  }
+  if (!root.IsMap()) {
+    errors.push_back(path + ":1:1: error: expected a mapping");
+    return false;
+  }
+  if (only_key) {
+    YAML::Node sub(YAML::NodeType::Map);
+    bool found = false;
+    for (auto it = root.begin(); it != root.end(); ++it) {
+      if (it->first.IsScalar() && it->first.Scalar() == only_key) {
+        sub.force_insert(it->first, it->second);
+        found = true;
+      }
+    }
+    if (!found) return false;
+    root = sub;
+  }
+  scenarios::YamlReader reader(path);
+  reader.ReadRoot(root, obj);
+  for (const Diagnostic& d : scenarios::SortedByPosition(reader.diagnostics()))
+    errors.push_back(d.ToString());
+  return reader.diagnostics().empty();
+}
+
+// Line:col of the n-th entry of a top-level list `key` in a YAML file, for messages about it.
+std::string EntryPosition(const std::string& path, const char* key, size_t n) {
+  try {
+    const YAML::Node root = scenarios::LoadYamlFile(path);
+    const YAML::Node list = root[key];
+    if (list && list.IsSequence() && n < list.size()) {
+      const YAML::Mark m = list[n].Mark();
+      if (m.line >= 0)
+        return path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+    }
+  } catch (const std::exception&) {
+  }
+  return path;
+}
+
+struct SndfileCloser {
+  void operator()(SNDFILE* f) const { sf_close(f); }
+};
+using SndfilePtr = std::unique_ptr<SNDFILE, SndfileCloser>;
+
+// Opens a signal WAV and checks its header against the sensor; appends problems to `errors`.
+// `where` gives the sensor's position in trial.yaml (only needed for a message).
+template <class Where>
+SndfilePtr OpenSignal(const std::string& path, const SensorInfo& s, Where&& where, SF_INFO& info,
+                      std::vector<std::string>& errors) {
+  const size_t before = errors.size();
+  auto fail = [&](const std::string& msg) { errors.push_back(path + ": error: " + msg); };
+  info = SF_INFO{};
+  SndfilePtr f(sf_open(path.c_str(), SFM_READ, &info));
+  if (!f) {
+    fail(std::string("cannot read WAV: ") + sf_strerror(nullptr));
+    return nullptr;
+  }
+  const int major = info.format & SF_FORMAT_TYPEMASK, sub = info.format & SF_FORMAT_SUBMASK;
+  if (major != SF_FORMAT_WAV && major != SF_FORMAT_WAVEX)
+    fail("not a WAV file (libsndfile format 0x" + [&] {
+      char b[16];
+      std::snprintf(b, sizeof b, "%x", major);
+      return std::string(b);
+    }() + ")");
+  if (sub != SF_FORMAT_FLOAT) fail("samples must be 32-bit float (SF_FORMAT_FLOAT)");
+  if (info.channels != 1)
+    fail("expected a mono file, got " + std::to_string(info.channels) + " channels");
+  if (info.samplerate != s.rate_hz)
+    fail("sample rate " + std::to_string(info.samplerate) + " Hz differs from sensors '" + s.name +
+         "' rate_hz " + FormatNumber(s.rate_hz) + " (" + where() + ")");
+  // libsndfile accepts a WAV cut short and reads what is there; its log says so.
+  char log[8192] = {0};
+  sf_command(f.get(), SFC_GET_LOG_INFO, log, sizeof log);
+  std::istringstream lines(log);
+  for (std::string line; std::getline(lines, line);) {
+    long long promised = 0, held = 0;
+    if (std::sscanf(line.c_str(), "data : %lld (should be %lld)", &promised, &held) == 2) {
+      const long long frame = static_cast<long long>(sizeof(float)) * std::max(1, info.channels);
+      fail("truncated WAV: its header promises " + std::to_string(promised / frame) +
+           " samples, the file holds " + std::to_string(held / frame));
+      break;
+    }
+  }
+  if (info.frames == 0) fail("no samples");
+  if (s.samples > 0 && static_cast<uint64_t>(info.frames) != s.samples)
+    fail("holds " + std::to_string(info.frames) + " samples, but sensors '" + s.name +
+         "' says samples: " + std::to_string(s.samples) + " (" + where() + ")");
+  if (errors.size() != before) return nullptr;
+  return f;
+}
+
+std::string SensorWhere(const std::string& dir, size_t index) {
+  std::string w = EntryPosition(dir + "/trial.yaml", "sensors", index);
+  const std::string prefix = dir + "/";
+  if (w.rfind(prefix, 0) == 0) w = w.substr(prefix.size());
+  return w;
+}
+
+}  // namespace
+
+const SensorInfo* ProprioLog::FindSensor(const std::string& name) const {
+  for (const SensorInfo& s : sensors)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+const SensorInfo& ProprioLog::Sensor(const std::string& name) const {
+  if (const SensorInfo* s = FindSensor(name)) return *s;
+  std::string known;
+  for (const SensorInfo& s : sensors) known += (known.empty() ? "" : ", ") + s.name;
+  throw TrialLogError(dir + "/trial.yaml: error: no sensor '" + name +
+                      "' (sensors: " + (known.empty() ? "none" : known) + ")");
+}
+
+ProprioLog ReadProprio(const std::string& dir) {
+  ProprioLog log;
+  log.dir = dir;
+  std::vector<std::string> errors;
+  const std::string ty = dir + "/trial.yaml";
+  SensorsSection section;
+  const size_t e0 = errors.size();
+  ReadYaml(ty, section, errors, "sensors");
+  if (errors.size() != e0) throw TrialLogError(Join(errors));
+  log.sensors = std::move(section.sensors);
+  if (log.sensors.empty()) {
+    // A log without sensors may still carry a clocks file; read it when it is there.
+    if (fs::exists(dir + "/proprio/clocks.yaml")) {
+      ClocksFile clocks;
+      if (!ReadYaml(dir + "/proprio/clocks.yaml", clocks, errors))
+        throw TrialLogError(Join(errors));
+      log.boards = std::move(clocks.boards);
+    }
+    return log;
+  }
+
+  // Per-sensor checks: unique names, a file inside the log, and its WAV header.
+  std::set<std::string> names;
+  for (size_t i = 0; i < log.sensors.size(); ++i) {
+    const SensorInfo& s = log.sensors[i];
+    const std::string where = SensorWhere(dir, i);
+    const std::string at = dir + "/" + where + ": error: sensors[" + std::to_string(i) + "]";
+    if (!names.insert(s.name).second)
+      errors.push_back(at + ".name: duplicate sensor '" + s.name + "'");
+    const fs::path rel(s.file);
+    if (rel.is_absolute() ||
+        std::any_of(rel.begin(), rel.end(), [](const fs::path& p) { return p == ".."; })) {
+      errors.push_back(at + ".file: must be a path inside the log, got '" + s.file + "'");
+      continue;
+    }
+    const std::string path = dir + "/" + s.file;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+      errors.push_back(at + ".file: signal '" + s.name + "' has no file ('" + s.file +
+                       "' does not exist)");
+      continue;
+    }
+    SF_INFO info;
+    OpenSignal(
+        path, s, [&] { return where; }, info, errors);
+  }
+
+  // Boards: proprio/clocks.yaml must describe every sensor's board consistently.
+  const std::string cp = dir + "/proprio/clocks.yaml";
+  ClocksFile clocks;
+  if (!fs::exists(cp)) {
+    errors.push_back(
+        cp + ": error: missing (trial.yaml lists sensors; their boards are described here)");
+  } else if (ReadYaml(cp, clocks, errors)) {
+    std::map<std::string, size_t> board_index;
+    for (size_t b = 0; b < clocks.boards.size(); ++b) {
+      const BoardInfo& bd = clocks.boards[b];
+      const std::string at =
+          EntryPosition(cp, "boards", b) + ": error: boards[" + std::to_string(b) + "]";
+      if (!board_index.emplace(bd.name, b).second)
+        errors.push_back(at + ".name: duplicate board '" + bd.name + "'");
+      for (const std::string& sig : bd.signals) {
+        const SensorInfo* s = log.FindSensor(sig);
+        if (!s) {
+          errors.push_back(at + ".signals: '" + sig + "' is not a sensor of trial.yaml");
+        } else if (s->board != bd.name) {
+          errors.push_back(at + ".signals: '" + sig + "' is on board '" + s->board +
+                           "' in trial.yaml");
+        }
+      }
+    }
+    for (size_t i = 0; i < log.sensors.size(); ++i) {
+      const SensorInfo& s = log.sensors[i];
+      const std::string at =
+          dir + "/" + SensorWhere(dir, i) + ": error: sensors[" + std::to_string(i) + "]";
+      auto it = board_index.find(s.board);
+      if (it == board_index.end()) {
+        errors.push_back(at + ".board: board '" + s.board + "' is not in proprio/clocks.yaml");
+        continue;
+      }
+      const BoardInfo& bd = clocks.boards[it->second];
+      if (bd.rate_hz != s.rate_hz)
+        errors.push_back(at + ".rate_hz: " + FormatNumber(s.rate_hz) + " differs from board '" +
+                         bd.name + "' rate_hz " + FormatNumber(bd.rate_hz) +
+                         " in proprio/clocks.yaml");
+      if (std::find(bd.signals.begin(), bd.signals.end(), s.name) == bd.signals.end())
+        errors.push_back(at + ".board: board '" + bd.name +
+                         "' in proprio/clocks.yaml does not list '" + s.name + "' in its signals");
+    }
+    log.boards = std::move(clocks.boards);
+  }
+  if (!errors.empty()) throw TrialLogError(Join(errors));
+  return log;
+}
+
+Signal LoadSignal(const ProprioLog& log, const std::string& name) {
+  const SensorInfo& s = log.Sensor(name);
+  const std::string path = log.dir + "/" + s.file;
+  std::vector<std::string> errors;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw TrialLogError(path + ": error: cannot read WAV: no such file (signal '" + name + "')");
+  SF_INFO info;
+  size_t index = 0;
+  for (; index < log.sensors.size() && &log.sensors[index] != &s; ++index) {
+  }
+  SndfilePtr f = OpenSignal(
+      path, s, [&] { return SensorWhere(log.dir, index); }, info, errors);
+  if (!f) throw TrialLogError(Join(errors));
+  Signal sig;
+  sig.name = s.name;
+  sig.board = s.board;
+  sig.rate_hz = s.rate_hz;
+  sig.samples.resize(static_cast<size_t>(info.frames));
+  const sf_count_t got = sf_readf_float(f.get(), sig.samples.data(), info.frames);
+  if (got != info.frames)
+    throw TrialLogError(path + ": error: read " + std::to_string(got) + " of " +
+                        std::to_string(info.frames) + " samples: " + sf_strerror(f.get()));
+  int64_t bad = 0, first = -1;
+  for (size_t k = 0; k < sig.samples.size(); ++k) {
+    const float v = sig.samples[k];
+    if (!std::isfinite(v) || std::fabs(v) > 1.0f) {
+      if (first < 0) first = static_cast<int64_t>(k);
+      ++bad;
+    }
+  }
+  if (first >= 0) {
+    const float v = sig.samples[static_cast<size_t>(first)];
+    char t[64];
+    std::snprintf(t, sizeof t, "%.6f", static_cast<double>(first) / sig.rate_hz);
+    const std::string what = std::isnan(v) ? "is NaN"
+                             : std::isinf(v)
+                                 ? "is infinite"
+                                 : "is " + FormatNumber(v) + ", beyond full scale (|v| <= 1)";
+    throw TrialLogError(path + ": error: sample " + std::to_string(first) + " (board time " + t +
+                        " s) " + what + " (" + std::to_string(bad) + " bad samples in all)");
+  }
+  return sig;
+}
+
+BoardClock TrueClocks::Of(const std::string& board) const {
+  if (!present) return BoardClock{board, 0, 0};
+  for (const BoardClock& c : boards)
+    if (c.name == board) return c;
+  throw TrialLogError(file + ": error: no clock for board '" + board + "'");
+}
+
+TrueClocks ReadTrueClocks(const std::string& dir) {
+  TrueClocks t;
+  const std::string path = dir + "/truth/clocks.yaml";
+  if (!fs::exists(path)) return t;
+  std::vector<std::string> errors;
+  if (!ReadYaml(path, t, errors)) throw TrialLogError(Join(errors));
+  std::set<std::string> names;
+  for (size_t b = 0; b < t.boards.size(); ++b)
+    if (!names.insert(t.boards[b].name).second)
+      errors.push_back(EntryPosition(path, "boards", b) + ": error: boards[" + std::to_string(b) +
+                       "].name: duplicate board '" + t.boards[b].name + "'");
+  if (!errors.empty()) throw TrialLogError(Join(errors));
+  t.present = true;
+  t.file = path;
+  return t;
+}
+
+SampleRange IntervalSamples(const Signal& s, const BoardClock& clock, double t0_s, double t1_s) {
+  const auto n = static_cast<int64_t>(s.samples.size());
+  if (!(t1_s > t0_s) || n == 0) return {};
+  // Sample k is inside when RobotTime(k) >= t0, i.e. k >= SampleIndex(t0) (time is increasing).
+  const double k0 = std::ceil(clock.SampleIndex(t0_s, s.rate_hz) - 1e-9);
+  const double k1 = std::ceil(clock.SampleIndex(t1_s, s.rate_hz) - 1e-9);
+  SampleRange r;
+  r.begin = static_cast<int64_t>(std::clamp(k0, 0.0, static_cast<double>(n)));
+  r.end = static_cast<int64_t>(std::clamp(k1, 0.0, static_cast<double>(n)));
+  if (r.end < r.begin) r.end = r.begin;
+  return r;
+}
+
+std::vector<float> ExtractInterval(const Signal& s, const BoardClock& clock, double t0_s,
+                                   double t1_s) {
+  const SampleRange r = IntervalSamples(s, clock, t0_s, t1_s);
+  return std::vector<float>(s.samples.begin() + r.begin, s.samples.begin() + r.end);
+}
+
+void WriteSignalWav(const std::string& path, const std::vector<float>& samples, double rate_hz) {
+  if (!(rate_hz >= 1 && rate_hz == std::round(rate_hz) && rate_hz < 2e9))
+    throw std::runtime_error(path + ": error: rate_hz must be a whole number of Hz, got " +
+                             FormatNumber(rate_hz));
+  for (size_t k = 0; k < samples.size(); ++k)
+    if (!std::isfinite(samples[k]) || std::fabs(samples[k]) > 1.0f)
+      throw std::runtime_error(path + ": error: sample " + std::to_string(k) + " is " +
+                               FormatNumber(samples[k]) + " (must be finite with |v| <= 1)");
+  SF_INFO info{};
+  info.samplerate = static_cast<int>(rate_hz);
+  info.channels = 1;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
+  SndfilePtr f(sf_open(path.c_str(), SFM_WRITE, &info));
+  if (!f) throw std::runtime_error(path + ": error: cannot write WAV: " + sf_strerror(nullptr));
+  const auto n = static_cast<sf_count_t>(samples.size());
+  if (sf_writef_float(f.get(), samples.data(), n) != n)
+    throw std::runtime_error(path + ": error: cannot write WAV: " + sf_strerror(f.get()));
+  if (sf_close(f.release()) != 0) throw std::runtime_error(path + ": error: cannot close WAV");
+}
+
+}  // namespace lagr::perception

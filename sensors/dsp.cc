@@ -1,0 +1,128 @@
+#include "sensors/dsp.h"
+
+#include <algorithm>
+
+namespace lagr::sensors::dsp {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+Biquad Normalised(double b0, double b1, double b2, double a0, double a1, double a2) {
+  Biquad q;
+  q.b0 = b0 / a0, q.b1 = b1 / a0, q.b2 = b2 / a0, q.a1 = a1 / a0, q.a2 = a2 / a0;
+  return q;
+}
+
+double BesselI0(double x) {
+  double s = 1, t = 1;
+  for (int k = 1; k < 30; ++k) {
+    t *= (x / (2 * k)) * (x / (2 * k));
+    s += t;
+  }
+  return s;
+}
+}  // namespace
+
+Biquad Biquad::LowPass(double fs, double f, double q) {
+  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w), a = std::sin(w) / (2 * q);
+  return Normalised((1 - c) / 2, 1 - c, (1 - c) / 2, 1 + a, -2 * c, 1 - a);
+}
+Biquad Biquad::HighPass(double fs, double f, double q) {
+  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w), a = std::sin(w) / (2 * q);
+  return Normalised((1 + c) / 2, -(1 + c), (1 + c) / 2, 1 + a, -2 * c, 1 - a);
+}
+Biquad Biquad::BandPass(double fs, double f, double q) {
+  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w), a = std::sin(w) / (2 * q);
+  return Normalised(a, 0, -a, 1 + a, -2 * c, 1 - a);
+}
+Biquad Biquad::Peak(double fs, double f, double q, double gain_db) {
+  const double A = std::pow(10, gain_db / 40);
+  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w), a = std::sin(w) / (2 * q);
+  return Normalised(1 + a * A, -2 * c, 1 - a * A, 1 + a / A, -2 * c, 1 - a / A);
+}
+Biquad Biquad::LowPass1(double fs, double f) {
+  const double k = std::tan(kPi * std::min(f, 0.49 * fs) / fs);
+  Biquad q;
+  q.b0 = q.b1 = k / (1 + k);
+  q.a1 = (k - 1) / (k + 1);
+  return q;
+}
+Biquad Biquad::HighPass1(double fs, double f) {
+  const double k = std::tan(kPi * std::min(f, 0.49 * fs) / fs);
+  Biquad q;
+  q.b0 = 1 / (1 + k);
+  q.b1 = -q.b0;
+  q.a1 = (k - 1) / (k + 1);
+  return q;
+}
+
+void Chain::AddButterworthLowPass(double fs, double f, int order) {
+  for (int k = 0; k < order / 2; ++k) {
+    const double q = 1.0 / (2 * std::sin(kPi * (2 * k + 1) / (2.0 * order)));
+    Add(Biquad::LowPass(fs, f, q));
+  }
+  if (order % 2) Add(Biquad::LowPass1(fs, f));
+}
+void Chain::AddButterworthHighPass(double fs, double f, int order) {
+  for (int k = 0; k < order / 2; ++k) {
+    const double q = 1.0 / (2 * std::sin(kPi * (2 * k + 1) / (2.0 * order)));
+    Add(Biquad::HighPass(fs, f, q));
+  }
+  if (order % 2) Add(Biquad::HighPass1(fs, f));
+}
+
+ModalBank::ModalBank(double fs, double f0, double spacing, int modes, double eta, double gain) {
+  for (int k = 0; k < modes; ++k) {
+    const double f = f0 + k * spacing * (1 + 0.07 * k);  // slightly stretched like a plate
+    if (f >= 0.45 * fs) break;
+    m_.push_back(Biquad::BandPass(fs, f, 1.0 / eta));
+    g_.push_back(gain / (1 + k));
+  }
+}
+
+SincInterpolator::SincInterpolator(double cutoff, int half_taps, int phases)
+    : cutoff_(cutoff), phases_(phases) {
+  // The kernel's zero crossings are 1 / (2 cutoff) input samples apart.
+  reach_ = static_cast<int>(std::ceil(half_taps / (2 * cutoff)));
+  const int taps = 2 * reach_;
+  // Nearest-phase lookup: enough phases for < -70 dB timing error, within a bounded table.
+  if (phases_ <= 0) phases_ = std::clamp(4 * 1024 * 1024 / taps, 64, 2048);
+  const double beta = 8.0;
+  table_.assign(static_cast<size_t>(phases_ + 1) * taps, 0.f);
+  for (int ph = 0; ph <= phases_; ++ph) {
+    const double frac = static_cast<double>(ph) / phases_;
+    double sum = 0;
+    std::vector<double> k(taps);
+    for (int t = 0; t < taps; ++t) {
+      const double d = (t - reach_ + 1) - frac;  // distance from the position, in input samples
+      const double u = d / reach_;
+      if (std::abs(u) >= 1) continue;
+      const double x = 2 * cutoff * d;
+      const double sinc = std::abs(x) < 1e-12 ? 1.0 : std::sin(kPi * x) / (kPi * x);
+      k[t] = 2 * cutoff * sinc * BesselI0(beta * std::sqrt(1 - u * u)) / BesselI0(beta);
+      sum += k[t];
+    }
+    for (int t = 0; t < taps; ++t)
+      table_[static_cast<size_t>(ph) * taps + t] = static_cast<float>(sum > 0 ? k[t] / sum : 0);
+  }
+}
+
+double SincInterpolator::At(const float* x, long n, double pos) const {
+  const long base = static_cast<long>(std::floor(pos));
+  const int ph = static_cast<int>(std::lround((pos - base) * phases_));
+  const int taps = 2 * reach_;
+  const float* k = &table_[static_cast<size_t>(ph) * taps];
+  const long first = base - reach_ + 1;
+  float acc = 0;
+  if (first >= 0 && first + taps <= n) {
+    const float* xp = x + first;
+    for (int t = 0; t < taps; ++t) acc += xp[t] * k[t];
+  } else {
+    for (int t = 0; t < taps; ++t) {
+      const long i = first + t;
+      if (i >= 0 && i < n) acc += x[i] * k[t];
+    }
+  }
+  return acc;
+}
+
+}  // namespace lagr::sensors::dsp

@@ -1,0 +1,84 @@
+#pragma once
+// Small DSP building blocks for the signal models: biquads (RBJ cookbook designs), Butterworth
+// cascades, modal resonator banks, and a windowed-sinc resampler for arbitrary (drifting) rates.
+#include <cmath>
+#include <vector>
+
+namespace lagr::sensors::dsp {
+
+/// Direct-form-II-transposed biquad.
+struct Biquad {
+  double b0 = 1, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
+  double z1 = 0, z2 = 0;
+  double Step(double x) {
+    const double y = b0 * x + z1;
+    z1 = b1 * x - a1 * y + z2;
+    z2 = b2 * x - a2 * y;
+    return y;
+  }
+  static Biquad LowPass(double fs, double f, double q);
+  static Biquad HighPass(double fs, double f, double q);
+  static Biquad BandPass(double fs, double f, double q);  ///< 0 dB peak gain
+  static Biquad Peak(double fs, double f, double q, double gain_db);
+  /// First-order sections as biquads (b2 = a2 = 0).
+  static Biquad LowPass1(double fs, double f);
+  static Biquad HighPass1(double fs, double f);
+};
+
+/// A cascade of biquads.
+class Chain {
+ public:
+  void Add(const Biquad& b) { s_.push_back(b); }
+  /// Butterworth low-pass of `order` at f (-3 dB), as biquads plus a first-order section.
+  void AddButterworthLowPass(double fs, double f, int order);
+  void AddButterworthHighPass(double fs, double f, int order);
+  double Step(double x) {
+    for (auto& b : s_) x = b.Step(x);
+    return x;
+  }
+  void Process(double* x, size_t n) {
+    for (auto& b : s_)
+      for (size_t i = 0; i < n; ++i) x[i] = b.Step(x[i]);
+  }
+  bool empty() const { return s_.empty(); }
+
+ private:
+  std::vector<Biquad> s_;
+};
+
+/// A bank of parallel modal resonators y = sum g_k * BP_k(x): the ringing of a panel or mast.
+class ModalBank {
+ public:
+  /// Modes at f0, f0 + spacing, ... with loss factor eta (Q = 1/eta), gains falling as 1/k.
+  ModalBank(double fs, double f0, double spacing, int modes, double eta, double gain);
+  ModalBank() = default;
+  double Step(double x) {
+    double y = 0;
+    for (size_t k = 0; k < m_.size(); ++k) y += g_[k] * m_[k].Step(x);
+    return y;
+  }
+
+ private:
+  std::vector<Biquad> m_;
+  std::vector<double> g_;
+};
+
+/// Windowed-sinc (Kaiser) interpolation of a uniformly sampled stream at arbitrary positions,
+/// band-limited to `cutoff` (a fraction of the input rate, < 0.5).
+class SincInterpolator {
+ public:
+  /// `half_taps` zero crossings of the (scaled) kernel on each side; `phases` <= 0 picks a
+  /// table size for < -70 dB timing error.
+  SincInterpolator(double cutoff, int half_taps = 12, int phases = 0);
+  /// Value at fractional input index `pos` of `x` (indices outside [0, n) read as 0).
+  double At(const float* x, long n, double pos) const;
+  /// Input samples needed on each side of a position.
+  int reach() const { return reach_; }
+
+ private:
+  double cutoff_;
+  int reach_, phases_;
+  std::vector<float> table_;  // (phases + 1) x (2 * reach) taps
+};
+
+}  // namespace lagr::sensors::dsp

@@ -1,0 +1,731 @@
+#include "sensors/proprio_synth.h"
+
+#include <sndfile.h>
+
+#include <algorithm>
+#include <barrier>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+#include "scenarios/rng.h"
+#include "sensors/dsp.h"
+
+namespace lagr::sensors {
+namespace {
+
+using scenarios::Rng;
+using scenarios::TerrainClass;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kG = 9.81;
+const double kSqrt12 = std::sqrt(12.0);
+
+double Db(double db) { return std::pow(10.0, db / 20.0); }
+
+/// A decaying sinusoid: one texture, contact or snap event.
+struct Ring {
+  double re, im, cr, ci, decay;  // phasor, its per-sample rotation and decay
+  double amp;
+  int64_t start;
+};
+
+/// Active decaying events, rendered into a block.
+class RingBank {
+ public:
+  void Add(int64_t at, double amp, double freq, double decay_s, double fs) {
+    const double w = 2 * kPi * freq / fs;
+    rings_.push_back({1.0, 0.0, std::cos(w), std::sin(w), std::exp(-1.0 / (decay_s * fs)), amp, at});
+  }
+  /// Adds the events' output over master samples [j0, j0 + n) to out.
+  void Render(int64_t j0, size_t n, double* out) {
+    size_t keep = 0;
+    for (auto& r : rings_) {
+      for (size_t i = 0; i < n; ++i) {
+        if (j0 + static_cast<int64_t>(i) < r.start) continue;
+        out[i] += r.amp * r.im;
+        const double re = r.re * r.cr - r.im * r.ci, im = r.re * r.ci + r.im * r.cr;
+        r.re = re * r.decay, r.im = im * r.decay;
+      }
+      if (std::abs(r.re) + std::abs(r.im) > 1e-4) rings_[keep++] = r;
+    }
+    rings_.resize(keep);
+  }
+
+ private:
+  std::vector<Ring> rings_;
+};
+
+/// A half-sine force pulse (mallet bang).
+double HalfSine(double t, double width) {
+  return (t >= 0 && t < width) ? std::sin(kPi * t / width) : 0.0;
+}
+
+/// Band-limited noise source with a per-sample gain.
+class BandNoise {
+ public:
+  BandNoise(double fs, double lo, double hi, Rng rng) : rng_(rng) {
+    hp_.AddButterworthHighPass(fs, lo, 2);
+    lp_.AddButterworthLowPass(fs, std::min(hi, 0.45 * fs), 2);
+    // Normalise to unit rms for white input: bandwidth over Nyquist.
+    norm_ = 1.0 / std::sqrt(std::max(1e-6, (std::min(hi, 0.45 * fs) - lo) / (fs / 2)));
+  }
+  double Step() { return norm_ * lp_.Step(hp_.Step(std::sqrt(12.0) * (rng_.Uniform() - 0.5))); }
+
+ private:
+  Rng rng_;
+  dsp::Chain hp_, lp_;
+  double norm_;
+};
+
+/// The timeline sampled at arbitrary robot times (linear interpolation; constant outside).
+struct TimelineView {
+  const sim::Timeline& tl;
+  double Pos(double t) const {
+    const double p = t / tl.dt;
+    return std::clamp(p, 0.0, static_cast<double>(tl.samples.size() - 1));
+  }
+  template <class F>
+  double Lerp(double t, F&& get) const {
+    const double p = Pos(t);
+    const size_t i = static_cast<size_t>(p);
+    const size_t k = std::min(i + 1, tl.samples.size() - 1);
+    const double f = p - i;
+    return (1 - f) * get(tl.samples[i]) + f * get(tl.samples[k]);
+  }
+  const sim::StateSample& Near(double t) const {
+    return tl.samples[static_cast<size_t>(std::lround(Pos(t)))];
+  }
+};
+
+/// One air path: a source position seen from a microphone, direct and ground-reflected.
+struct AirPath {
+  double gain_direct, delay_direct;  // delay in master samples
+  double gain_image, delay_image;
+};
+
+/// Streams of the source signals kept with a history so that air paths can read them delayed.
+class DelayStream {
+ public:
+  explicit DelayStream(size_t history) : hist_(history) {}
+  void Begin(size_t n) {
+    // Keep the last `hist_` samples in front of the new block.
+    if (buf_.size() > hist_) buf_.erase(buf_.begin(), buf_.end() - hist_);
+    if (buf_.size() < hist_) buf_.insert(buf_.begin(), hist_ - buf_.size(), 0.0);
+    buf_.resize(hist_ + n, 0.0);
+    std::fill(buf_.begin() + hist_, buf_.end(), 0.0);
+  }
+  double* block() { return buf_.data() + hist_; }
+  /// Value `delay` samples (fractional) before block sample i.
+  double Delayed(size_t i, double delay) const {
+    const double p = static_cast<double>(hist_ + i) - delay;
+    const size_t a = static_cast<size_t>(p);
+    const double f = p - a;
+    return (1 - f) * buf_[a] + f * buf_[std::min(a + 1, buf_.size() - 1)];
+  }
+
+ private:
+  size_t hist_;
+  std::vector<double> buf_;
+};
+
+enum AirSource { kAirWheelL, kAirWheelR, kAirBumper, kAirMotorL, kAirMotorR, kAirMalletBumper,
+                 kAirMalletAxle, kNumAirSources };
+
+struct MountState {
+  std::string name;
+  std::string structure;
+  bool axle = false;
+  int side = 0;  // for axle mounts: 0 left, 1 right
+  scenarios::Vec3 pos;
+  std::vector<AirPath> air;  // per AirSource
+  dsp::ModalBank panel, mast;
+  dsp::Chain rigid_lp2[3];   // smooths the 500 Hz rigid-body signal
+  Rng wind_rng{0, "unused"};
+  dsp::Chain wind_lp;
+  std::vector<double> a[3];  // block: fwd, lat, up (g) — solid
+  std::vector<double> p;     // block: pressure (Pa) — air
+  std::vector<double> grav[3];  // block: static gravity part of the specific force (g)
+};
+
+/// Output file of one sensor (libsndfile; float WAV).
+class WavOut {
+ public:
+  WavOut(const std::string& path, int rate) : path_(path) {
+    SF_INFO info{};
+    info.samplerate = rate;
+    info.channels = 1;
+    info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
+    f_ = sf_open(path.c_str(), SFM_WRITE, &info);
+    if (!f_) throw std::runtime_error("cannot create " + path + ": " + sf_strerror(nullptr));
+    // No PEAK chunk: it carries a time stamp, and the files must be byte-reproducible.
+    sf_command(f_, SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);
+  }
+  ~WavOut() {
+    if (f_) sf_close(f_);
+  }
+  void Write(const std::vector<float>& x) {
+    if (x.empty()) return;
+    if (sf_write_float(f_, x.data(), static_cast<sf_count_t>(x.size())) != static_cast<sf_count_t>(x.size()))
+      throw std::runtime_error("cannot write " + path_ + ": " + sf_strerror(f_));
+  }
+  void Close() {
+    if (f_ && sf_close(f_) != 0) throw std::runtime_error("cannot close " + path_);
+    f_ = nullptr;
+  }
+
+ private:
+  std::string path_;
+  SNDFILE* f_ = nullptr;
+};
+
+struct SensorState {
+  const scenarios::SensorSpec* spec;
+  const scenarios::SensorTypeSpec* type;
+  const scenarios::BoardSpec* board;
+  int mount;
+  bool air;
+  double axis[3];
+  double bandwidth, range, gain, noise_rms;
+  dsp::Chain chain;
+  Rng noise{0, "unused"};
+  Rng dither{0, "unused"};
+  std::shared_ptr<const dsp::SincInterpolator> interp;  // shared by the sensors of a board
+  std::vector<float> hist;  // master-rate conditioned signal, from master index hist_start
+  int64_t hist_start = 0;
+  int64_t next_k = 0, total_k = 0;
+  double lsb;
+  std::unique_ptr<WavOut> out;
+  SignalStats stats;
+  double sum_sq = 0;
+};
+
+}  // namespace
+
+ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::SuiteSpec& suite,
+                                const sim::Timeline& tl,
+                                const std::string& dir, int threads,
+                                const std::function<void(double, double)>& progress) {
+  namespace fs = std::filesystem;
+  const auto& pm = sc.proprio;
+  const double fm = pm.master_rate_hz;
+  for (const auto& b : suite.boards)
+    if (b.rate_hz > fm)
+      throw std::runtime_error("board '" + b.name + "' samples at " + scenarios::FormatNumber(b.rate_hz) +
+                               " Hz, above proprio.master_rate_hz = " + scenarios::FormatNumber(fm) + " Hz");
+  if (tl.samples.empty()) throw std::runtime_error("empty timeline");
+  fs::create_directories(dir);
+  const TimelineView tv{tl};
+  const double t_end = tl.samples.back().t;
+  const auto& veh = sc.vehicle;
+  const uint64_t seed = sc.seed;
+
+  // Robot-time span every board records: sample 0 of a board is at board time 0.
+  double t0 = 0;
+  for (const auto& b : suite.boards)
+    t0 = std::min(t0, -b.clock_offset_s / (1 + b.clock_drift_ppm * 1e-6));
+  t0 -= 0.05;
+  const int64_t n_master = static_cast<int64_t>(std::ceil((t_end - t0) * fm)) + 1;
+  const size_t B = static_cast<size_t>(std::lround(pm.block_s * fm));
+
+  // ---- Mounts ----
+  std::vector<MountState> mounts;
+  auto mount_index = [&](const std::string& name) {
+    for (size_t i = 0; i < mounts.size(); ++i)
+      if (mounts[i].name == name) return static_cast<int>(i);
+    for (const auto& m : veh.mounts) {
+      if (m.name != name) continue;
+      MountState ms;
+      ms.name = m.name;
+      ms.structure = m.structure;
+      ms.axle = m.structure == "axle";
+      ms.side = m.body == "axle_right" ? 1 : 0;
+      ms.pos = m.pos_m;
+      mounts.push_back(std::move(ms));
+      return static_cast<int>(mounts.size() - 1);
+    }
+    throw std::runtime_error("suite names an unknown mount site '" + name + "'");
+  };
+
+  // ---- Sensors ----
+  std::vector<SensorState> sensors(suite.sensors.size());
+  std::map<std::string, std::shared_ptr<const dsp::SincInterpolator>> board_interp;
+  for (size_t i = 0; i < suite.sensors.size(); ++i) {
+    auto& s = sensors[i];
+    s.spec = &suite.sensors[i];
+    s.type = &suite.Type(s.spec->type);
+    s.board = &suite.Board(s.spec->board);
+    s.mount = mount_index(s.spec->mount);
+    s.air = s.type->medium == "air";
+    const double n = std::sqrt(s.spec->axis[0] * s.spec->axis[0] + s.spec->axis[1] * s.spec->axis[1] +
+                               s.spec->axis[2] * s.spec->axis[2]);
+    for (int k = 0; k < 3; ++k) s.axis[k] = s.spec->axis[k] / n;
+    s.bandwidth = s.spec->bandwidth_hz > 0 ? s.spec->bandwidth_hz : s.type->bandwidth_hz;
+    s.range = s.spec->range > 0 ? s.spec->range : s.type->range;
+    s.gain = s.spec->gain > 0 ? s.spec->gain : s.type->gain;
+    s.noise_rms = s.type->noise_density * std::sqrt(fm / 2);
+    if (s.type->highpass_hz > 0) s.chain.AddButterworthHighPass(fm, s.type->highpass_hz, 2);
+    if (s.type->resonance_hz > 0) s.chain.Add(dsp::Biquad::Peak(fm, s.type->resonance_hz, s.type->resonance_q, 12.0));
+    s.chain.AddButterworthLowPass(fm, s.bandwidth, s.type->lowpass_order);
+    s.noise = Rng(seed, "proprio.sensor_noise." + s.spec->name);
+    s.dither = Rng(seed, "proprio.quantisation." + s.spec->name);
+    const double rate = s.board->rate_hz;
+    auto& shared = board_interp[s.board->name];
+    if (!shared) shared = std::make_shared<dsp::SincInterpolator>(std::min(0.45 * rate, 0.45 * fm) / fm, 12);
+    s.interp = shared;
+    const double d = 1 + s.board->clock_drift_ppm * 1e-6;
+    s.total_k = static_cast<int64_t>(std::floor((s.board->clock_offset_s + d * t_end) * rate));
+    s.lsb = 2 * s.range / std::pow(2.0, s.board->bits);
+    s.out = std::make_unique<WavOut>((fs::path(dir) / (s.spec->name + ".wav")).string(),
+                                     static_cast<int>(std::lround(rate)));
+    s.stats.name = s.spec->name;
+    s.stats.rate_hz = rate;
+  }
+
+  // Air paths and structural filters per mount.
+  const double hb = 0.5 * (veh.bumper_z_m[0] + veh.bumper_z_m[1]);
+  const scenarios::Vec3 src_pos[kNumAirSources] = {
+      {0, veh.wheel_track_m / 2, 0.01},
+      {0, -veh.wheel_track_m / 2, 0.01},
+      {veh.bumper_front_x_m, 0, hb},
+      {-0.05, 0.22, 0.22},
+      {-0.05, -0.22, 0.22},
+      {0.36, 0, 0.26},
+      {0.0, 0.24, 0.195}};
+  for (size_t i = 0; i < veh.mounts.size(); ++i) {
+    for (auto& m : mounts) {
+      if (m.name != veh.mounts[i].name) continue;
+      for (int s = 0; s < kNumAirSources; ++s) {
+        const auto& q = src_pos[s];
+        const double dx = m.pos[0] - q[0], dy = m.pos[1] - q[1];
+        const double r = std::max(0.05, std::sqrt(dx * dx + dy * dy + (m.pos[2] - q[2]) * (m.pos[2] - q[2])));
+        const double ri = std::sqrt(dx * dx + dy * dy + (m.pos[2] + q[2]) * (m.pos[2] + q[2]));
+        m.air.push_back({1.0 / r, r / pm.air.speed_of_sound_mps * fm, 1.0 / ri,
+                         ri / pm.air.speed_of_sound_mps * fm});
+      }
+      const auto& st = pm.structure;
+      m.panel = dsp::ModalBank(fm, st.bumper_mode_hz, st.mode_spacing_hz, st.modes, st.loss_factor, 1.0);
+      m.mast = dsp::ModalBank(fm, st.mast_mode_hz, st.mast_mode_hz * 2.7, 2, st.mast_loss_factor, 1.0);
+      for (auto& c : m.rigid_lp2) c.AddButterworthLowPass(fm, 150.0, 2);
+      m.wind_rng = Rng(seed, "proprio.wind." + m.name);
+      m.wind_lp.AddButterworthLowPass(fm, 120.0, 2);
+      for (auto& a : m.a) a.assign(B, 0.0);
+      for (auto& g : m.grav) g.assign(B, 0.0);
+      m.p.assign(B, 0.0);
+    }
+  }
+
+  // ---- Sources ----
+  const auto& st = pm.structure;
+  const double iso = Db(st.isolation_db), cross = Db(st.cross_db);
+  const double rough = sc.locale.terrain.roughness_scale, moist = sc.locale.terrain.moisture;
+  struct WheelSrc {
+    Rng noise{0, "unused"}, events{0, "unused"};
+    dsp::Biquad tex_lp[3];   // spatial corner, per class, re-designed per block
+    dsp::Chain cushion[3];
+    double state[3] = {0, 0, 0};
+    double weight[3] = {1, 0, 0};
+    double next_joint_s = 0;
+    RingBank rings;
+    std::vector<double> tex, mesh;
+  } wheel[2];
+  for (int w = 0; w < 2; ++w) {
+    wheel[w].noise = Rng(seed, "proprio.texture", w);
+    wheel[w].events = Rng(seed, "proprio.texture_events", w);
+    for (int c = 0; c < 3; ++c) {
+      const auto& tx = pm.Texture(c);
+      if (tx.cushion_hz > 0) wheel[w].cushion[c].AddButterworthLowPass(fm, tx.cushion_hz, 2);
+    }
+    wheel[w].next_joint_s = pm.pavement.joint_spacing_m * wheel[w].events.Uniform(0.3, 1.0);
+    wheel[w].tex.assign(B, 0.0);
+    wheel[w].mesh.assign(B, 0.0);
+  }
+  RingBank bumper_rings, bumper_air_rings, mallet_air_bumper, mallet_air_axle;
+  std::vector<std::pair<double, bool>> mallets;  // time, at the bumper suite
+  for (const auto& e : tl.events)
+    if (e.kind == "mallet") mallets.push_back({e.t, e.detail == "bumper-suite"});
+  dsp::Chain bump_hp_fwd, bump_hp_up;  // contact forces above the rigid-body band
+  bump_hp_fwd.AddButterworthHighPass(fm, 30.0, 2);
+  bump_hp_up.AddButterworthHighPass(fm, 30.0, 2);
+  Rng veg_rng(seed, "proprio.vegetation_events");
+  BandNoise scrape_noise[3] = {BandNoise(fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1], Rng(seed, "proprio.scrape", 0)),
+                               BandNoise(fm, pm.bramble.scrape_hz[0], pm.bramble.scrape_hz[1], Rng(seed, "proprio.scrape", 1)),
+                               BandNoise(fm, pm.bush.scrape_hz[0], pm.bush.scrape_hz[1], Rng(seed, "proprio.scrape", 2))};
+  BandNoise rustle_air[3] = {BandNoise(fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1], Rng(seed, "proprio.rustle", 0)),
+                             BandNoise(fm, pm.bramble.scrape_hz[0], pm.bramble.scrape_hz[1], Rng(seed, "proprio.rustle", 1)),
+                             BandNoise(fm, pm.bush.scrape_hz[0], pm.bush.scrape_hz[1], Rng(seed, "proprio.rustle", 2))};
+  auto veg_spec = [&](int cls) -> const scenarios::VegetationSoundSpec& {
+    return cls == static_cast<int>(TerrainClass::kVegSoft) ? pm.veg_soft
+           : cls == static_cast<int>(TerrainClass::kBush)  ? pm.bush
+                                                            : pm.bramble;
+  };
+  auto veg_slot = [](int cls) {
+    return cls == static_cast<int>(TerrainClass::kVegSoft) ? 0 : cls == static_cast<int>(TerrainClass::kBush) ? 2 : 1;
+  };
+  // Ambient: pink noise (Voss-McCartney-like sum of octave-held values, then smoothed).
+  Rng amb_rng(seed, "proprio.ambient");
+  dsp::Chain amb_shape;
+  amb_shape.Add(dsp::Biquad::LowPass1(fm, 400.0));
+  amb_shape.AddButterworthHighPass(fm, 30.0, 2);
+  const double amb_gain = pm.air.ambient_pa / std::sqrt(400.0 * kPi / 2 / (fm / 2));
+  const double wind_rms = 20e-6 * Db(40 * std::log10(std::max(0.1, pm.air.wind_mps)) + 15 + pm.air.wind_screen_db);
+  const double wind_gain = wind_rms / std::sqrt(120.0 / (fm / 2));
+
+  // Timeline events in time order, consumed block by block.
+  size_t ev_next = 0;
+  std::vector<const sim::Event*> events;
+  for (const auto& e : tl.events) events.push_back(&e);
+  double prev_bumper = 0;
+
+  DelayStream air_src[kNumAirSources] = {DelayStream(1024), DelayStream(1024), DelayStream(1024), DelayStream(1024),
+                                         DelayStream(1024), DelayStream(1024), DelayStream(1024)};
+  std::vector<double> bump_fwd(B), bump_up(B), bump_hf(B), bump_up_hf(B), axle_mallet(B);
+
+  const int nthreads = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
+                                                 static_cast<int>(sensors.size())));
+  std::vector<double> t_block(B);
+
+  // Per-sensor processing of one block (independent of the other sensors).
+  auto process_sensor = [&](SensorState& s, int64_t j0, size_t n, bool last) {
+    const MountState& m = mounts[s.mount];
+    // Conditioned signal at the master rate.
+    const size_t old = s.hist.size();
+    s.hist.resize(old + n);
+    for (size_t i = 0; i < n; ++i) {
+      double x;
+      if (s.air) {
+        x = m.p[i];
+      } else {
+        x = 0;
+        for (int k = 0; k < 3; ++k) {
+          x += s.axis[k] * m.a[k][i];
+          if (s.type->remove_gravity) x -= s.axis[k] * m.grav[k][i];
+        }
+      }
+      // Uniform white noise of the same rms: Gaussian after the sensor's own filtering.
+      x += s.noise_rms * kSqrt12 * (s.noise.Uniform() - 0.5);
+      s.hist[old + i] = static_cast<float>(s.gain * s.chain.Step(x));
+    }
+    // Output samples whose kernel lies within the conditioned history.
+    const double rate = s.board->rate_hz, d = 1 + s.board->clock_drift_ppm * 1e-6;
+    const int64_t have_end = j0 + static_cast<int64_t>(n);
+    std::vector<float> out;
+    while (s.next_k < s.total_k) {
+      const double t = (s.next_k / rate - s.board->clock_offset_s) / d;
+      const double pos = (t - t0) * fm;
+      if (!last && pos + s.interp->reach() + 1 >= static_cast<double>(have_end)) break;
+      double y = s.interp->At(s.hist.data(), static_cast<long>(s.hist.size()), pos - s.hist_start);
+      if (std::abs(y) >= s.range) {
+        ++s.stats.clipped;
+        y = y > 0 ? s.range : -s.range;
+      }
+      // Quantise with a triangular dither of one LSB.
+      y = s.lsb * std::round(y / s.lsb + (s.dither.Uniform() - s.dither.Uniform()));
+      y = std::clamp(y, -s.range, s.range) / s.range;
+      s.sum_sq += y * y;
+      out.push_back(static_cast<float>(y));
+      ++s.next_k;
+    }
+    s.out->Write(out);
+    s.stats.samples += static_cast<int64_t>(out.size());
+    // Drop history no output will need again.
+    const double t_next = (s.next_k / rate - s.board->clock_offset_s) / d;
+    const int64_t need = static_cast<int64_t>(std::floor((t_next - t0) * fm)) - s.interp->reach() - 2;
+    if (need > s.hist_start) {
+      const size_t drop = static_cast<size_t>(std::min<int64_t>(need - s.hist_start, static_cast<int64_t>(s.hist.size())));
+      s.hist.erase(s.hist.begin(), s.hist.begin() + static_cast<long>(drop));
+      s.hist_start += static_cast<int64_t>(drop);
+    }
+  };
+
+  // Worker threads take a fixed share of the sensors each block; results are thread-count
+  // independent because every sensor owns its state and random streams.
+  int64_t cur_j0 = 0;
+  size_t cur_n = 0;
+  bool cur_last = false, stop = false;
+  std::barrier sync(nthreads);
+  std::vector<std::exception_ptr> errors(nthreads);
+  auto work = [&](int w) {
+    while (true) {
+      sync.arrive_and_wait();  // block ready
+      if (stop) return;
+      try {
+        for (size_t i = w; i < sensors.size(); i += nthreads) process_sensor(sensors[i], cur_j0, cur_n, cur_last);
+      } catch (...) {
+        errors[w] = std::current_exception();
+      }
+      sync.arrive_and_wait();  // block done
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < nthreads; ++w) pool.emplace_back(work, w);
+  auto run_sensors = [&](int64_t j0, size_t n, bool last) {
+    cur_j0 = j0, cur_n = n, cur_last = last;
+    sync.arrive_and_wait();
+    try {
+      for (size_t i = 0; i < sensors.size(); i += nthreads) process_sensor(sensors[i], j0, n, last);
+    } catch (...) {
+      errors[0] = std::current_exception();
+    }
+    sync.arrive_and_wait();
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  };
+  struct Joiner {
+    std::vector<std::thread>& pool;
+    bool& stop;
+    std::barrier<>& sync;
+    ~Joiner() {
+      if (pool.empty()) return;
+      stop = true;
+      sync.arrive_and_wait();
+      for (auto& t : pool) t.join();
+    }
+  } joiner{pool, stop, sync};
+
+  const double r = veh.wheel_radius_m;
+  for (int64_t j0 = 0; j0 < n_master; j0 += static_cast<int64_t>(B)) {
+    const size_t n = static_cast<size_t>(std::min<int64_t>(B, n_master - j0));
+    for (size_t i = 0; i < n; ++i) t_block[i] = t0 + (j0 + static_cast<int64_t>(i)) / fm;
+    for (auto& a : air_src) a.Begin(n);
+    std::fill(bump_fwd.begin(), bump_fwd.end(), 0.0);
+    std::fill(bump_up.begin(), bump_up.end(), 0.0);
+    std::fill(bump_hf.begin(), bump_hf.end(), 0.0);
+    std::fill(axle_mallet.begin(), axle_mallet.end(), 0.0);
+
+    // Events of this block.
+    const double tb1 = t0 + (j0 + static_cast<int64_t>(n)) / fm;
+    while (ev_next < events.size() && events[ev_next]->t < tb1) {
+      const sim::Event& e = *events[ev_next++];
+      const int64_t at = static_cast<int64_t>(std::llround((e.t - t0) * fm));
+      const auto cls = scenarios::ParseClass(e.detail);
+      const int ci = cls ? static_cast<int>(*cls) : -1;
+      if (e.kind == "stem_contact" && ci >= 0) {
+        const auto& vs = veg_spec(ci);
+        bumper_rings.Add(at, vs.contact_force_n * veg_rng.Uniform(0.5, 1.5), veg_rng.Uniform(1500, 4000), 0.002, fm);
+        bumper_air_rings.Add(at, vs.snap_air_pa * 0.3 * veg_rng.Uniform(0.3, 1.0), veg_rng.Uniform(2000, 6000), 0.0015, fm);
+      } else if ((e.kind == "stem_snap" || e.kind == "stem_override") && ci >= 0) {
+        const auto& vs = veg_spec(ci);
+        const double k = e.kind == "stem_snap" ? 1.0 : 0.4;
+        bumper_rings.Add(at, k * vs.snap_force_n * std::exp(0.6 * veg_rng.Normal()), veg_rng.Uniform(1200, 6000), 0.0015, fm);
+        bumper_air_rings.Add(at, k * vs.snap_air_pa * std::exp(0.6 * veg_rng.Normal()), veg_rng.Uniform(1500, 7000), 0.0012, fm);
+      } else if (e.kind == "stem_entangle" && ci >= 0) {
+        const auto& vs = veg_spec(ci);
+        bumper_rings.Add(at, 0.5 * vs.snap_force_n, veg_rng.Uniform(300, 800), 0.02, fm);
+      } else if (e.kind == "mallet") {
+        // The force pulse is rendered below from its time; its knock in the air as a ring.
+        if (e.detail == "bumper-suite") mallet_air_bumper.Add(at, 2.0, 900.0, 0.01, fm);
+        else mallet_air_axle.Add(at, 2.0, 650.0, 0.01, fm);
+      }
+    }
+
+    // Per-sample sources.
+    std::vector<double> wheel_air[2] = {std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
+    for (int w = 0; w < 2; ++w) {
+      auto& ws = wheel[w];
+      std::vector<double> ev(n, 0.0);
+      for (size_t i = 0; i < n; ++i) {
+        const double t = t_block[i];
+        const double omega = tv.Lerp(t, [&](const sim::StateSample& s) { return s.wheel_omega[w]; });
+        const double angle = tv.Lerp(t, [&](const sim::StateSample& s) { return s.wheel_angle[w]; });
+        const double torque = tv.Lerp(t, [&](const sim::StateSample& s) { return s.torque[w]; });
+        const sim::StateSample& near = tv.Near(t);
+        const int cls = near.contact[w].cls <= 2 ? near.contact[w].cls : 0;
+        const double v = std::abs(omega) * r;
+        const double speed_gain = v / 0.5;
+        // Class weights follow the class under the wheel within ~20 ms.
+        for (int c = 0; c < 3; ++c) ws.weight[c] += (static_cast<double>(c == cls) - ws.weight[c]) * (1.0 / (0.02 * fm));
+        double tex = 0;
+        const double white = kSqrt12 * (ws.noise.Uniform() - 0.5);
+        for (int c = 0; c < 3; ++c) {
+          if (ws.weight[c] < 1e-4 && c != cls) continue;
+          const auto& tx = pm.Texture(c);
+          const double fc = std::max(1.0, v * tx.corner_cycles_per_m);
+          const double a = std::exp(-2 * kPi * fc / fm);
+          ws.state[c] = a * ws.state[c] + (1 - a) * white;
+          // Unit rms for white input: one-pole variance (1-a)/(1+a).
+          double x = ws.state[c] / std::sqrt((1 - a) / (1 + a));
+          if (!ws.cushion[c].empty()) x = ws.cushion[c].Step(x);
+          tex += ws.weight[c] * tx.force_n * rough * speed_gain * x;
+        }
+        // Texture events: crackle, grit; pavement joints.
+        const auto& tx = pm.Texture(cls);
+        const double ds = v / fm;
+        double rate = tx.event_rate_per_m * (cls == 1 ? std::clamp(1.4 - 0.8 * moist, 0.2, 1.4) : 1.0);
+        if (rate > 0 && ws.events.Uniform() < rate * ds) {
+          const double f = tx.event_hz[0] * std::pow(tx.event_hz[1] / tx.event_hz[0], ws.events.Uniform());
+          ws.rings.Add(j0 + static_cast<int64_t>(i), tx.event_force_n * std::exp(0.8 * ws.events.Normal()), f,
+                       tx.event_decay_s, fm);
+        }
+        const double s_rolled = std::abs(angle) * r;
+        if (pm.pavement.joint_spacing_m > 0 && s_rolled >= ws.next_joint_s) {
+          if (cls == 2) ws.rings.Add(j0 + static_cast<int64_t>(i), pm.pavement.joint_force_n, 650.0, 0.006, fm);
+          ws.next_joint_s += pm.pavement.joint_spacing_m * ws.events.Uniform(0.6, 1.4);
+        }
+        ws.tex[i] = tex;
+        // Gear mesh lines: the mesh phase follows the wheel angle through the gearbox.
+        const double phi = pm.drivetrain.gear_teeth * pm.drivetrain.gear_ratio * angle;
+        const double on = std::clamp(std::abs(omega) / 0.3, 0.0, 1.0);
+        const double amp = on * (pm.drivetrain.mesh_force_n + pm.drivetrain.mesh_force_per_nm * std::abs(torque));
+        ws.mesh[i] = amp * (std::sin(phi) + 0.6 * std::sin(2 * phi + 0.7) + 0.3 * std::sin(3 * phi + 1.9)) *
+                     (1 + 0.25 * std::sin(pm.drivetrain.gear_ratio * angle));
+      }
+      ws.rings.Render(j0, n, ev.data());
+      for (size_t i = 0; i < n; ++i) {
+        ws.tex[i] += ev[i];
+        const int cls = std::min<int>(tv.Near(t_block[i]).contact[w].cls, 2);
+        wheel_air[w][i] = pm.Texture(cls).air_pa * ws.tex[i];
+      }
+    }
+
+    // Bumper: contact forces, scrape noise, events, mallet.
+    for (size_t i = 0; i < n; ++i) {
+      const double t = t_block[i];
+      const sim::StateSample& s = tv.Near(t);
+      const double fb = tv.Lerp(t, [](const sim::StateSample& x) { return x.bumper_force_n; });
+      const double v = std::abs(tv.Lerp(t, [](const sim::StateSample& x) { return x.v_forward; }));
+      double scrape = 0, rustle = 0;
+      if (s.veg_class != sim::kNoClass && s.veg_class != static_cast<uint8_t>(TerrainClass::kTreeBig)) {
+        const int slot = veg_slot(s.veg_class);
+        const auto& vs = veg_spec(s.veg_class);
+        const double stems = s.veg_class == static_cast<uint8_t>(TerrainClass::kBush)
+                                 ? fb / 40.0
+                                 : s.stems_bent + s.stems_scraping + 0.5 * s.stems_entangled;
+        const double level = std::sqrt(std::max(0.0, stems)) * std::min(1.5, v / 0.5);
+        scrape = vs.scrape_force_n * level * scrape_noise[slot].Step();
+        rustle = vs.scrape_air_pa * level * rustle_air[slot].Step();
+        // Bushes: twigs crack as the compression force rises.
+        const double rise = std::max(0.0, (fb - prev_bumper) * fm);
+        if (vs.twig_rate_per_n_s > 0 && veg_rng.Uniform() < vs.twig_rate_per_n_s * rise / fm) {
+          bumper_rings.Add(j0 + static_cast<int64_t>(i), vs.snap_force_n * 0.5 * std::exp(0.5 * veg_rng.Normal()),
+                           veg_rng.Uniform(1000, 5000), 0.002, fm);
+          bumper_air_rings.Add(j0 + static_cast<int64_t>(i), vs.snap_air_pa * 0.5, veg_rng.Uniform(1500, 6000), 0.0015, fm);
+        }
+      }
+      prev_bumper = fb;
+      // Mallet pulses (1 ms half-sine) at their suites.
+      double mallet_b = 0, mallet_a = 0;
+      for (const auto& [tm, at_bumper] : mallets)
+        (at_bumper ? mallet_b : mallet_a) += pm.mallet_force_n * HalfSine(t - tm, 0.001);
+      bump_fwd[i] = fb + scrape + mallet_b * 0.7;
+      bump_up[i] = 0.35 * scrape + mallet_b * 0.7;
+      axle_mallet[i] = mallet_a;
+      air_src[kAirBumper].block()[i] = rustle;
+    }
+    {
+      std::vector<double> rings(n, 0.0), air(n, 0.0);
+      bumper_rings.Render(j0, n, rings.data());
+      bumper_air_rings.Render(j0, n, air.data());
+      mallet_air_bumper.Render(j0, n, air_src[kAirMalletBumper].block());
+      mallet_air_axle.Render(j0, n, air_src[kAirMalletAxle].block());
+      for (size_t i = 0; i < n; ++i) {
+        bump_fwd[i] += rings[i];
+        bump_up[i] += 0.4 * rings[i];
+        air_src[kAirBumper].block()[i] += air[i];
+        // The rigid-body part of the contact forces is in MuJoCo's motion already.
+        bump_hf[i] = bump_hp_fwd.Step(bump_fwd[i]);
+        bump_up_hf[i] = bump_hp_up.Step(bump_up[i]);
+      }
+    }
+    for (int w = 0; w < 2; ++w)
+      for (size_t i = 0; i < n; ++i) {
+        air_src[w == 0 ? kAirWheelL : kAirWheelR].block()[i] = wheel_air[w][i];
+        air_src[w == 0 ? kAirMotorL : kAirMotorR].block()[i] = pm.drivetrain.motor_air_pa * wheel[w].mesh[i];
+      }
+
+    // ---- Mount signals ----
+    for (auto& m : mounts) {
+      const bool any_air = std::any_of(sensors.begin(), sensors.end(), [&](const SensorState& s) {
+        return s.air && &mounts[s.mount] == &m;
+      });
+      const bool any_solid = std::any_of(sensors.begin(), sensors.end(), [&](const SensorState& s) {
+        return !s.air && &mounts[s.mount] == &m;
+      });
+      for (size_t i = 0; i < n; ++i) {
+        const double t = t_block[i];
+        if (any_solid) {
+          // Rigid-body specific force from MuJoCo (V frame, g), smoothed above 150 Hz.
+          const sim::StateSample& s = tv.Near(t);
+          double rigid[3];
+          for (int k = 0; k < 3; ++k)
+            rigid[k] = tv.Lerp(t, [&](const sim::StateSample& x) {
+              return m.axle ? x.acc_axle[m.side][k] : x.acc_v[k];
+            }) / kG;
+          // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
+          const double cr = std::cos(s.roll), sr = std::sin(s.roll), cp = std::cos(s.pitch), sp = std::sin(s.pitch);
+          const double grav[3] = {-sp, sr * cp, cr * cp};
+          const int w = m.side;
+          const double tex = wheel[w].tex[i], tex_other = wheel[1 - w].tex[i];
+          const double mesh = wheel[w].mesh[i];
+          double a[3] = {0, 0, 0};
+          // Direct response of the unsprung axle to the tyre and drivetrain forces.
+          const double axle_up = (tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
+          const double axle_fwd = (0.25 * tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
+          const double axle_lat = 0.15 * (tex_other + 0.3 * mesh) / (st.unsprung_mass_kg * kG);
+          // Chassis: both axles behind the suspension's isolation, plus the bumper's forces.
+          const double ch_up = iso * (wheel[0].tex[i] + wheel[1].tex[i] + 0.5 * (wheel[0].mesh[i] + wheel[1].mesh[i])) /
+                               (st.unsprung_mass_kg * kG);
+          const double bumper_direct = bump_hf[i] / (st.bumper_mass_kg * kG);
+          if (m.structure == "axle") {
+            a[0] = axle_fwd + cross * bumper_direct * 0.6;
+            a[1] = axle_lat;
+            a[2] = axle_up + cross * bumper_direct * 0.3 + axle_mallet[i] / (st.unsprung_mass_kg * kG);
+          } else if (m.structure == "bumper") {
+            // The bumper's panel modes ring under its own contact forces and the chassis vibration.
+            const double ring = m.panel.Step(bumper_direct + 0.5 * ch_up);
+            a[0] = bumper_direct + 3.0 * ring;
+            a[1] = 0.2 * ring + 0.1 * ch_up;
+            a[2] = 0.5 * bump_up_hf[i] / (st.bumper_mass_kg * kG) + ch_up + 1.5 * ring;
+          } else if (m.structure == "mast") {
+            const double sway = m.mast.Step(ch_up + 0.2 * bumper_direct * cross);
+            a[0] = 0.3 * ch_up + 2.0 * sway;
+            a[1] = 1.2 * sway;
+            a[2] = ch_up;
+          } else {
+            a[0] = 0.3 * ch_up + 0.5 * cross * bumper_direct;
+            a[1] = 0.2 * ch_up;
+            a[2] = ch_up;
+          }
+          for (int k = 0; k < 3; ++k) {
+            m.a[k][i] = m.rigid_lp2[k].Step(rigid[k]) + grav[k] + a[k];
+            m.grav[k][i] = grav[k];
+          }
+        }
+        if (any_air) {
+          double p = 0;
+          const sim::StateSample& s = tv.Near(t);
+          const bool hard = s.contact[0].cls == static_cast<uint8_t>(TerrainClass::kPavement);
+          const double refl = hard ? pm.air.ground_reflection_pavement : pm.air.ground_reflection_grass;
+          for (int src = 0; src < kNumAirSources; ++src) {
+            const AirPath& ap = m.air[src];
+            p += ap.gain_direct * air_src[src].Delayed(i, ap.delay_direct) +
+                 refl * ap.gain_image * air_src[src].Delayed(i, ap.delay_image);
+          }
+          m.p[i] = p + wind_gain * m.wind_lp.Step(kSqrt12 * (m.wind_rng.Uniform() - 0.5));
+        }
+      }
+    }
+    // Diffuse ambient sound, the same field at every microphone.
+    for (size_t i = 0; i < n; ++i) {
+      const double amb = amb_gain * amb_shape.Step(kSqrt12 * (amb_rng.Uniform() - 0.5));
+      for (auto& m : mounts) m.p[i] += amb;
+    }
+
+    const bool last = j0 + static_cast<int64_t>(n) >= n_master;
+    run_sensors(j0, n, last);
+    if (progress) progress(std::min(t_end, t_block[n - 1]) - t0, t_end - t0);
+  }
+
+  ProprioResult res;
+  res.master_samples = static_cast<double>(n_master);
+  for (auto& s : sensors) {
+    s.out->Close();
+    s.stats.rms = s.stats.samples ? std::sqrt(s.sum_sq / s.stats.samples) : 0.0;
+    res.signals.push_back(s.stats);
+  }
+  return res;
+}
+
+}  // namespace lagr::sensors

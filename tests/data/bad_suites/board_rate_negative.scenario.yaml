@@ -1,0 +1,3 @@
+# A board with a negative sample rate.
+suite: board_rate_negative.yaml
+locale: {id: x, ground: [{class: grass}], above_ground: {class: bramble}}

@@ -1,0 +1,8 @@
+# A type whose high-pass corner lies above its bandwidth.
+name: small
+boards:
+  - {name: labjack, rate_hz: 12500, bits: 16}
+types:
+  - {name: mems_accel, bandwidth_hz: 500, highpass_hz: 800}
+sensors:
+  - {name: adxl-axle-up, type: mems_accel, mount: axle-suite, board: labjack, axis: [0, 0, 1]}

@@ -1,0 +1,6 @@
+# A suite without its required sensors list.
+name: small
+boards:
+  - {name: labjack, rate_hz: 12500, bits: 16}
+types:
+  - {name: mems_accel, medium: solid, bandwidth_hz: 500, lowpass_order: 1, range: 3, unit: g}

@@ -1,0 +1,8 @@
+# Valid suite; the scenario's vehicle is what is wrong.
+name: small
+boards:
+  - {name: labjack, rate_hz: 12500, bits: 16}
+types:
+  - {name: mems_accel, medium: solid, bandwidth_hz: 500, lowpass_order: 1, range: 3, unit: g}
+sensors:
+  - {name: adxl-roof-up, type: mems_accel, mount: roof, board: labjack}

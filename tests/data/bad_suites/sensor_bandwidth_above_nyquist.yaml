@@ -1,0 +1,9 @@
+# A sensor's bandwidth override (8 kHz) above its board's Nyquist frequency (6.25 kHz).
+name: small
+boards:
+  - {name: labjack, rate_hz: 12500, bits: 16}
+types:
+  - {name: mems_accel, medium: solid, bandwidth_hz: 500, lowpass_order: 1, range: 3, unit: g}
+sensors:
+  - {name: adxl-axle-up, type: mems_accel, mount: axle-suite, board: labjack,
+     bandwidth_hz: 8000}

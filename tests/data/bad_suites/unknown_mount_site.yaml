@@ -1,0 +1,8 @@
+# The suite places a sensor on a mount site the vehicle does not have.
+name: small
+boards:
+  - {name: labjack, rate_hz: 12500, bits: 16}
+types:
+  - {name: mems_accel, medium: solid, bandwidth_hz: 500, lowpass_order: 1, range: 3, unit: g}
+sensors:
+  - {name: adxl-roof-up, type: mems_accel, mount: roof, board: labjack}
