@@ -118,11 +118,11 @@ struct ProprioLog {
 
 /// Reads trial.yaml's `sensors:` and proprio/clocks.yaml of the TrialLog in `dir`, and checks
 /// every signal's WAV header: the file exists and is a complete (not truncated), mono, 32-bit
-/// float WAV at the sensor's rate_hz, holding `samples` samples when trial.yaml gives that; each sensor's board is in proprio/clocks.yaml with the same
-/// rate and lists it, and every signal a board lists is a sensor. A log whose trial.yaml has no
-/// `sensors:` key reads as having none (proprio/clocks.yaml is then not required).
-/// Throws TrialLogError with every problem found, one "file:line:col: error: ..." per line
-/// (YAML problems; WAV problems are "file: error: ...").
+/// float WAV at the sensor's rate_hz, holding `samples` samples when trial.yaml gives that; each
+/// sensor's board is in proprio/clocks.yaml with the same rate and lists it, and every signal a
+/// board lists is a sensor. A log whose trial.yaml has no `sensors:` key reads as having none
+/// (proprio/clocks.yaml is then not required). Throws TrialLogError with every problem found, one
+/// "file:line:col: error: ..." per line (YAML problems; WAV problems are "file: error: ...").
 ProprioLog ReadProprio(const std::string& dir);
 
 /// A signal: full-scale units (sensor output / range), |v| <= 1.

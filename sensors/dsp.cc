@@ -85,7 +85,7 @@ SincInterpolator::SincInterpolator(double cutoff, int half_taps, int phases)
   reach_ = static_cast<int>(std::ceil(half_taps / (2 * cutoff)));
   const int taps = 2 * reach_;
   // Nearest-phase lookup: enough phases for < -70 dB timing error, within a bounded table.
-  if (phases_ <= 0) phases_ = std::clamp(4 * 1024 * 1024 / taps, 64, 2048);
+  if (phases_ <= 0) phases_ = std::clamp(1024 * 1024 / taps, 64, 1024);
   const double beta = 8.0;
   table_.assign(static_cast<size_t>(phases_ + 1) * taps, 0.f);
   for (int ph = 0; ph <= phases_; ++ph) {

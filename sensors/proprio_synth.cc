@@ -3,6 +3,7 @@
 #include <sndfile.h>
 
 #include <algorithm>
+#include <array>
 #include <barrier>
 #include <cmath>
 #include <filesystem>
@@ -327,6 +328,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     dsp::Chain cushion[3];
     double state[3] = {0, 0, 0};
     double weight[3] = {1, 0, 0};
+    double cached_v[3] = {-1, -1, -1}, cached_a[3] = {0, 0, 0}, cached_norm[3] = {1, 1, 1};
     double next_joint_s = 0;
     RingBank rings;
     std::vector<double> tex, mesh;
@@ -386,6 +388,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
   const int nthreads = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
                                                  static_cast<int>(sensors.size())));
   std::vector<double> t_block(B);
+  std::vector<std::array<double, 3>> gravity(B);
 
   // Per-sensor processing of one block (independent of the other sensors).
   auto process_sensor = [&](SensorState& s, int64_t j0, size_t n, bool last) {
@@ -542,11 +545,17 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
         for (int c = 0; c < 3; ++c) {
           if (ws.weight[c] < 1e-4 && c != cls) continue;
           const auto& tx = pm.Texture(c);
-          const double fc = std::max(1.0, v * tx.corner_cycles_per_m);
-          const double a = std::exp(-2 * kPi * fc / fm);
+          if (std::abs(v - ws.cached_v[c]) > 0.002) {
+            // The spatial corner moves with speed; recompute only when the speed has changed.
+            const double fc = std::max(1.0, v * tx.corner_cycles_per_m);
+            ws.cached_v[c] = v;
+            ws.cached_a[c] = std::exp(-2 * kPi * fc / fm);
+            // Unit rms for white input: one-pole variance (1-a)/(1+a).
+            ws.cached_norm[c] = 1.0 / std::sqrt((1 - ws.cached_a[c]) / (1 + ws.cached_a[c]));
+          }
+          const double a = ws.cached_a[c];
           ws.state[c] = a * ws.state[c] + (1 - a) * white;
-          // Unit rms for white input: one-pole variance (1-a)/(1+a).
-          double x = ws.state[c] / std::sqrt((1 - a) / (1 + a));
+          double x = ws.state[c] * ws.cached_norm[c];
           if (!ws.cushion[c].empty()) x = ws.cushion[c].Step(x);
           tex += ws.weight[c] * tx.force_n * rough * speed_gain * x;
         }
@@ -569,8 +578,14 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
         const double phi = pm.drivetrain.gear_teeth * pm.drivetrain.gear_ratio * angle;
         const double on = std::clamp(std::abs(omega) / 0.3, 0.0, 1.0);
         const double amp = on * (pm.drivetrain.mesh_force_n + pm.drivetrain.mesh_force_per_nm * std::abs(torque));
-        ws.mesh[i] = amp * (std::sin(phi) + 0.6 * std::sin(2 * phi + 0.7) + 0.3 * std::sin(3 * phi + 1.9)) *
-                     (1 + 0.25 * std::sin(pm.drivetrain.gear_ratio * angle));
+        if (amp > 0) {
+          // Mesh fundamental with its 2nd and 3rd harmonics, modulated at the motor shaft rate.
+          const double s1 = std::sin(phi), c1 = std::cos(phi);
+          const double s2 = 2 * s1 * c1, s3 = s1 * (3 - 4 * s1 * s1);
+          ws.mesh[i] = amp * (s1 + 0.6 * s2 + 0.3 * s3) * (1 + 0.25 * std::sin(pm.drivetrain.gear_ratio * angle));
+        } else {
+          ws.mesh[i] = 0;
+        }
       }
       ws.rings.Render(j0, n, ev.data());
       for (size_t i = 0; i < n; ++i) {
@@ -635,6 +650,21 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
         air_src[w == 0 ? kAirMotorL : kAirMotorR].block()[i] = pm.drivetrain.motor_air_pa * wheel[w].mesh[i];
       }
 
+    // Gravity in V per sample (from the attitude of the nearest timeline step).
+    {
+      const sim::StateSample* last = nullptr;
+      std::array<double, 3> g{0, 0, 1};
+      for (size_t i = 0; i < n; ++i) {
+        const sim::StateSample& s = tv.Near(t_block[i]);
+        if (&s != last) {
+          last = &s;
+          const double cr = std::cos(s.roll), sr = std::sin(s.roll), cp = std::cos(s.pitch), sp = std::sin(s.pitch);
+          g = {-sp, sr * cp, cr * cp};
+        }
+        gravity[i] = g;
+      }
+    }
+
     // ---- Mount signals ----
     for (auto& m : mounts) {
       const bool any_air = std::any_of(sensors.begin(), sensors.end(), [&](const SensorState& s) {
@@ -654,8 +684,8 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
               return m.axle ? x.acc_axle[m.side][k] : x.acc_v[k];
             }) / kG;
           // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
-          const double cr = std::cos(s.roll), sr = std::sin(s.roll), cp = std::cos(s.pitch), sp = std::sin(s.pitch);
-          const double grav[3] = {-sp, sr * cp, cr * cp};
+          const double* grav = gravity[i].data();
+          (void)s;
           const int w = m.side;
           const double tex = wheel[w].tex[i], tex_other = wheel[1 - w].tex[i];
           const double mesh = wheel[w].mesh[i];

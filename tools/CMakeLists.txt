@@ -1,8 +1,16 @@
+include(${PROJECT_SOURCE_DIR}/tools/figures.cmake)
+
 add_executable(lagrsim lagrsim_main.cc)
 lagr_target_defaults(lagrsim)
-target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_sensors opencv_imgcodecs Threads::Threads)
+target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_sensors lagr_figures opencv_imgcodecs
+                      Threads::Threads)
 
 add_executable(lagrsim_bench bench_physics.cc)
 lagr_target_defaults(lagrsim_bench)
 target_link_libraries(lagrsim_bench PRIVATE lagr_sensors)
 target_compile_definitions(lagrsim_bench PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(lagrsim_bench_proprio bench_proprio.cc)
+lagr_target_defaults(lagrsim_bench_proprio)
+target_link_libraries(lagrsim_bench_proprio PRIVATE lagr_sensors)
+target_compile_definitions(lagrsim_bench_proprio PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -20,6 +20,7 @@
 #include "scenes/scene.h"
 #include "scenes/top_view.h"
 #include "sensors/simulate.h"
+#include "tools/proprio_figures.h"
 
 namespace {
 
@@ -173,6 +174,32 @@ int Batch(const std::vector<std::string>& files, const std::string& out, int thr
   return 0;
 }
 
+int Spectrogram(const std::vector<std::string>& logs, const std::string& signal, const std::string& out,
+                double fmax, bool log_freq) {
+  try {
+    lagr::tools::SpectrogramOptions o;
+    o.fmax_hz = fmax;
+    o.log_freq = log_freq;
+    lagr::tools::WritePng(lagr::tools::SpectrogramFigure(logs, signal, o), out);
+    std::printf("wrote %s\n", out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+}
+
+int Listen(const std::string& log, const std::string& signal, const std::string& out) {
+  try {
+    const auto info = lagr::tools::WriteListenWav(log, signal, out);
+    std::printf("wrote %s (%.1f s at 44.1 kHz, gain %+.1f dB)\n", out.c_str(), info.duration_s, info.gain_db);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -213,7 +240,26 @@ int main(int argc, char** argv) {
   batch->add_option("--threads", batch_threads, "worker threads (default: all cores)");
   batch->add_flag("--force", batch_force, "replace existing folders");
 
+  std::vector<std::string> spec_logs;
+  std::string spec_signal, spec_out;
+  double spec_fmax = 0;
+  bool spec_log = false;
+  auto* spec = app.add_subcommand("spectrogram", "per-class spectrograms of a signal over TrialLogs (like thesis Fig. 5.1)");
+  spec->add_option("logs", spec_logs, "TrialLog folders")->required();
+  spec->add_option("--signal", spec_signal, "signal name, e.g. vt500-bumper")->required();
+  spec->add_option("--out", spec_out, "PNG to write")->required();
+  spec->add_option("--fmax", spec_fmax, "highest frequency shown, Hz (default: min(Nyquist, 5 kHz))");
+  spec->add_flag("--log-freq", spec_log, "logarithmic frequency axis");
+
+  std::string listen_log, listen_signal, listen_out;
+  auto* listen = app.add_subcommand("listen", "write a signal as a normalised 44.1 kHz WAV to listen to");
+  listen->add_option("log", listen_log, "TrialLog folder")->required();
+  listen->add_option("--signal", listen_signal, "signal name")->required();
+  listen->add_option("--out", listen_out, "WAV to write")->required();
+
   CLI11_PARSE(app, argc, argv);
+  if (*spec) return Spectrogram(spec_logs, spec_signal, spec_out, spec_fmax, spec_log);
+  if (*listen) return Listen(listen_log, listen_signal, listen_out);
   if (*simulate) return Simulate(sim_file, sim_out, sim_seed, sim_force, sim_threads);
   if (*batch) return Batch(batch_files, batch_out, batch_threads, batch_force);
   if (*scene) return Scene(scene_file, scene_png, scene_seed);

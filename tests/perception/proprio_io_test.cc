@@ -283,7 +283,8 @@ TEST_F(ProprioIoTest, WavDisagreeingWithTrialYaml) {
 }
 
 TEST_F(ProprioIoTest, SampleCountGivenInTrialYaml) {
-  EditFile("trial.yaml", [](std::string s) { return Replace(s, "samples: 16100", "samples: 16000"); });
+  EditFile("trial.yaml",
+           [](std::string s) { return Replace(s, "samples: 16100", "samples: 16000"); });
   EXPECT_EQ(ErrorOf(),
             "proprio/vt500-bumper.wav: error: holds 16100 samples, but sensors 'vt500-bumper' says "
             "samples: 16000 (trial.yaml:13:5)");
