@@ -20,8 +20,14 @@ struct TextureSpec {
   double joint_spacing_m = 0;
   double joint_force_n = 0;
   double air_pa = 0.02;
+  double patchiness_db = 4.0;
+  double patch_length_m = 0.6;
   template <class V>
   void Visit(V& v) {
+    v.Field("patchiness_db", patchiness_db,
+            {"rms variation of the texture level along the track (worn and rough patches, tufts, "
+             "leaf piles)", "dB", Between(0, 30)});
+    v.Field("patch_length_m", patch_length_m, {"correlation length of that variation", "m", Positive()});
     v.Field("force_n", force_n, {"rms tyre force of the rolling texture at 0.5 m/s", "N", NonNegative()});
     v.Field("corner_cycles_per_m", corner_cycles_per_m,
             {"spatial corner of the texture spectrum (ISO 13473 macro texture 0.5-50 mm); above it "
@@ -134,9 +140,9 @@ struct ProprioSpec {
   double master_rate_hz = 51200;
   double block_s = 0.1;
   double mallet_force_n = 400;
-  TextureSpec grass{3.0, 120.0, 350.0, 4.0, 1.5, {300, 1500}, 0.006, 0, 0, 0.015};
-  TextureSpec grass_leaves{3.2, 120.0, 450.0, 70.0, 2.5, {800, 5500}, 0.003, 0, 0, 0.03};
-  TextureSpec pavement{2.5, 400.0, 0.0, 25.0, 1.2, {1500, 7000}, 0.0015, 1.6, 60.0, 0.02};
+  TextureSpec grass{3.0, 120.0, 350.0, 4.0, 1.5, {300, 1500}, 0.006, 0, 0, 0.015, 4.0, 0.5};
+  TextureSpec grass_leaves{3.2, 120.0, 450.0, 70.0, 2.5, {800, 5500}, 0.003, 0, 0, 0.03, 5.0, 0.6};
+  TextureSpec pavement{2.5, 400.0, 0.0, 25.0, 1.2, {1500, 7000}, 0.0015, 1.6, 60.0, 0.02, 5.0, 1.0};
   VegetationSoundSpec veg_soft{1.0, {1500, 8000}, 0.004, 1.0, 0.0, 0.0, 0.0};
   VegetationSoundSpec bramble{6.0, {700, 6000}, 0.01, 10.0, 60.0, 0.15, 0.0};
   VegetationSoundSpec bush{3.0, {500, 4000}, 0.006, 6.0, 40.0, 0.08, 0.02};

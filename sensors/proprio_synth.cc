@@ -329,12 +329,16 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     double state[3] = {0, 0, 0};
     double weight[3] = {1, 0, 0};
     double cached_v[3] = {-1, -1, -1}, cached_a[3] = {0, 0, 0}, cached_norm[3] = {1, 1, 1};
+    double patch = 0, patch_s = 0;  // slowly varying texture level along the track (unit normal)
+    Rng patch_rng{0, "unused"};
     double next_joint_s = 0;
     RingBank rings;
     std::vector<double> tex, mesh;
   } wheel[2];
   for (int w = 0; w < 2; ++w) {
     wheel[w].noise = Rng(seed, "proprio.texture", w);
+    wheel[w].patch_rng = Rng(seed, "proprio.texture_patches", w);
+    wheel[w].patch = wheel[w].patch_rng.Normal();
     wheel[w].events = Rng(seed, "proprio.texture_events", w);
     for (int c = 0; c < 3; ++c) {
       const auto& tx = pm.Texture(c);
@@ -542,6 +546,14 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
         for (int c = 0; c < 3; ++c) ws.weight[c] += (static_cast<double>(c == cls) - ws.weight[c]) * (1.0 / (0.02 * fm));
         double tex = 0;
         const double white = kSqrt12 * (ws.noise.Uniform() - 0.5);
+        // The texture level wanders along the track: a first-order process in distance, one step
+        // per centimetre rolled.
+        const double rolled = std::abs(angle) * r;
+        while (rolled - ws.patch_s >= 0.01) {
+          const double rho = std::exp(-0.01 / pm.Texture(cls).patch_length_m);
+          ws.patch = rho * ws.patch + std::sqrt(1 - rho * rho) * ws.patch_rng.Normal();
+          ws.patch_s += 0.01;
+        }
         for (int c = 0; c < 3; ++c) {
           if (ws.weight[c] < 1e-4 && c != cls) continue;
           const auto& tx = pm.Texture(c);
@@ -557,7 +569,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
           ws.state[c] = a * ws.state[c] + (1 - a) * white;
           double x = ws.state[c] * ws.cached_norm[c];
           if (!ws.cushion[c].empty()) x = ws.cushion[c].Step(x);
-          tex += ws.weight[c] * tx.force_n * rough * speed_gain * x;
+          tex += ws.weight[c] * tx.force_n * rough * speed_gain * x * Db(tx.patchiness_db * ws.patch);
         }
         // Texture events: crackle, grit; pavement joints.
         const auto& tx = pm.Texture(cls);

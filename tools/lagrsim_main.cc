@@ -21,6 +21,7 @@
 #include "scenes/top_view.h"
 #include "sensors/simulate.h"
 #include "tools/proprio_figures.h"
+#include "tools/signal_table.h"
 
 namespace {
 
@@ -257,7 +258,22 @@ int main(int argc, char** argv) {
   listen->add_option("--signal", listen_signal, "signal name")->required();
   listen->add_option("--out", listen_out, "WAV to write")->required();
 
+  std::vector<std::string> table_logs;
+  std::string table_signal;
+  auto* table = app.add_subcommand("signal-table", "per-class, per-locale statistics of a signal (Markdown)");
+  table->add_option("logs", table_logs, "TrialLog folders")->required();
+  table->add_option("--signal", table_signal, "signal name")->required();
+
   CLI11_PARSE(app, argc, argv);
+  if (*table) {
+    try {
+      std::printf("%s", lagr::tools::SignalTable(table_logs, table_signal).c_str());
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 1;
+    }
+  }
   if (*spec) return Spectrogram(spec_logs, spec_signal, spec_out, spec_fmax, spec_log);
   if (*listen) return Listen(listen_log, listen_signal, listen_out);
   if (*simulate) return Simulate(sim_file, sim_out, sim_seed, sim_force, sim_threads);
