@@ -16,3 +16,4 @@ if [ "${LAGR_SKIP_ASAN:-0}" != 1 ]; then
     ctest --preset asan -j "$jobs" -LE slow
 fi
 ./build/release/tools/lagrsim_bench
+./build/release/tools/lagrsim_bench_proprio
