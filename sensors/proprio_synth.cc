@@ -393,6 +393,14 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
                                                  static_cast<int>(sensors.size())));
   std::vector<double> t_block(B);
   std::vector<std::array<double, 3>> gravity(B);
+  std::vector<size_t> tl_lo(B), tl_near(B);
+  std::vector<double> tl_frac(B);
+  const size_t tl_last = tl.samples.size() - 1;
+  auto NearAt = [&](size_t i) -> const sim::StateSample& { return tl.samples[tl_near[i]]; };
+  auto LerpAt = [&](size_t i, auto&& get) {
+    const size_t a = tl_lo[i], b = std::min(a + 1, tl_last);
+    return (1 - tl_frac[i]) * get(tl.samples[a]) + tl_frac[i] * get(tl.samples[b]);
+  };
 
   // Per-sensor processing of one block (independent of the other sensors).
   auto process_sensor = [&](SensorState& s, int64_t j0, size_t n, bool last) {
@@ -447,35 +455,35 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     }
   };
 
-  // Worker threads take a fixed share of the sensors each block; results are thread-count
-  // independent because every sensor owns its state and random streams.
-  int64_t cur_j0 = 0;
-  size_t cur_n = 0;
-  bool cur_last = false, stop = false;
+  // Worker threads take a fixed share of the items (mounts, then sensors) of each block; results
+  // are thread-count independent because every mount and sensor owns its state and random streams.
+  std::function<void(size_t)> cur_task;
+  size_t cur_count = 0;
+  bool stop = false;
   std::barrier sync(nthreads);
   std::vector<std::exception_ptr> errors(nthreads);
+  auto share = [&](int w) {
+    try {
+      for (size_t i = w; i < cur_count; i += nthreads) cur_task(i);
+    } catch (...) {
+      errors[w] = std::current_exception();
+    }
+  };
   auto work = [&](int w) {
     while (true) {
-      sync.arrive_and_wait();  // block ready
+      sync.arrive_and_wait();  // task ready
       if (stop) return;
-      try {
-        for (size_t i = w; i < sensors.size(); i += nthreads) process_sensor(sensors[i], cur_j0, cur_n, cur_last);
-      } catch (...) {
-        errors[w] = std::current_exception();
-      }
-      sync.arrive_and_wait();  // block done
+      share(w);
+      sync.arrive_and_wait();  // task done
     }
   };
   std::vector<std::thread> pool;
   for (int w = 1; w < nthreads; ++w) pool.emplace_back(work, w);
-  auto run_sensors = [&](int64_t j0, size_t n, bool last) {
-    cur_j0 = j0, cur_n = n, cur_last = last;
+  auto run_parallel = [&](size_t count, std::function<void(size_t)> task) {
+    cur_task = std::move(task);
+    cur_count = count;
     sync.arrive_and_wait();
-    try {
-      for (size_t i = 0; i < sensors.size(); i += nthreads) process_sensor(sensors[i], j0, n, last);
-    } catch (...) {
-      errors[0] = std::current_exception();
-    }
+    share(0);
     sync.arrive_and_wait();
     for (auto& e : errors)
       if (e) std::rethrow_exception(e);
@@ -495,7 +503,14 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
   const double r = veh.wheel_radius_m;
   for (int64_t j0 = 0; j0 < n_master; j0 += static_cast<int64_t>(B)) {
     const size_t n = static_cast<size_t>(std::min<int64_t>(B, n_master - j0));
-    for (size_t i = 0; i < n; ++i) t_block[i] = t0 + (j0 + static_cast<int64_t>(i)) / fm;
+    for (size_t i = 0; i < n; ++i) {
+      t_block[i] = t0 + (j0 + static_cast<int64_t>(i)) / fm;
+      // Where each master sample falls in the timeline, computed once for every lookup.
+      const double p = tv.Pos(t_block[i]);
+      tl_lo[i] = static_cast<size_t>(p);
+      tl_frac[i] = p - tl_lo[i];
+      tl_near[i] = static_cast<size_t>(std::lround(p));
+    }
     for (auto& a : air_src) a.Begin(n);
     std::fill(bump_fwd.begin(), bump_fwd.end(), 0.0);
     std::fill(bump_up.begin(), bump_up.end(), 0.0);
@@ -534,11 +549,10 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
       auto& ws = wheel[w];
       std::vector<double> ev(n, 0.0);
       for (size_t i = 0; i < n; ++i) {
-        const double t = t_block[i];
-        const double omega = tv.Lerp(t, [&](const sim::StateSample& s) { return s.wheel_omega[w]; });
-        const double angle = tv.Lerp(t, [&](const sim::StateSample& s) { return s.wheel_angle[w]; });
-        const double torque = tv.Lerp(t, [&](const sim::StateSample& s) { return s.torque[w]; });
-        const sim::StateSample& near = tv.Near(t);
+        const double omega = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_omega[w]; });
+        const double angle = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_angle[w]; });
+        const double torque = LerpAt(i, [&](const sim::StateSample& s) { return s.torque[w]; });
+        const sim::StateSample& near = NearAt(i);
         const int cls = near.contact[w].cls <= 2 ? near.contact[w].cls : 0;
         const double v = std::abs(omega) * r;
         const double speed_gain = v / 0.5;
@@ -602,7 +616,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
       ws.rings.Render(j0, n, ev.data());
       for (size_t i = 0; i < n; ++i) {
         ws.tex[i] += ev[i];
-        const int cls = std::min<int>(tv.Near(t_block[i]).contact[w].cls, 2);
+        const int cls = std::min<int>(NearAt(i).contact[w].cls, 2);
         wheel_air[w][i] = pm.Texture(cls).air_pa * ws.tex[i];
       }
     }
@@ -610,9 +624,9 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     // Bumper: contact forces, scrape noise, events, mallet.
     for (size_t i = 0; i < n; ++i) {
       const double t = t_block[i];
-      const sim::StateSample& s = tv.Near(t);
-      const double fb = tv.Lerp(t, [](const sim::StateSample& x) { return x.bumper_force_n; });
-      const double v = std::abs(tv.Lerp(t, [](const sim::StateSample& x) { return x.v_forward; }));
+      const sim::StateSample& s = NearAt(i);
+      const double fb = LerpAt(i, [](const sim::StateSample& x) { return x.bumper_force_n; });
+      const double v = std::abs(LerpAt(i, [](const sim::StateSample& x) { return x.v_forward; }));
       double scrape = 0, rustle = 0;
       if (s.veg_class != sim::kNoClass && s.veg_class != static_cast<uint8_t>(TerrainClass::kTreeBig)) {
         const int slot = veg_slot(s.veg_class);
@@ -667,7 +681,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
       const sim::StateSample* last = nullptr;
       std::array<double, 3> g{0, 0, 1};
       for (size_t i = 0; i < n; ++i) {
-        const sim::StateSample& s = tv.Near(t_block[i]);
+        const sim::StateSample& s = NearAt(i);
         if (&s != last) {
           last = &s;
           const double cr = std::cos(s.roll), sr = std::sin(s.roll), cp = std::cos(s.pitch), sp = std::sin(s.pitch);
@@ -677,8 +691,9 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
       }
     }
 
-    // ---- Mount signals ----
-    for (auto& m : mounts) {
+    // ---- Mount signals (in parallel: each mount owns its filters) ----
+    run_parallel(mounts.size(), [&](size_t mi) {
+      MountState& m = mounts[mi];
       const bool any_air = std::any_of(sensors.begin(), sensors.end(), [&](const SensorState& s) {
         return s.air && &mounts[s.mount] == &m;
       });
@@ -686,13 +701,12 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
         return !s.air && &mounts[s.mount] == &m;
       });
       for (size_t i = 0; i < n; ++i) {
-        const double t = t_block[i];
         if (any_solid) {
           // Rigid-body specific force from MuJoCo (V frame, g), smoothed above 150 Hz.
-          const sim::StateSample& s = tv.Near(t);
+          const sim::StateSample& s = NearAt(i);
           double rigid[3];
           for (int k = 0; k < 3; ++k)
-            rigid[k] = tv.Lerp(t, [&](const sim::StateSample& x) {
+            rigid[k] = LerpAt(i, [&](const sim::StateSample& x) {
               return m.axle ? x.acc_axle[m.side][k] : x.acc_v[k];
             }) / kG;
           // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
@@ -737,7 +751,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
         }
         if (any_air) {
           double p = 0;
-          const sim::StateSample& s = tv.Near(t);
+          const sim::StateSample& s = NearAt(i);
           const bool hard = s.contact[0].cls == static_cast<uint8_t>(TerrainClass::kPavement);
           const double refl = hard ? pm.air.ground_reflection_pavement : pm.air.ground_reflection_grass;
           for (int src = 0; src < kNumAirSources; ++src) {
@@ -748,7 +762,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
           m.p[i] = p + wind_gain * m.wind_lp.Step(kSqrt12 * (m.wind_rng.Uniform() - 0.5));
         }
       }
-    }
+    });
     // Diffuse ambient sound, the same field at every microphone.
     for (size_t i = 0; i < n; ++i) {
       const double amb = amb_gain * amb_shape.Step(kSqrt12 * (amb_rng.Uniform() - 0.5));
@@ -756,7 +770,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     }
 
     const bool last = j0 + static_cast<int64_t>(n) >= n_master;
-    run_sensors(j0, n, last);
+    run_parallel(sensors.size(), [&](size_t si) { process_sensor(sensors[si], j0, n, last); });
     if (progress) progress(std::min(t_end, t_block[n - 1]) - t0, t_end - t0);
   }
 
