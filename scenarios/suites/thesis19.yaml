@@ -1,10 +1,11 @@
 # The thesis's 19 proprioceptive signals (thesis Tables 3.4 and 5.4, SPEC.md §4).
 # Transducer numbers from the data sheets summarised in shared/SIGNALS.md §5; board clocks are
 # this testbed's choice (each board free-running, synchronised afterwards from the mallet bangs).
+# Every board was started before the trial (positive offsets), so each recording covers it.
 name: thesis19
 boards:
   - {name: snowball-usb, rate_hz: 44100, clock_offset_s: 0.217, clock_drift_ppm: 35, bits: 16}
-  - {name: audio-interface, rate_hz: 44100, clock_offset_s: -0.431, clock_drift_ppm: -20, bits: 24}
+  - {name: audio-interface, rate_hz: 44100, clock_offset_s: 0.612, clock_drift_ppm: -20, bits: 24}
   - {name: lagr-lowlevel, rate_hz: 400, clock_offset_s: 0, clock_drift_ppm: 0, bits: 16}
   - {name: labjack, rate_hz: 12500, clock_offset_s: 0.773, clock_drift_ppm: 55, bits: 16}
   - {name: ni9234, rate_hz: 51200, clock_offset_s: 1.337, clock_drift_ppm: -40, bits: 24}

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "perception/proprio_io.h"
 #include "perception/trial_log.h"
 #include "sensors/simulate.h"
 
@@ -69,6 +70,17 @@ TEST_P(LocaleTest, RunsTheThesisProcedure) {
   EXPECT_EQ(read, e.classes);
   EXPECT_EQ(log.locale_id, e.id);
   EXPECT_EQ(log.stops.size(), static_cast<size_t>(s.stops));
+  // The 19 signals at their rates, each covering the whole trial on its board's clock.
+  const auto pl = perception::ReadProprio(out.string());
+  const auto clocks = perception::ReadTrueClocks(out.string());
+  ASSERT_EQ(pl.sensors.size(), 19u);
+  for (const auto& sen : pl.sensors) {
+    const auto sig = perception::LoadSignal(pl, sen.name);
+    const auto clock = clocks.Of(sig.board);
+    EXPECT_LE(clock.RobotTime(0, sig.rate_hz), 0.0) << sen.name;
+    EXPECT_NEAR(clock.RobotTime(static_cast<double>(sig.samples.size()), sig.rate_hz), log.duration_s,
+                0.01) << sen.name;
+  }
   fs::remove_all(out);
 }
 
