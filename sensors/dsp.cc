@@ -114,8 +114,14 @@ double SincInterpolator::At(const float* x, long n, double pos) const {
   const long first = base - reach_ + 1;
   float acc = 0;
   if (first >= 0 && first + taps <= n) {
+    // Eight independent partial sums: vectorisable without reassociating floating point.
     const float* xp = x + first;
-    for (int t = 0; t < taps; ++t) acc += xp[t] * k[t];
+    float part[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    int t = 0;
+    for (; t + 8 <= taps; t += 8)
+      for (int j = 0; j < 8; ++j) part[j] += xp[t + j] * k[t + j];
+    for (; t < taps; ++t) part[0] += xp[t] * k[t];
+    acc = ((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]));
   } else {
     for (int t = 0; t < taps; ++t) {
       const long i = first + t;
