@@ -1,6 +1,6 @@
 # The hardware-agnostic perception core. It must not link MuJoCo, Embree, OSMesa, nor sim/,
 # scenes/, sensors/ (DESIGN.md boundary 1): checked at configure time below and by a test.
-add_library(lagr_perception trial_log.cc features.cc metrics.cc)
+add_library(lagr_perception trial_log.cc features.cc metrics.cc mode_filter.cc)
 lagr_target_defaults(lagr_perception)
 target_link_libraries(lagr_perception PUBLIC lagr_scenarios yaml-cpp)
 # Window features: cv::dft (OpenCV core only).
