@@ -183,10 +183,10 @@ Scene BuildScene(const Scenario& sc) {
     }
     return v;
   };
-  auto strip_clean = [&](size_t k, double lo_b, double hi_b) {
+  // Does some moving interval keep the whole vehicle between boundaries lo_b and hi_b?
+  auto strip_clean = [&](double lo_b, double hi_b) {
     for (size_t m = 0; m + 1 < stops.size(); ++m)
       if (stops[m] + rear >= lo_b && stops[m + 1] + front <= hi_b) return true;
-    (void)k;
     return false;
   };
   for (size_t i = 0; i < nominal.size(); ++i) {
@@ -200,7 +200,7 @@ Scene BuildScene(const Scenario& sc) {
       const double j = attempt < 39 ? r.Uniform(-1, 1) * ter.boundary_jitter_m : 0.0;
       const double b = nominal[i] + j;
       const double lo = i == 0 ? -1e9 : crossing(i - 1, bx[i - 1], true);
-      ok = strip_clean(i, lo, crossing(i, b, false));
+      ok = strip_clean(lo, crossing(i, b, false));
       if (ok) bx[i] = b;
     }
     if (!ok) {
@@ -215,7 +215,7 @@ Scene BuildScene(const Scenario& sc) {
   }
   if (!nominal.empty()) {
     const size_t last = nominal.size() - 1;
-    if (!strip_clean(nstrips - 1, crossing(last, bx[last], true), 1e9)) {
+    if (!strip_clean(crossing(last, bx[last], true), 1e9)) {
       std::ostringstream m;
       m << "locale " << loc.id << ": the last ground strip ("
         << scenarios::ClassName(loc.ground.back().cls)

@@ -149,6 +149,7 @@ struct MountState {
   std::vector<double> a[3];  // block: fwd, lat, up (g) — solid
   std::vector<double> p;     // block: pressure (Pa) — air
   std::vector<double> grav[3];  // block: static gravity part of the specific force (g)
+  bool any_air = false, any_solid = false;  // which media its sensors measure
 };
 
 /// Output file of one sensor (libsndfile; float WAV).
@@ -285,6 +286,8 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     s.stats.rate_hz = rate;
   }
 
+  for (const auto& s : sensors) (s.air ? mounts[s.mount].any_air : mounts[s.mount].any_solid) = true;
+
   // Air paths and structural filters per mount.
   const double hb = 0.5 * (veh.bumper_z_m[0] + veh.bumper_z_m[1]);
   const scenarios::Vec3 src_pos[kNumAirSources] = {
@@ -324,7 +327,6 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
   const double rough = sc.locale.terrain.roughness_scale, moist = sc.locale.terrain.moisture;
   struct WheelSrc {
     Rng noise{0, "unused"}, events{0, "unused"};
-    dsp::Biquad tex_lp[3];   // spatial corner, per class, re-designed per block
     dsp::Chain cushion[3];
     double state[3] = {0, 0, 0};
     double weight[3] = {1, 0, 0};
@@ -694,16 +696,10 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     // ---- Mount signals (in parallel: each mount owns its filters) ----
     run_parallel(mounts.size(), [&](size_t mi) {
       MountState& m = mounts[mi];
-      const bool any_air = std::any_of(sensors.begin(), sensors.end(), [&](const SensorState& s) {
-        return s.air && &mounts[s.mount] == &m;
-      });
-      const bool any_solid = std::any_of(sensors.begin(), sensors.end(), [&](const SensorState& s) {
-        return !s.air && &mounts[s.mount] == &m;
-      });
+      const bool any_air = m.any_air, any_solid = m.any_solid;
       for (size_t i = 0; i < n; ++i) {
         if (any_solid) {
           // Rigid-body specific force from MuJoCo (V frame, g), smoothed above 150 Hz.
-          const sim::StateSample& s = NearAt(i);
           double rigid[3];
           for (int k = 0; k < 3; ++k)
             rigid[k] = LerpAt(i, [&](const sim::StateSample& x) {
@@ -711,7 +707,6 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
             }) / kG;
           // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
           const double* grav = gravity[i].data();
-          (void)s;
           const int w = m.side;
           const double tex = wheel[w].tex[i], tex_other = wheel[1 - w].tex[i];
           const double mesh = wheel[w].mesh[i];
