@@ -29,6 +29,7 @@ function(lagr_target_defaults tgt)
   target_include_directories(${tgt} PUBLIC ${PROJECT_SOURCE_DIR})
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(scenarios)
 add_subdirectory(scenes)
 add_subdirectory(sim)

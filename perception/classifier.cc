@@ -23,14 +23,14 @@
 #include <thread>
 #include <utility>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 namespace lagr::perception {
 namespace {
 
 using scenarios::ClassName;
 using scenarios::kNumClasses;
-using scenarios::Rng;
+using core::Rng;
 using scenarios::TerrainClass;
 
 int Idx(TerrainClass c) { return static_cast<int>(c); }

@@ -23,7 +23,7 @@
 // describes it (§5.5: "First, we zero mean shifted and whitened the training data ... We then
 // used ... cross validation on the training data"); the folds are not re-whitened.
 //
-// Determinism: every random choice (balancing, folds) comes from scenarios::Rng streams keyed by
+// Determinism: every random choice (balancing, folds) comes from core::Rng streams keyed by
 // (TrainOptions::seed, a component name, an index derived from the classes involved), never from
 // rand() (libsvm's probability estimates and svm_cross_validation use rand() and are never
 // called). Training runs its nodes and grid cells as independent tasks on a fixed number of
@@ -91,7 +91,7 @@ int64_t BalancedClassSize(const LabelledPoints& data, BalanceRule rule);
 ///   without replacement;
 /// - a class with n < per_class points is repeated: floor(per_class / n) whole copies, then a
 ///   remainder of per_class mod n distinct points chosen at random without replacement.
-/// The random choices of class c come from scenarios::Rng(seed, "perception.balance", c), so
+/// The random choices of class c come from core::Rng(seed, "perception.balance", c), so
 /// they do not depend on the other classes. Output order: classes in TerrainClass order; within
 /// a class the whole copies one after the other, each in input order, then the chosen points in
 /// input order. Classes absent from `data` stay absent. Throws std::invalid_argument for an

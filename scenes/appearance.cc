@@ -5,14 +5,14 @@
 #include <functional>
 #include <opencv2/imgproc.hpp>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 namespace lagr::scenes {
 namespace {
 
 using scenarios::AppearanceSpec;
 using scenarios::ClassLookSpec;
-using scenarios::Rng;
+using core::Rng;
 using scenarios::TerrainClass;
 using Hsv = std::array<double, 3>;
 

@@ -8,13 +8,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 namespace lagr::scenes {
 namespace {
 
 using scenarios::IsGround;
-using scenarios::Rng;
+using core::Rng;
 using scenarios::Scenario;
 
 constexpr double kPi = 3.14159265358979323846;

@@ -1,4 +1,4 @@
-add_library(lagr_sensors odometry.cc trial_log_writer.cc simulate.cc dsp.cc proprio_synth.cc extero.cc)
+add_library(lagr_sensors odometry.cc trial_log_writer.cc simulate.cc proprio_synth.cc extero.cc)
 lagr_target_defaults(lagr_sensors)
 target_link_libraries(lagr_sensors PUBLIC lagr_sim opencv_imgcodecs PkgConfig::SNDFILE Threads::Threads)
 # Cameras: headless OpenGL through OSMesa (llvmpipe), used only by camera.cc and gl_context.cc.

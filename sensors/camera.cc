@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenes/appearance.h"
 
 namespace lagr::sensors {
@@ -1606,7 +1606,7 @@ CameraFrame CameraRig::Impl::Render(int c, const VehiclePose& pose, uint64_t noi
   out.image.create(k.height, k.width, CV_8UC3);
   out.mask.create(k.height, k.width, CV_8UC3);
   out.class_index.create(k.height, k.width, CV_8U);
-  const uint64_t key = scenarios::Rng(seed, "sensors.camera.noise", noise_index).Next();
+  const uint64_t key = core::Rng(seed, "sensors.camera.noise", noise_index).Next();
   // Rows are independent: split them over threads (the bytes do not depend on the split).
   const int nthreads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 4);
   std::vector<std::thread> pool;

@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 namespace lagr::sensors {
 namespace {
@@ -283,8 +283,8 @@ LidarCloud WobblerLidar::ScanStop(const RayCaster& caster, const PoseFn& pose_fn
   const int ns = static_cast<int>(samples_.size());
   const float weight = 1.0f / ns;
   const double p_min = sc.detection_reflectivity / (sc.detection_range_m * sc.detection_range_m);
-  const uint64_t foliage_key = scenarios::Rng(seed_, "sensors.lidar.foliage", stop).Next();
-  scenarios::Rng noise(seed_, "sensors.lidar.noise", static_cast<uint64_t>(stop));
+  const uint64_t foliage_key = core::Rng(seed_, "sensors.lidar.foliage", stop).Next();
+  core::Rng noise(seed_, "sensors.lidar.noise", static_cast<uint64_t>(stop));
 
   std::vector<Beam> beams;
   std::vector<Ray> rays;

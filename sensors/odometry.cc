@@ -18,7 +18,7 @@ PointAndShootEstimator::PointAndShootEstimator(const scenarios::PoseEstimateSpec
     throw std::invalid_argument("pose_estimate.gyro_rate_hz = " + std::to_string(spec.gyro_rate_hz) +
                                 " Hz does not divide the physics rate 1/timestep_s = " +
                                 std::to_string(1.0 / dt) + " Hz");
-  scenarios::Rng signs(seed, "sensors.odometry.error_signs");
+  core::Rng signs(seed, "sensors.odometry.error_signs");
   bias_ = (signs.Uniform() < 0.5 ? -1 : 1) * spec.gyro_bias_dps * kPi / 180;
   for (double& s : scale_) s = 1.0 + (signs.Uniform() < 0.5 ? -1 : 1) * spec.encoder_scale_error;
   recent_.assign(static_cast<size_t>(std::lround(kSpeedWindowS * spec.gyro_rate_hz)), 0.0);

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenarios/scenario.h"
 #include "sim/trial.h"
 
@@ -29,7 +29,7 @@ class PointAndShootEstimator : public sim::OnboardEstimator {
   scenarios::PoseEstimateSpec spec_;
   double r_, dt_;
   int period_;
-  scenarios::Rng rng_;
+  core::Rng rng_;
   double bias_, scale_[2];
   double x_ = 0, y_ = 0, yaw_ = 0, speed_ = 0;
   int64_t last_ticks_[2] = {0, 0};

@@ -12,13 +12,14 @@
 #include <stdexcept>
 #include <thread>
 
-#include "scenarios/rng.h"
-#include "sensors/dsp.h"
+#include "core/rng.h"
+#include "core/dsp.h"
 
 namespace lagr::sensors {
 namespace {
+namespace dsp = core::dsp;
 
-using scenarios::Rng;
+using core::Rng;
 using scenarios::TerrainClass;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kG = 9.81;

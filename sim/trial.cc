@@ -7,7 +7,7 @@
 #include "sim/lagr_model.h"
 #include "sim/mujoco_env.h"
 #include "sim/vegetation.h"
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 namespace lagr::sim {
 namespace {
@@ -72,7 +72,7 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
   const double r = v.wheel_radius_m;
   const double half_track = v.wheel_track_m / 2;
 
-  scenarios::Rng start_rng(sc.seed, "sim.start_pose");
+  core::Rng start_rng(sc.seed, "sim.start_pose");
   const double yaw0 = start_rng.Normal() * sc.pose_estimate.start_yaw_std_deg * kPi / 180;
   auto env = MujocoEnv::FromXml(BuildMjcf(sc, scene, StartPose{yaw0}));
   const mjModel* m = env->model();

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 namespace lagr::sim {
 
@@ -99,7 +99,7 @@ VegetationForce VegetationModel::Update(double t, const PlanarPose& p, double tr
           rt.state = StemState::kGone;
         } else if (defl > sp.override_deflection_m) {
           rt.peak = sp.stiffness_n_per_m * sp.override_deflection_m;
-          scenarios::Rng r(sc_.seed, "sim.vegetation.entangle", static_cast<uint64_t>(id));
+          core::Rng r(sc_.seed, "sim.vegetation.entangle", static_cast<uint64_t>(id));
           if (r.Uniform() < sp.entangle_probability) {
             rt.state = StemState::kEntangled;
             rt.anchor_s = travelled;

@@ -19,14 +19,14 @@
 
 #include "perception/classifier.h"
 #include "perception/metrics.h"
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 namespace {
 
 using lagr::perception::DagClassifier;
 using lagr::perception::LabelledPoints;
 using lagr::perception::TrainOptions;
-using lagr::scenarios::Rng;
+using lagr::core::Rng;
 using lagr::scenarios::TerrainClass;
 
 constexpr int kDim = 18;

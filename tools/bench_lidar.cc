@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenes/mesh.h"
 #include "sensors/brute_caster.h"
 #include "sensors/embree_caster.h"
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   const auto lidar_rays = lidar.StopRays(pose_fn, 30.0);
   // Incoherent rays: random origins over the path, random directions below 20 deg up.
   std::vector<sensors::Ray> random_rays(lidar_rays.size());
-  scenarios::Rng rng(1, "bench.lidar");
+  core::Rng rng(1, "bench.lidar");
   for (auto& r : random_rays) {
     const double x = rng.Uniform(0, scene.path.region_front_x + 3), y = rng.Uniform(-4, 4);
     r.org = {float(x), float(y), float(scene.ground.Height(x, y) + rng.Uniform(0.5, 1.5))};

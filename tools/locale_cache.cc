@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenarios/scenario.h"
 #include "scenarios/suite.h"
 #include "sensors/simulate.h"
@@ -43,7 +43,7 @@ Loaded Load(const std::string& file) {
                            (l.sc.suite.empty() ? std::string() : scenarios::ToYaml(l.suite)) +
                            "\n---\n" + ExeIdentity();
   char hex[17];
-  std::snprintf(hex, sizeof hex, "%016" PRIx64, scenarios::HashName(text));
+  std::snprintf(hex, sizeof hex, "%016" PRIx64, core::HashName(text));
   l.key = l.sc.name + "-seed" + std::to_string(l.sc.seed) + "-" + hex;
   return l;
 }

@@ -23,7 +23,7 @@
 #include <thread>
 #include <vector>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 
@@ -40,7 +40,7 @@ constexpr const char* kTokens[] = {
     "above_ground", "length_m", "bramble", "grass", "treeBig", "mounts", "pos_m", "seed"};
 // clang-format on
 
-std::string Mutate(const std::string& in, lagr::scenarios::Rng& rng) {
+std::string Mutate(const std::string& in, lagr::core::Rng& rng) {
   std::string s = in;
   const int edits = 1 + static_cast<int>(rng.Below(4));
   for (int e = 0; e < edits; ++e) {
@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
     for (size_t f = next++; f < files.size(); f = next++) {
       const std::string original = ReadFile(files[f]);
       Feed(original, files[f], -1);
-      lagr::scenarios::Rng rng(seed, files[f].filename().string(), 0);
+      lagr::core::Rng rng(seed, files[f].filename().string(), 0);
       for (int m = 0; m < mutations; ++m) Feed(Mutate(original, rng), files[f], m);
       runs += 1 + mutations;
     }

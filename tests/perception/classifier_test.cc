@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 namespace lagr::perception {
 namespace {
 
-using scenarios::Rng;
+using core::Rng;
 using scenarios::TerrainClass;
 constexpr TerrainClass kGrass = TerrainClass::kGrass, kLeaves = TerrainClass::kGrassLeaves,
                        kPavement = TerrainClass::kPavement, kVegSoft = TerrainClass::kVegSoft,

@@ -22,7 +22,7 @@
 #include <sstream>
 
 #include "perception/calibration.h"
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenes/mesh.h"
 #include "sensors/embree_caster.h"
 
@@ -433,7 +433,7 @@ TEST_P(LidarAgreement, LidarPointsLandOnPixelsOfTheirClass) {
   for (const auto& m : loc_->sc.vehicle.mounts)
     if (m.name == "lidar") lidar_v = m.pos_m;
   const auto stops = Stops(loc_->scene);
-  scenarios::Rng rng(3, "test.camera.rays");
+  core::Rng rng(3, "test.camera.rays");
   int64_t total = 0, agree = 0, near_boundary = 0;
   std::map<int, std::array<int64_t, 2>> per_class;
   for (size_t s = 0; s < stops.size(); s += 2) {

@@ -1,7 +1,7 @@
 // Physics checks of the proprioceptive synthesis on hand-made state timelines, where each test
 // controls exactly what happens: rolling on one class, a trunk impact, bramble, the mallet bangs.
 #include "sensors/proprio_synth.h"
-#include "sensors/dsp.h"
+#include "core/dsp.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -349,7 +349,7 @@ TEST(ProprioTest, MalletBangRecoversEveryBoardClockWithin1Ms) {
     }
     // The detector's latency through the sensor's own filters, measured on a clean bang.
     const auto& ty = f.suite.Type(sen->type);
-    dsp::Chain chain;
+    core::dsp::Chain chain;
     if (ty.highpass_hz > 0) chain.AddButterworthHighPass(s.rate, ty.highpass_hz, 2);
     chain.AddButterworthLowPass(s.rate, sen->bandwidth_hz > 0 ? sen->bandwidth_hz : ty.bandwidth_hz, ty.lowpass_order);
     std::vector<double> pulse(static_cast<size_t>(0.05 * s.rate));

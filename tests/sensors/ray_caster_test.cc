@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "scenarios/rng.h"
+#include "core/rng.h"
 #include "scenes/mesh.h"
 #include "sensors/brute_caster.h"
 #include "sensors/embree_caster.h"
@@ -54,7 +54,7 @@ Piece MakePiece(const std::string& locale, double x_from_front, double y,
 // sphere, kept only when, going down, they reach the ground inside the piece (so that the
 // piece's open ground edge never decides a hit).
 std::vector<Ray> RandomRays(const Piece& p, size_t n, uint64_t seed, double margin = 0.3) {
-  scenarios::Rng r(seed, "test.rays");
+  core::Rng r(seed, "test.rays");
   std::vector<Ray> rays;
   const auto& b = p.box;
   while (rays.size() < n) {
@@ -259,7 +259,7 @@ TEST(RayCasterTest, ResultsDoNotDependOnThreadsOrBatching) {
   const Mesh m = scenes::TriangulateScene(s);
   const EmbreeCaster one(m, Threads(1, "threads=1"));
   const EmbreeCaster two(m, Threads(2, "threads=2"));
-  scenarios::Rng r(3, "test.rays");
+  core::Rng r(3, "test.rays");
   std::vector<Ray> rays(200000);
   for (auto& ray : rays) {
     ray.org = {float(r.Uniform(0, 18)), float(r.Uniform(-3, 3)), float(r.Uniform(0.5, 2))};

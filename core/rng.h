@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
-namespace lagr::scenarios {
+namespace lagr::core {
 
 /// 64-bit FNV-1a hash of a component name.
 uint64_t HashName(std::string_view name);
@@ -35,4 +35,4 @@ class Rng {
   double spare_ = 0.0;
 };
 
-}  // namespace lagr::scenarios
+}  // namespace lagr::core

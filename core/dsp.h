@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-namespace lagr::sensors::dsp {
+namespace lagr::core::dsp {
 
 /// Direct-form-II-transposed biquad.
 struct Biquad {
@@ -81,4 +81,4 @@ class SincInterpolator {
   std::vector<float> table_;  // (phases + 1) x (2 * reach) taps
 };
 
-}  // namespace lagr::sensors::dsp
+}  // namespace lagr::core::dsp

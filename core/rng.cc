@@ -1,8 +1,8 @@
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 #include <cmath>
 
-namespace lagr::scenarios {
+namespace lagr::core {
 namespace {
 uint64_t SplitMix(uint64_t& x) {
   uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
@@ -85,4 +85,4 @@ uint64_t Rng::Poisson(double mean) {
   return k - 1;
 }
 
-}  // namespace lagr::scenarios
+}  // namespace lagr::core

@@ -1,11 +1,11 @@
-#include "sensors/dsp.h"
+#include "core/dsp.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-namespace lagr::sensors::dsp {
+namespace lagr::core::dsp {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -77,4 +77,4 @@ TEST(DspTest, ModalBankRingsAtItsModes) {
 }
 
 }  // namespace
-}  // namespace lagr::sensors::dsp
+}  // namespace lagr::core::dsp

@@ -1,8 +1,8 @@
-#include "sensors/dsp.h"
+#include "core/dsp.h"
 
 #include <algorithm>
 
-namespace lagr::sensors::dsp {
+namespace lagr::core::dsp {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
@@ -131,4 +131,4 @@ double SincInterpolator::At(const float* x, long n, double pos) const {
   return acc;
 }
 
-}  // namespace lagr::sensors::dsp
+}  // namespace lagr::core::dsp

@@ -1,5 +1,5 @@
 // Tests of the keyed random streams: determinism, independence of keys, distributions, goldens.
-#include "scenarios/rng.h"
+#include "core/rng.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace lagr::scenarios {
+namespace lagr::core {
 namespace {
 
 constexpr int kDraws = 100000;
@@ -142,4 +142,4 @@ TEST(Rng, BelowIsUniform) {
 }
 
 }  // namespace
-}  // namespace lagr::scenarios
+}  // namespace lagr::core
