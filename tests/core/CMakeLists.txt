@@ -3,10 +3,7 @@ file(GLOB core_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(core_test ${core_test_sources})
 lagr_target_defaults(core_test)
 target_link_libraries(core_test PRIVATE lagr_core GTest::gtest_main)
-gtest_discover_tests(core_test
-  TEST_PREFIX "core."
-  DISCOVERY_TIMEOUT 30
-  PROPERTIES TIMEOUT 60 LABELS core)
+lagr_gtest(core_test PREFIX "core." LABELS core TIMEOUT 60)
 
 add_test(NAME core_has_no_project_dependency
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_core_deps.sh ${PROJECT_SOURCE_DIR})

@@ -1,21 +1,23 @@
 add_executable(perception_test trial_log_test.cc proprio_io_test.cc features_test.cc metrics_test.cc mode_filter_test.cc classifier_test.cc)
 lagr_target_defaults(perception_test)
-target_sources(perception_test PRIVATE clock_sync_test.cc dataset_test.cc)
+target_sources(perception_test PRIVATE clock_sync_test.cc dataset_test.cc selection_runs_test.cc)
 target_link_libraries(perception_test PRIVATE lagr_perception GTest::gtest_main)
 target_compile_definitions(perception_test PRIVATE LAGR_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
-gtest_discover_tests(perception_test DISCOVERY_TIMEOUT 60)
+lagr_gtest(perception_test LABELS perception TIMEOUT 300)
 
 # DESIGN.md boundary 1: perception builds and links without the simulator.
 add_test(NAME perception_boundary
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_boundary.sh ${PROJECT_SOURCE_DIR}/perception
                  $<TARGET_FILE:perception_test>)
+set_tests_properties(perception_boundary PROPERTIES LABELS "perception;boundary" TIMEOUT 120)
 
 # Clock-sync accuracy on a simulated thesis locale (about 6 s to simulate with lagrsim, then the
-# ClockSyncLocale test reads it): label slow.
+# ClockSyncLocale test reads it): scenario-level, slow. The simulation renders the cameras.
 if(TARGET lagrsim)
   add_test(NAME perception_sync_locale
-           COMMAND bash -c "set -e; d=$(mktemp -d); trap 'rm -rf \"$d\"' EXIT; \"$0\" simulate \"$1\" --out \"$d/log\" > /dev/null; LAGR_SYNC_LOG=\"$d/log\" \"$2\" --gtest_filter=ClockSyncLocale.*"
-                   $<TARGET_FILE:lagrsim> ${PROJECT_SOURCE_DIR}/scenarios/locales/bramble1-1.yaml
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sync_locale.sh $<TARGET_FILE:lagrsim>
+                   ${PROJECT_SOURCE_DIR}/scenarios/locales/bramble1-1.yaml
                    $<TARGET_FILE:perception_test>)
-  set_tests_properties(perception_sync_locale PROPERTIES LABELS slow TIMEOUT 900)
+  set_tests_properties(perception_sync_locale PROPERTIES LABELS "perception;scenario;slow"
+                       TIMEOUT 900 ENVIRONMENT "${LAGR_MESA_LSAN}")
 endif()

@@ -251,12 +251,20 @@ TEST(GridSearchTest, PicksAWidthThatSeparatesConcentricRings) {
   EXPECT_EQ(static_cast<int>(svm->support_vectors().size()), rep.num_support_vectors);
   EXPECT_EQ(node->Predict(std::vector<double>{0.1, -0.2}), kGrass);
   EXPECT_EQ(node->Predict(std::vector<double>{-2.2, 0.3}), kBramble);
-  // Inferred cells (larger C, no bounded support vector) copy the score and never win.
+  // Inferred cells (larger C, no bounded support vector) copy the score of the next smaller C
+  // of their gamma and never win. Some cell must be inferred here, or this checks nothing.
+  const size_t num_g = o.gamma_grid.size();
+  int inferred = 0;
   for (size_t i = 0; i < rep.grid.size(); ++i) {
-    if (rep.grid[i].inferred) {
-      EXPECT_NE(static_cast<int>(i), rep.best);
-    }
+    if (!rep.grid[i].inferred) continue;
+    ++inferred;
+    EXPECT_NE(static_cast<int>(i), rep.best);
+    ASSERT_GE(i, num_g) << "the smallest C is always trained";
+    EXPECT_EQ(rep.grid[i].score, rep.grid[i - num_g].score) << i;
+    EXPECT_EQ(rep.grid[i].gamma_d, rep.grid[i - num_g].gamma_d) << i;
+    EXPECT_GT(rep.grid[i].c, rep.grid[i - num_g].c) << i;
   }
+  EXPECT_GT(inferred, 0) << "no grid cell was inferred";
 }
 
 TEST(GridSearchTest, HoldoutSplitAndSignConventionWhenTheSecondClassComesFirst) {

@@ -17,6 +17,8 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "perception/dataset.h"
 
@@ -238,11 +240,37 @@ class ClockSyncTest : public ::testing::Test {
   fs::path dir_;
 };
 
+// The latency of the independent model above: the first time its response reaches `fraction`
+// of its peak (interpolated between its 2 us samples), less the time the 1 ms half-sine itself
+// takes to reach that fraction of its peak (the onset the detector would see without a filter).
+double ModelLatency(double bw_hz, int order, double fraction) {
+  const double own = 1e-3 * std::asin(fraction) / kPi;
+  const Pulse p(bw_hz, order);
+  for (size_t i = 0; i < p.y.size(); ++i)
+    if (p.y[i] >= fraction) {
+      // y[i] is the response at (i + 0.5) dt (see Pulse).
+      if (i == 0) return std::max(0.0, 0.5 * p.dt - own);
+      const double f = (fraction - p.y[i - 1]) / (p.y[i] - p.y[i - 1]);
+      return std::max(0.0, (i - 0.5 + f) * p.dt - own);
+    }
+  ADD_FAILURE() << "the model never reaches " << fraction;
+  return 0;
+}
+
 TEST(BangLatencyTest, FollowsTheBandwidth) {
-  // The documented values: ADXL335 (500 Hz) ~0.6 ms, the IMU (100 Hz) ~2 ms, wideband ~0.
-  EXPECT_NEAR(BangLatency(500, 4, 1e-3, 0.2), 0.63e-3, 0.02e-3);
-  EXPECT_NEAR(BangLatency(100, 4, 1e-3, 0.2), 1.95e-3, 0.03e-3);
-  EXPECT_NEAR(BangLatency(10000, 4, 1e-3, 0.2), 0.04e-3, 0.01e-3);
+  // Against the model of the synthetic logs (Pulse), to within 5 us (its 2 us steps: sampled
+  // at mid-step, the state taken at the end of the step).
+  for (const auto& [bw, order] : std::vector<std::pair<double, int>>{
+           {50, 4}, {100, 4}, {500, 4}, {1000, 4}, {5000, 4}, {10000, 4}, {500, 2}, {500, 6}}) {
+    SCOPED_TRACE(testing::Message() << bw << " Hz, order " << order);
+    EXPECT_NEAR(BangLatency(bw, order, 1e-3, 0.2), ModelLatency(bw, order, 0.2), 5e-6);
+    EXPECT_NEAR(BangLatency(bw, order, 1e-3, 0.5), ModelLatency(bw, order, 0.5), 5e-6);
+  }
+  // The documented values (of the model): ADXL335 (500 Hz) ~0.6 ms, the IMU (100 Hz) ~2 ms,
+  // wideband ~0.
+  EXPECT_NEAR(ModelLatency(500, 4, 0.2), 0.63e-3, 0.02e-3);
+  EXPECT_NEAR(ModelLatency(100, 4, 0.2), 1.95e-3, 0.03e-3);
+  EXPECT_NEAR(ModelLatency(10000, 4, 0.2), 0.04e-3, 0.01e-3);
   EXPECT_LT(BangLatency(1e6, 4, 1e-3, 0.2), 2e-6);
   double prev = 1;
   for (double bw : {50.0, 100.0, 200.0, 500.0, 1000.0, 5000.0, 20000.0}) {
@@ -342,10 +370,21 @@ TEST_F(ClockSyncTest, SpuriousOnsetsAndMotionDoNotDisturb) {
   ASSERT_EQ(est.bang_times_s.size(), 2u);
   for (size_t b = 0; b < s.boards.size(); ++b)
     EXPECT_NEAR(ErrorAt(est.boards[b].clock, s.boards[b], 1.25), 0, 0.15e-3) << s.boards[b].name;
-  for (const SignalOnset& o : est.boards[2].onsets)
-    if (std::fabs(o.board_time_s - (0.8 + 0.05)) < 0.01) {
-      EXPECT_EQ(o.bang, -1);
-    }
+  // Each knock is detected (an onset near its board time on every signal of its board) and
+  // assigned to no bang.
+  for (const auto& [board, t_robot] : s.spurious) {
+    size_t b = 0;
+    while (b < s.boards.size() && s.boards[b].name != board) ++b;
+    ASSERT_LT(b, s.boards.size());
+    const double t_board = s.boards[b].offset_s + (1 + s.boards[b].drift_ppm * 1e-6) * t_robot;
+    int found = 0;
+    for (const SignalOnset& o : est.boards[b].onsets)
+      if (std::fabs(o.board_time_s - t_board) < 0.01) {
+        ++found;
+        EXPECT_EQ(o.bang, -1) << board << " " << o.signal;
+      }
+    EXPECT_EQ(found, 2) << "onsets of the knock on '" << board << "' at board time " << t_board;
+  }
 }
 
 TEST_F(ClockSyncTest, ThreadCountDoesNotChangeTheResult) {
@@ -360,12 +399,26 @@ TEST_F(ClockSyncTest, ThreadCountDoesNotChangeTheResult) {
   std::vector<Signal> sig;
   for (const SensorInfo& si : p.sensors) sig.push_back(LoadSignal(p, si.name));
   const ClockEstimate c = EstimateClocks(log, p, sig, one);
-  for (size_t i = 0; i < a.boards.size(); ++i) {
-    EXPECT_EQ(a.boards[i].clock.clock_offset_s, b.boards[i].clock.clock_offset_s);
-    EXPECT_EQ(a.boards[i].clock.clock_offset_s, c.boards[i].clock.clock_offset_s);
-    ASSERT_EQ(a.boards[i].onsets.size(), b.boards[i].onsets.size());
-    for (size_t k = 0; k < a.boards[i].onsets.size(); ++k)
-      EXPECT_EQ(a.boards[i].onsets[k].board_time_s, b.boards[i].onsets[k].board_time_s);
+  ASSERT_EQ(a.boards.size(), 4u);
+  ASSERT_EQ(b.boards.size(), a.boards.size());
+  ASSERT_EQ(c.boards.size(), a.boards.size());
+  EXPECT_EQ(a.bang_times_s, b.bang_times_s);
+  EXPECT_EQ(a.bang_times_s, c.bang_times_s);
+  // Four threads and pre-loaded signals: the same clocks and the same onsets, bit for bit.
+  for (const ClockEstimate* other : {&b, &c}) {
+    SCOPED_TRACE(other == &b ? "four threads" : "pre-loaded signals");
+    for (size_t i = 0; i < a.boards.size(); ++i) {
+      EXPECT_EQ(a.boards[i].clock.clock_offset_s, other->boards[i].clock.clock_offset_s);
+      EXPECT_EQ(a.boards[i].clock.clock_drift_ppm, other->boards[i].clock.clock_drift_ppm);
+      EXPECT_EQ(a.boards[i].residual_rms_s, other->boards[i].residual_rms_s);
+      ASSERT_FALSE(a.boards[i].onsets.empty());
+      ASSERT_EQ(a.boards[i].onsets.size(), other->boards[i].onsets.size());
+      for (size_t k = 0; k < a.boards[i].onsets.size(); ++k) {
+        EXPECT_EQ(a.boards[i].onsets[k].signal, other->boards[i].onsets[k].signal);
+        EXPECT_EQ(a.boards[i].onsets[k].board_time_s, other->boards[i].onsets[k].board_time_s);
+        EXPECT_EQ(a.boards[i].onsets[k].bang, other->boards[i].onsets[k].bang);
+      }
+    }
   }
 }
 
@@ -496,11 +549,32 @@ TEST_F(ClockSyncTest, EstimatedClocksFeedTheDataset) {
         << sensor;
 }
 
-// Accuracy on a simulated thesis locale: ctest runs this (label `slow`) after simulating one
-// with the lagrsim binary, passing its TrialLog in LAGR_SYNC_LOG; skipped otherwise.
-TEST(ClockSyncLocale, MeasuredAccuracy) {
+// Accuracy on a simulated thesis locale: the ctest test perception_sync_locale (label `slow`,
+// tests/perception/sync_locale.sh) simulates one with the lagrsim binary and passes its TrialLog
+// in LAGR_SYNC_LOG. The test exists only then (registered below), so no ordinary run lists a
+// test that always skips.
+class ClockSyncLocaleAccuracy : public ::testing::Test {
+ public:
+  explicit ClockSyncLocaleAccuracy(std::string dir) : dir_(std::move(dir)) {}
+  void TestBody() override;
+
+ private:
+  std::string dir_;
+};
+
+[[maybe_unused]] const bool kClockSyncLocaleRegistered = [] {
   const char* dir = std::getenv("LAGR_SYNC_LOG");
-  if (!dir || !*dir) GTEST_SKIP() << "LAGR_SYNC_LOG not set (the ctest 'slow' test sets it)";
+  if (!dir || !*dir) return false;
+  const std::string d = dir;
+  ::testing::RegisterTest("ClockSyncLocale", "MeasuredAccuracy", nullptr, nullptr, __FILE__,
+                          __LINE__, [d]() -> ::testing::Test* {
+                            return new ClockSyncLocaleAccuracy(d);
+                          });
+  return true;
+}();
+
+void ClockSyncLocaleAccuracy::TestBody() {
+  const char* dir = dir_.c_str();
   const TrialLog log = ReadTrialLog(dir);
   const ProprioLog p = ReadProprio(dir);
   ASSERT_FALSE(p.robot_clock_board.empty());

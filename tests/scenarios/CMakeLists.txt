@@ -6,10 +6,7 @@ target_link_libraries(scenarios_test PRIVATE lagr_scenarios GTest::gtest_main)
 target_compile_definitions(scenarios_test
   PRIVATE LAGR_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 target_compile_definitions(scenarios_test PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(scenarios_test
-  TEST_PREFIX "scenarios."
-  DISCOVERY_TIMEOUT 30
-  PROPERTIES TIMEOUT 10 LABELS scenarios)
+lagr_gtest(scenarios_test PREFIX "scenarios." LABELS scenarios TIMEOUT 10)
 
 # `lagrsim validate` must reject every bad file with exactly its diagnostic, and accept every
 # locale of scenarios/locales/.

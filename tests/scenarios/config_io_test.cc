@@ -354,14 +354,19 @@ TEST(SchemaWriter, HasRowsForNestedKeys) {
   // Patches default to an empty list; their element keys are still documented.
   EXPECT_NE(md.find("| `locale.patches[].max_offset_m` | number | 9 | m | must be > 0 |"),
             std::string::npos);
-  // No row breaks the table: every line has the 7 column separators.
-  size_t begin = 0;
+  // No row breaks the table: every line has the 7 column separators, and the text ends with a
+  // newline (a last line without one is still checked, and the loop always ends).
+  ASSERT_FALSE(md.empty());
+  EXPECT_EQ(md.back(), '\n');
+  size_t begin = 0, rows = 0;
   while (begin < md.size()) {
-    const size_t end = md.find('\n', begin);
+    const size_t end = std::min(md.find('\n', begin), md.size());
     const std::string line = md.substr(begin, end - begin);
     EXPECT_EQ(std::count(line.begin(), line.end(), '|'), 7) << line;
+    ++rows;
     begin = end + 1;
   }
+  EXPECT_GT(rows, 100u);
 }
 
 TEST(Range, Describe) {

@@ -1,4 +1,5 @@
-add_executable(scenes_test scene_test.cc mesh_test.cc)
+# Procedural locales (scenes/): layout, geometry, meshes, appearance.
+add_executable(scenes_test scene_test.cc mesh_test.cc appearance_test.cc)
 target_link_libraries(scenes_test PRIVATE lagr_scenes GTest::gtest_main)
 target_compile_definitions(scenes_test PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(scenes_test DISCOVERY_TIMEOUT 60)
+lagr_gtest(scenes_test LABELS scenes TIMEOUT 300)

@@ -20,6 +20,8 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "perception/calibration.h"
 #include "core/rng.h"
@@ -516,8 +518,7 @@ TEST_F(LocaleCamera, RepeatedRendersAreByteIdenticalAndNoiseIsSeeded) {
   EXPECT_LT(cv::mean(diff)[0], 8.0);  // noise, not a different picture
 }
 
-// Writes the hash of a fixed render to $LAGR_CAMERA_HASH_OUT (run in a child process by the
-// next test, with LP_NUM_THREADS set); skipped otherwise.
+// The hash of a fixed render.
 uint64_t ReferenceRenderHash() {
   const Locale loc = LoadLocale("tree2-1");
   CameraRig rig(loc.sc, loc.scene, loc.mesh);
@@ -526,14 +527,33 @@ uint64_t ReferenceRenderHash() {
   return Fnv(s.right.mask, Fnv(s.right.image, Fnv(s.left.mask, Fnv(s.left.image))));
 }
 
-TEST(CameraDeterminism, HashForSubprocess) {
+// The child process of the next test (a fresh process, so Mesa reads LP_NUM_THREADS): writes
+// ReferenceRenderHash() to $LAGR_CAMERA_HASH_OUT. Registered only when that variable is set, so
+// no ordinary run lists it.
+class CameraHashChild : public ::testing::Test {
+ public:
+  explicit CameraHashChild(std::string out) : out_(std::move(out)) {}
+  void TestBody() override {
+    std::ofstream f(out_);
+    f << ReferenceRenderHash() << "\n";
+    f.close();
+    ASSERT_TRUE(f) << "cannot write " << out_;
+  }
+
+ private:
+  std::string out_;
+};
+
+[[maybe_unused]] const bool kCameraHashChildRegistered = [] {
   const char* out = std::getenv("LAGR_CAMERA_HASH_OUT");
-  if (!out) GTEST_SKIP() << "run by CameraDeterminism.SameBytesInFreshContextsAndAnyThreadCount";
-  std::ofstream(out) << ReferenceRenderHash() << "\n";
-}
+  if (!out || !*out) return false;
+  const std::string o = out;
+  ::testing::RegisterTest("CameraHashChild", "WriteHash", nullptr, nullptr, __FILE__, __LINE__,
+                          [o]() -> ::testing::Test* { return new CameraHashChild(o); });
+  return true;
+}();
 
 TEST(CameraDeterminism, SameBytesInFreshContextsAndAnyThreadCount) {
-  if (std::getenv("LAGR_CAMERA_HASH_OUT")) GTEST_SKIP();
   const uint64_t here = ReferenceRenderHash();
   EXPECT_EQ(ReferenceRenderHash(), here) << "a fresh rig and context in the same process";
   const std::string exe = fs::read_symlink("/proc/self/exe").string();
@@ -546,7 +566,7 @@ TEST(CameraDeterminism, SameBytesInFreshContextsAndAnyThreadCount) {
     if (pid == 0) {
       setenv("LP_NUM_THREADS", threads, 1);
       setenv("LAGR_CAMERA_HASH_OUT", file.c_str(), 1);
-      execl(exe.c_str(), exe.c_str(), "--gtest_filter=CameraDeterminism.HashForSubprocess",
+      execl(exe.c_str(), exe.c_str(), "--gtest_filter=CameraHashChild.WriteHash",
             static_cast<char*>(nullptr));
       _exit(127);
     }
@@ -554,8 +574,10 @@ TEST(CameraDeterminism, SameBytesInFreshContextsAndAnyThreadCount) {
     waitpid(pid, &status, 0);
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
         << "child with LP_NUM_THREADS=" << threads;
+    // The child ran its one test (a filter matching nothing also exits 0): the file exists.
     uint64_t there = 0;
-    std::ifstream(file) >> there;
+    ASSERT_TRUE(std::ifstream(file) >> there) << "the child wrote no hash (LP_NUM_THREADS="
+                                              << threads << ")";
     fs::remove(file);
     EXPECT_EQ(there, here) << "LP_NUM_THREADS=" << threads;
   }

@@ -377,8 +377,16 @@ TEST(ProprioTest, SameSeedSameSignalsAtOneAndTwoThreads) {
   const auto tl = MakeTimeline(5, [](double t) { return Act{t > 2 ? 0.5 : 0.0, true, 1}; });
   SynthesizeProprio(a.sc, a.suite, tl, a.dir.string(), 1);
   SynthesizeProprio(b.sc, b.suite, tl, b.dir.string(), 2);
+  ASSERT_FALSE(a.suite.sensors.empty());
   for (const auto& s : a.suite.sensors) {
-    std::ifstream fa(a.dir / (s.name + ".wav"), std::ios::binary), fb(b.dir / (s.name + ".wav"), std::ios::binary);
+    // Two missing (or empty) files would read as equal empty strings: both must exist and hold
+    // more than a WAV header before their bytes are compared.
+    const fs::path pa = a.dir / (s.name + ".wav"), pb = b.dir / (s.name + ".wav");
+    ASSERT_TRUE(fs::is_regular_file(pa)) << pa;
+    ASSERT_TRUE(fs::is_regular_file(pb)) << pb;
+    EXPECT_GT(fs::file_size(pa), 44u) << pa;
+    EXPECT_EQ(fs::file_size(pa), fs::file_size(pb)) << s.name;
+    std::ifstream fa(pa, std::ios::binary), fb(pb, std::ios::binary);
     std::stringstream sa, sb;
     sa << fa.rdbuf();
     sb << fb.rdbuf();

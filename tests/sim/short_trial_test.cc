@@ -1,0 +1,89 @@
+// End to end on a short scenario (a 4 m path, a few seconds to simulate): the simulator writes a
+// TrialLog of the current version with every part (signals, lidar, cameras, truth), and the
+// perception readers read it back. Not `slow`, so the ASan pass runs a whole write and read.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "perception/lidar_io.h"
+#include "perception/proprio_io.h"
+#include "perception/trial_log.h"
+#include "sensors/simulate.h"
+#include "sensors/trial_log_writer.h"
+
+namespace lagr {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
+  const fs::path dir = fs::temp_directory_path() / ("lagr_short_trial_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "short.yaml";
+  std::ofstream(yaml) << "seed: 5\n"
+                         "locale:\n"
+                         "  id: short\n"
+                         "  path_length_m: 4\n"
+                         "  ground: [{class: grass}]\n"
+                         "  above_ground: {class: treeBig}\n"
+                         "  terrain: {behind_m: 2, half_width_m: 5}\n";
+  scenarios::SuiteSpec suite;
+  const auto sc = scenarios::LoadScenario(yaml.string(), &suite);
+  const fs::path out = dir / "log";
+  const auto r = sensors::SimulateToLog(sc, &suite, out.string(), false, nullptr, 2);
+  ASSERT_GE(r.summary.stops, 1);
+
+  const auto log = perception::ReadTrialLog(out.string());
+  EXPECT_EQ(log.version, sensors::kTrialLogVersion);
+  EXPECT_EQ(log.locale_id, "short");
+  EXPECT_EQ(log.stops.size(), static_cast<size_t>(r.summary.stops));
+  EXPECT_GT(log.duration_s, 4.0 / log.speed_mps);
+  ASSERT_FALSE(log.pose.empty());
+  EXPECT_NEAR(log.pose.back().t, log.duration_s, 0.1);
+  std::set<std::string> classes;
+  for (const auto& l : log.labels) classes.insert(std::string(scenarios::ClassName(l.cls)));
+  EXPECT_EQ(classes, r.summary.label_classes);
+  EXPECT_TRUE(classes.count("grass"));
+
+  // Every signal of the suite, covering the trial on its board's clock.
+  const auto pl = perception::ReadProprio(out.string());
+  const auto clocks = perception::ReadTrueClocks(out.string());
+  ASSERT_TRUE(clocks.present);
+  ASSERT_EQ(pl.sensors.size(), suite.sensors.size());
+  ASSERT_FALSE(pl.sensors.empty());
+  for (const auto& sen : pl.sensors) {
+    const auto sig = perception::LoadSignal(pl, sen.name);
+    EXPECT_NEAR(clocks.Of(sig.board).RobotTime(static_cast<double>(sig.samples.size()), sig.rate_hz),
+                log.duration_s, 0.01)
+        << sen.name;
+  }
+
+  // Each stop's lidar scan with its truth, point for point, and both camera images and masks.
+  for (const auto& stop : log.stops) {
+    char name[32];
+    std::snprintf(name, sizeof name, "stop_%03d", stop.index);
+    SCOPED_TRACE(name);
+    const auto pts = perception::ReadLidarPly((out / "lidar" / (std::string(name) + ".ply")).string());
+    EXPECT_GT(pts.size(), 1000u);
+    bool found_truth = false;
+    for (const auto& e : fs::directory_iterator(out / "truth" / "lidar"))
+      if (e.path().stem() == name) {
+        found_truth = true;
+        EXPECT_EQ(perception::ReadLidarTruthPly(e.path().string()).size(), pts.size());
+      }
+    EXPECT_TRUE(found_truth);
+    for (const char* side : {"left", "right"}) {
+      EXPECT_GT(fs::file_size(out / "camera" / side / (std::string(name) + ".png")), 1000u) << side;
+      EXPECT_GT(fs::file_size(out / "labels" / side / (std::string(name) + ".png")), 100u) << side;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace lagr
