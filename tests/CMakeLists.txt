@@ -69,6 +69,12 @@ function(lagr_gtest target)
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
 endfunction()
 
+# Labels (ctest -L takes a regular expression, so no label contains another):
+#   core config scenes sim sensors proprio lidar camera perception figures tools cli docs fuzz
+#   boundary (dependency rules)  triallog e2e (a TrialLog written and read back)
+#   scenario (simulates whole thesis locales)  slow (minutes; tools/run_tests.sh skips it
+#   under ASan).
+
 # The environment of every test that renders with OSMesa (the cameras): Mesa's process-lifetime
 # allocations (llvmpipe's LLVM JIT state) are not leaks of ours, so a hand-run
 # `ctest --preset asan` suppresses them as tools/run_tests.sh does.
