@@ -40,7 +40,8 @@ TEST(SelectionRunsTest, EverySetOfOneOrTwoAtEveryWindowExactlyOnce) {
     int sets = 0;
     for (size_t i = 0; i < sensors.size(); ++i) {
       sets += seen.count({{sensors[i]}, w});
-      for (size_t j = i + 1; j < sensors.size(); ++j) sets += seen.count({{sensors[i], sensors[j]}, w});
+      for (size_t j = i + 1; j < sensors.size(); ++j)
+        sets += seen.count({{sensors[i], sensors[j]}, w});
     }
     EXPECT_EQ(sets, 190) << w;
   }

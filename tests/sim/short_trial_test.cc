@@ -21,7 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
-  const fs::path dir = fs::temp_directory_path() / ("lagr_short_trial_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("lagr_short_trial_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path yaml = dir / "short.yaml";
@@ -58,8 +59,8 @@ TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
   ASSERT_FALSE(pl.sensors.empty());
   for (const auto& sen : pl.sensors) {
     const auto sig = perception::LoadSignal(pl, sen.name);
-    EXPECT_NEAR(clocks.Of(sig.board).RobotTime(static_cast<double>(sig.samples.size()), sig.rate_hz),
-                log.duration_s, 0.01)
+    const double end = static_cast<double>(sig.samples.size());
+    EXPECT_NEAR(clocks.Of(sig.board).RobotTime(end, sig.rate_hz), log.duration_s, 0.01)
         << sen.name;
   }
 
@@ -68,7 +69,8 @@ TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
     char name[32];
     std::snprintf(name, sizeof name, "stop_%03d", stop.index);
     SCOPED_TRACE(name);
-    const auto pts = perception::ReadLidarPly((out / "lidar" / (std::string(name) + ".ply")).string());
+    const fs::path ply = out / "lidar" / (std::string(name) + ".ply");
+    const auto pts = perception::ReadLidarPly(ply.string());
     EXPECT_GT(pts.size(), 1000u);
     bool found_truth = false;
     for (const auto& e : fs::directory_iterator(out / "truth" / "lidar"))

@@ -1,15 +1,18 @@
 # Simulating renders the cameras: Mesa's process-lifetime allocations are not leaks of ours
 # (LAGR_MESA_LSAN, tests/CMakeLists.txt) on every test that runs `lagrsim simulate`.
 add_test(NAME cli_simulate_behaviour
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lagrsim> ${PROJECT_SOURCE_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:lagrsim>
+                 ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_simulate_behaviour PROPERTIES LABELS "cli" TIMEOUT 600
   ENVIRONMENT "${LAGR_MESA_LSAN}")
 add_test(NAME cli_experiments
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiment_cli_test.sh $<TARGET_FILE:lagrsim> ${PROJECT_SOURCE_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/experiment_cli_test.sh $<TARGET_FILE:lagrsim>
+                 ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_experiments PROPERTIES LABELS "cli;scenario;slow" TIMEOUT 900
   ENVIRONMENT "${LAGR_MESA_LSAN}")
 add_test(NAME cli_projection_check
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/projection_check_test.sh $<TARGET_FILE:lagrsim> ${PROJECT_SOURCE_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/projection_check_test.sh $<TARGET_FILE:lagrsim>
+                 ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_projection_check PROPERTIES LABELS "cli;scenario;slow" TIMEOUT 1200
   ENVIRONMENT "${LAGR_MESA_LSAN}")
 add_test(NAME docs_scenario_reference_up_to_date

@@ -32,10 +32,14 @@ grep -q "missing.yaml: error: cannot open file" "$tmp/err" || fail "missing-file
 
 # A good run, then a refused overwrite, then --force.
 # The state of a folder: every file's path, size, modification time (ns) and content hash.
-state() { (cd "$1" && find . -type f -printf '%p %s %T@\n' | sort && find . -type f -print0 | sort -z | xargs -0 sha256sum); }
+state() {
+  (cd "$1" && find . -type f -printf '%p %s %T@\n' | sort &&
+    find . -type f -print0 | sort -z | xargs -0 sha256sum)
+}
 "$bin" simulate "$short" --out "$tmp/run" >/dev/null 2>&1 || fail "simulate failed"
 [ -f "$tmp/run/trial.yaml" ] && [ -f "$tmp/run/labels/intervals.csv" ] || fail "incomplete TrialLog"
-[ "$(find "$tmp/run" -type f | wc -l)" -ge 40 ] || fail "TrialLog with only $(find "$tmp/run" -type f | wc -l) files"
+files=$(find "$tmp/run" -type f | wc -l)
+[ "$files" -ge 40 ] || fail "TrialLog with only $files files"
 # A file a person added: a refused overwrite keeps it, --force (a new folder) drops it.
 echo note > "$tmp/run/NOTE"
 state "$tmp/run" > "$tmp/state_before"
@@ -43,13 +47,16 @@ sleep 0.05  # a rewrite would show a later mtime even on a coarse clock
 "$bin" simulate "$short" --out "$tmp/run" >/dev/null 2>"$tmp/err" && fail "overwrote without --force"
 grep -q "already exists" "$tmp/err" || fail "overwrite message: $(cat "$tmp/err")"
 state "$tmp/run" > "$tmp/state_after"
-cmp -s "$tmp/state_before" "$tmp/state_after" || fail "a refused overwrite changed the log: $(diff "$tmp/state_before" "$tmp/state_after" | head -5)"
+cmp -s "$tmp/state_before" "$tmp/state_after" ||
+  fail "a refused overwrite changed the log: $(diff "$tmp/state_before" "$tmp/state_after" | head -5)"
 ls -A "$tmp" | grep -q '^\.run' && fail "a refused overwrite left a temporary folder"
 "$bin" simulate "$short" --out "$tmp/run" --force >/dev/null 2>&1 || fail "--force failed"
 [ -f "$tmp/run/trial.yaml" ] || fail "--force lost the log"
 [ -e "$tmp/run/NOTE" ] && fail "--force kept the old folder's files"
-[ "$(stat -c %.9Y "$tmp/run/trial.yaml")" != "$(grep '^./trial.yaml ' "$tmp/state_before" | cut -d' ' -f3)" ] \
-  || fail "--force did not rewrite trial.yaml"
+old_mtime=$(grep '^./trial.yaml ' "$tmp/state_before" | cut -d' ' -f3)
+[ -n "$old_mtime" ] || fail "no mtime recorded for trial.yaml"
+new_mtime=$(find "$tmp/run/trial.yaml" -printf '%T@')  # the format state() records
+[ "$new_mtime" != "$old_mtime" ] || fail "--force did not rewrite trial.yaml"
 # The same scenario and seed: the replacement has the same bytes.
 grep -v '^./NOTE \|  ./NOTE$' "$tmp/state_before" | awk 'NF == 2' > "$tmp/hash_before"
 state "$tmp/run" | awk 'NF == 2' > "$tmp/hash_after"
@@ -74,9 +81,10 @@ written=$(find "$tmp/$partial" -type f | wc -l)
 rm -rf "${tmp:?}/$partial"
 # The same limit with SIGXFSZ ignored: the write fails with EFBIG, the run exits non-zero naming
 # the file, and removes its temporary folder.
-( trap '' XFSZ; ulimit -f 2048; exec "$bin" simulate "$short" --out "$tmp/failed" ) >/dev/null 2>"$tmp/err" \
-  && fail "a write beyond the file-size limit succeeded"
-grep -q "error: cannot write .*File too large" "$tmp/err" || fail "write-failure message: $(cat "$tmp/err")"
+( trap '' XFSZ; ulimit -f 2048; exec "$bin" simulate "$short" --out "$tmp/failed" ) \
+  >/dev/null 2>"$tmp/err" && fail "a write beyond the file-size limit succeeded"
+grep -q "error: cannot write .*File too large" "$tmp/err" ||
+  fail "write-failure message: $(cat "$tmp/err")"
 [ -e "$tmp/failed" ] && fail "a failed write left $tmp/failed"
 ls -A "$tmp" | grep -q '^\.failed' && fail "a failed write left a temporary folder"
 
