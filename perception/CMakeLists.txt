@@ -1,6 +1,10 @@
 # The hardware-agnostic perception core. It must not link MuJoCo, Embree, OSMesa, nor sim/,
 # scenes/, sensors/ (DESIGN.md boundary 1): checked at configure time below and by a test.
-add_library(lagr_perception trial_log.cc features.cc metrics.cc mode_filter.cc classifier.cc)
+# The classifier (perception/classifier.h): one file per job.
+set(_lagr_classifier_sources balancing.cc whitening.cc classifier_nodes.cc svm_solver.cc
+    dag_training.cc dag.cc model_io.cc)
+add_library(lagr_perception trial_log.cc features.cc metrics.cc mode_filter.cc
+            ${_lagr_classifier_sources})
 lagr_target_defaults(lagr_perception)
 target_link_libraries(lagr_perception PUBLIC lagr_scenarios yaml-cpp)
 # Window features: cv::dft (OpenCV core only).
@@ -8,8 +12,9 @@ target_link_libraries(lagr_perception PUBLIC opencv_core)
 target_include_directories(lagr_perception SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # Classifier nodes: libsvm (Debian libsvm-dev, <libsvm/svm.h>); threads for parallel training.
 target_link_libraries(lagr_perception PUBLIC svm Threads::Threads)
-# Lets the kernel-matrix loops (branch-free exp) vectorise; changes no value.
-set_source_files_properties(classifier.cc PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+# Lets the kernel-matrix loops (branch-free exp, perception/classifier_internal.h) vectorise;
+# changes no value. On every classifier file, so the shared inline kernel is compiled alike.
+set_source_files_properties(${_lagr_classifier_sources} PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 
 # Clock synchronisation from the mallet bangs; labelled windows and their feature cache.
 target_sources(lagr_perception PRIVATE clock_sync.cc dataset.cc proprio_experiment.cc)
