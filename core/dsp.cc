@@ -1,6 +1,7 @@
 #include "core/dsp.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace lagr::core::dsp {
 namespace {
@@ -12,14 +13,6 @@ Biquad Normalised(double b0, double b1, double b2, double a0, double a1, double 
   return q;
 }
 
-double BesselI0(double x) {
-  double s = 1, t = 1;
-  for (int k = 1; k < 30; ++k) {
-    t *= (x / (2 * k)) * (x / (2 * k));
-    s += t;
-  }
-  return s;
-}
 }  // namespace
 
 Biquad Biquad::LowPass(double fs, double f, double q) {
@@ -129,6 +122,44 @@ double SincInterpolator::At(const float* x, long n, double pos) const {
     }
   }
   return acc;
+}
+
+// Stops once a term is below 1e-17 of the sum: less than half an ulp, so no later (smaller) term
+// could change it.
+double BesselI0(double x) {
+  double sum = 1, term = 1;
+  for (int k = 1; k < 200; ++k) {
+    term *= (x / (2 * k)) * (x / (2 * k));
+    sum += term;
+    if (term < sum * 1e-17) break;
+  }
+  return sum;
+}
+
+KaiserSinc::KaiserSinc(double fc, double half, double beta)
+    : fc_(fc), half_(half), beta_(beta), i0_beta_(BesselI0(beta)) {}
+
+double KaiserSinc::operator()(double d) const {
+  d = std::fabs(d);
+  if (d >= half_) return 0.0;
+  const double a = kPi * fc_ * d;
+  const double sinc = d == 0 ? 1.0 : std::sin(a) / a;
+  const double u = d / half_;
+  return fc_ * sinc * BesselI0(beta_ * std::sqrt(1 - u * u)) / i0_beta_;
+}
+
+double LanczosAt(std::span<const float> x, double p, int half_taps) {
+  const double fl = std::floor(p);
+  if (p == fl && fl >= 0 && fl < static_cast<double>(x.size())) return x[static_cast<size_t>(fl)];
+  const auto i0 = static_cast<int64_t>(fl);
+  double s = 0;
+  for (int64_t i = i0 - half_taps + 1; i <= i0 + half_taps; ++i) {
+    if (i < 0 || i >= static_cast<int64_t>(x.size())) continue;
+    const double d = p - static_cast<double>(i);
+    const double a = kPi * d, b = a / half_taps;
+    s += x[static_cast<size_t>(i)] * (std::sin(a) / a) * (std::sin(b) / b);
+  }
+  return s;
 }
 
 }  // namespace lagr::core::dsp

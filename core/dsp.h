@@ -2,6 +2,7 @@
 // Small DSP building blocks for the signal models: biquads (RBJ cookbook designs), Butterworth
 // cascades, modal resonator banks, and a windowed-sinc resampler for arbitrary (drifting) rates.
 #include <cmath>
+#include <span>
 #include <vector>
 
 namespace lagr::core::dsp {
@@ -80,5 +81,25 @@ class SincInterpolator {
   int reach_, phases_;
   std::vector<float> table_;  // (phases + 1) x (2 * reach) taps
 };
+
+/// The modified Bessel function of the first kind, order 0 (power series, to full precision).
+double BesselI0(double x);
+
+/// A Kaiser-windowed sinc low-pass kernel in input-sample units: cut-off `fc` (1 = the input's
+/// Nyquist frequency), zero for |d| >= `half` samples, window parameter `beta`.
+class KaiserSinc {
+ public:
+  KaiserSinc(double fc, double half, double beta);
+  /// The kernel's weight at distance `d` samples from the output position.
+  double operator()(double d) const;
+  double half() const { return half_; }
+
+ private:
+  double fc_, half_, beta_, i0_beta_;
+};
+
+/// Lanczos-windowed sinc value of `x` at fractional index `p` from the 2 * `half_taps` nearest
+/// samples (samples outside `x` are skipped); a sample itself at an integer index inside `x`.
+double LanczosAt(std::span<const float> x, double p, int half_taps = 8);
 
 }  // namespace lagr::core::dsp

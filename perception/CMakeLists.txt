@@ -17,7 +17,8 @@ target_link_libraries(lagr_perception PUBLIC svm Threads::Threads)
 set_source_files_properties(${_lagr_classifier_sources} PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 
 # Clock synchronisation from the mallet bangs; labelled windows and their feature cache.
-target_sources(lagr_perception PRIVATE clock_sync.cc dataset.cc proprio_experiment.cc)
+target_sources(lagr_perception PRIVATE clock_sync.cc onset_detection.cc clock_fit.cc dataset.cc
+               proprio_experiment.cc)
 
 # Proprioceptive signals (proprio/*.wav): libsndfile.
 if(NOT TARGET PkgConfig::SNDFILE)

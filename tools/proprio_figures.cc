@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "core/dsp.h"
 #include "perception/proprio_io.h"
 #include "perception/trial_log.h"
 
@@ -197,18 +198,6 @@ std::vector<int> Widths(const std::vector<double>& weight, const std::vector<int
     prev = edge;
   }
   return out;
-}
-
-// ---- resampling ----
-
-double BesselI0(double x) {
-  double sum = 1, term = 1;
-  for (int k = 1; k < 200; ++k) {
-    term *= (x / (2 * k)) * (x / (2 * k));
-    sum += term;
-    if (term < sum * 1e-17) break;
-  }
-  return sum;
 }
 
 }  // namespace
@@ -620,15 +609,7 @@ std::vector<float> Resample(const std::vector<float>& x, double in_rate_hz, doub
   const double fc = 0.95 * s;
   const double half = 50.0 / s;
   const double beta = 7.857;  // 80 dB stop band (Kaiser's formula 0.1102 (A - 8.7))
-  const double i0b = BesselI0(beta);
-  auto kernel = [&](double d) {
-    d = std::fabs(d);
-    if (d >= half) return 0.0;
-    const double a = std::numbers::pi * fc * d;
-    const double sinc = d == 0 ? 1.0 : std::sin(a) / a;
-    const double u = d / half;
-    return fc * sinc * BesselI0(beta * std::sqrt(1 - u * u)) / i0b;
-  };
+  const core::dsp::KaiserSinc kernel(fc, half, beta);
   std::vector<float> y(m);
   const auto last = static_cast<int64_t>(n) - 1;
 
