@@ -3,26 +3,21 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <fstream>
 #include <span>
 #include <stdexcept>
-#include <thread>
 #include <tuple>
 
+#include "core/format.h"
+#include "core/parallel.h"
 #include "scenarios/config_io.h"
 
 namespace lagr::perception {
 namespace {
 
-std::string Fmt(double v, int decimals = 3) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
+std::string Fmt(double v, int decimals = 3) { return core::Fixed(v, decimals); }
 
 // Line numbers of the data rows of a CSV (empty lines are skipped, as ReadTrialLog does).
 std::vector<int> DataRowLines(const std::string& path) {
@@ -287,38 +282,29 @@ void FeatureCache::Precompute(const std::vector<std::string>& sensors,
     return proprio_.Sensor(sensors[a]).rate_hz > proprio_.Sensor(sensors[b]).rate_hz;
   });
   std::vector<std::exception_ptr> errors(sensors.size());
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t k; (k = next.fetch_add(1)) < order.size();) {
-      const size_t i = order[k];
-      try {
-        std::vector<std::shared_ptr<Entry>> todo;
-        std::vector<double> lengths;
-        for (double w : window_lengths) {
-          auto e = EntryFor({sensors[i], w, set});
-          std::lock_guard<std::mutex> lock(mu_);
-          if (!e->value) todo.push_back(e), lengths.push_back(w);
-        }
-        if (todo.empty()) continue;
-        const Signal sig = LoadSignal(proprio_, sensors[i]);
-        for (size_t j = 0; j < todo.size(); ++j)
-          std::call_once(todo[j]->once, [&] {
-            auto v = Compute(sig, lengths[j], set);
-            std::lock_guard<std::mutex> lock(mu_);
-            todo[j]->value = std::move(v);
-          });
-      } catch (...) {
-        errors[i] = std::current_exception();
+  // Every sensor runs; the error reported is that of the first failing sensor in `sensors` order.
+  core::ParallelFor(static_cast<int64_t>(order.size()), opt_.threads, [&](int64_t k, int) {
+    const size_t i = order[k];
+    try {
+      std::vector<std::shared_ptr<Entry>> todo;
+      std::vector<double> lengths;
+      for (double w : window_lengths) {
+        auto e = EntryFor({sensors[i], w, set});
+        std::lock_guard<std::mutex> lock(mu_);
+        if (!e->value) todo.push_back(e), lengths.push_back(w);
       }
+      if (todo.empty()) return;
+      const Signal sig = LoadSignal(proprio_, sensors[i]);
+      for (size_t j = 0; j < todo.size(); ++j)
+        std::call_once(todo[j]->once, [&] {
+          auto v = Compute(sig, lengths[j], set);
+          std::lock_guard<std::mutex> lock(mu_);
+          todo[j]->value = std::move(v);
+        });
+    } catch (...) {
+      errors[i] = std::current_exception();
     }
-  };
-  const int hw = static_cast<int>(std::thread::hardware_concurrency());
-  const int nt = std::max(1, std::min<int>(opt_.threads > 0 ? opt_.threads : std::max(1, hw),
-                                           static_cast<int>(sensors.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  });
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -21,19 +20,12 @@ int Idx(TerrainClass c) {
   return i;
 }
 
-std::string Fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, RoundTo(v, decimals));
-  return buf;
-}
+// The tables' numbers: rounded as the thesis prints them, or exact; "NA" for no value.
+std::string Fixed(double v, int decimals) { return core::Rounded(v, decimals); }
 std::string Fixed(const std::optional<double>& v, int decimals) {
   return v ? Fixed(*v, decimals) : "NA";
 }
-std::string Full(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string Full(double v) { return core::Full(v); }
 std::string Full(const std::optional<double>& v) { return v ? Full(*v) : "NA"; }
 
 }  // namespace
@@ -176,12 +168,6 @@ Metrics ComputeMetrics(const ConfusionMatrix& m, std::span<const TerrainClass> e
   if (n_np) out.mean_normalised_precision = sum_np / n_np;
   out.min_of_min = std::min(out.min_recall, out.min_normalised_precision.value_or(1.0));
   return out;
-}
-
-double RoundTo(double v, int decimals) {
-  const double scale = std::pow(10.0, decimals);
-  const double nudged = v + std::copysign(std::abs(v) * 1e-9, v);
-  return std::round(nudged * scale) / scale;
 }
 
 double MeanOfRounded(std::span<const double> values, int decimals) {

@@ -33,6 +33,7 @@
 #include <span>
 #include <vector>
 
+#include "core/format.h"
 #include "scenarios/terrain_class.h"
 
 namespace lagr::perception {
@@ -121,10 +122,9 @@ Metrics ComputeMetrics(const ConfusionMatrix& m);
 Metrics ComputeMetrics(const ConfusionMatrix& m,
                        std::span<const scenarios::TerrainClass> evaluated);
 
-/// v rounded half away from zero to `decimals` decimal places (the tables' rounding). The
-/// value is nudged by a relative 1e-9 first, so a binary value just below a printed half (e.g.
-/// 0.885 stored as 0.88499999...) rounds up as its decimal reading does.
-double RoundTo(double v, int decimals);
+/// v rounded half away from zero to `decimals` decimal places (the tables' rounding): core's, so
+/// a binary value just below a printed half (0.885 stored as 0.88499999...) rounds up.
+using core::RoundTo;
 /// The thesis's printed average: round(mean of RoundTo(v_i, decimals)). Throws
 /// std::invalid_argument for no values.
 double MeanOfRounded(std::span<const double> values, int decimals = 2);

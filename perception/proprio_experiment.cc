@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdio>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
+#include "core/format.h"
+#include "core/parallel.h"
 #include "perception/mode_filter.h"
 
 namespace lagr::perception {
@@ -16,12 +16,6 @@ namespace lagr::perception {
 using scenarios::TerrainClass;
 
 namespace {
-
-std::string Num(const char* fmt, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, fmt, v);
-  return b;
-}
 
 FeatureSet SetOf(const scenarios::ProprioPipelineSpec& p) {
   const auto s = ParseFeatureSet(p.features);
@@ -33,34 +27,6 @@ SensorCombination CombinationOf(const scenarios::ProprioPipelineSpec& p) {
   const auto c = ParseSensorCombination(p.combination);
   if (!c) throw std::invalid_argument("unknown sensor combination '" + p.combination + "'");
   return *c;
-}
-
-// Runs `n` independent tasks on `threads` workers; task i writes only its own slot.
-void ParallelFor(int n, int threads, const std::function<void(int)>& task) {
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min(threads, n));
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  int error_index = n;
-  std::mutex mu;
-  auto worker = [&] {
-    for (int i; (i = next.fetch_add(1)) < n;) {
-      try {
-        task(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (i < error_index) {  // report the first failing task in order, whatever the timing
-          error_index = i;
-          error = std::current_exception();
-        }
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
@@ -228,9 +194,9 @@ SelectionResult RunSelection(const std::vector<const LocaleData*>& train, const 
   const double first_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++done;
   if (progress) progress(1, static_cast<int>(runs.size()));
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  ParallelFor(static_cast<int>(runs.size()) - 1, threads, [&](int j) {
-    const int i = j + 1;
+  threads = core::ResolveThreads(threads);
+  core::ParallelFor(static_cast<int64_t>(runs.size()) - 1, threads, [&](int64_t j, int) {
+    const auto i = static_cast<size_t>(j + 1);
     results[i] = RunOne(train, validation, runs[i], set, comb, opt, 1);
     const int d = ++done;
     if (progress) {
@@ -264,9 +230,9 @@ std::string SelectionTableMarkdown(const SelectionResult& r, int top) {
        "|---|---|---|---|---|---|\n";
   auto row = [&](size_t i) {
     const auto& m = r.runs[i].metrics;
-    o << "| " << i + 1 << " | " << r.runs[i].spec.SensorLabel() << " | " << Num("%.2f", r.runs[i].spec.window_s)
-      << " | " << Num("%.2f", m.min_of_min) << " | " << Num("%.2f", m.min_recall) << " | "
-      << (m.min_normalised_precision ? Num("%.2f", *m.min_normalised_precision) : std::string("NA")) << " |\n";
+    o << "| " << i + 1 << " | " << r.runs[i].spec.SensorLabel() << " | " << core::Fixed(r.runs[i].spec.window_s, 2)
+      << " | " << core::Fixed(m.min_of_min, 2) << " | " << core::Fixed(m.min_recall, 2) << " | "
+      << (m.min_normalised_precision ? core::Fixed(*m.min_normalised_precision, 2) : std::string("NA")) << " |\n";
   };
   const size_t n = std::min(r.runs.size(), static_cast<size_t>(std::max(0, top)));
   for (size_t i = 0; i < n; ++i) row(i);
@@ -282,11 +248,11 @@ std::string SelectionTableCsv(const SelectionResult& r) {
     const auto& m = r.runs[i].metrics;
     std::string sensors;
     for (size_t k = 0; k < r.runs[i].spec.sensors.size(); ++k) sensors += (k ? "+" : "") + r.runs[i].spec.sensors[k];
-    o << i + 1 << "," << sensors << "," << Num("%.17g", r.runs[i].spec.window_s) << ","
-      << Num("%.17g", m.min_of_min) << "," << Num("%.17g", m.min_recall) << ","
-      << (m.min_normalised_precision ? Num("%.17g", *m.min_normalised_precision) : std::string("NA")) << ","
-      << Num("%.17g", m.mean_recall) << ","
-      << (m.mean_normalised_precision ? Num("%.17g", *m.mean_normalised_precision) : std::string("NA")) << ","
+    o << i + 1 << "," << sensors << "," << core::Full(r.runs[i].spec.window_s) << ","
+      << core::Full(m.min_of_min) << "," << core::Full(m.min_recall) << ","
+      << (m.min_normalised_precision ? core::Full(*m.min_normalised_precision) : std::string("NA")) << ","
+      << core::Full(m.mean_recall) << ","
+      << (m.mean_normalised_precision ? core::Full(*m.mean_normalised_precision) : std::string("NA")) << ","
       << r.runs[i].test_points << "\n";
   }
   return o.str();
