@@ -35,6 +35,7 @@ add_subdirectory(scenes)
 add_subdirectory(sim)
 add_subdirectory(sensors)
 add_subdirectory(perception)
+add_subdirectory(report)
 add_subdirectory(tools)
 
 enable_testing()

@@ -1,8 +1,6 @@
-include(${PROJECT_SOURCE_DIR}/tools/figures.cmake)
-
 add_executable(lagrsim lagrsim_main.cc locale_cache.cc experiment_commands.cc extero_truth.cc)
 lagr_target_defaults(lagrsim)
-target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_sensors lagr_figures opencv_imgcodecs
+target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_sensors lagr_report opencv_imgcodecs
                       Threads::Threads)
 
 add_executable(lagrsim_bench bench_physics.cc)

@@ -2,8 +2,8 @@
 // `lagrsim select-sensors SUITE --out DIR` and `lagrsim experiment proprio SUITE --out DIR`:
 // resolve the suite's locales to TrialLogs (simulating and caching scenario locales,
 // tools/locale_cache.h), run the perception core's experiments (perception/proprio_experiment.h)
-// and write tables (Markdown, CSV), confusion matrices (PNG) and the model into DIR, atomically
-// (a temporary sibling folder renamed into place when complete).
+// and have report/experiment_report.h write tables (Markdown, CSV), confusion matrices (PNG) and
+// the model into DIR, atomically (core::AtomicDir: a sibling folder renamed into place).
 #include <string>
 
 namespace lagr::tools {
@@ -17,7 +17,8 @@ struct ExperimentArgs {
   int threads = 0;            ///< 0: all cores
 };
 
-/// Returns the process exit code; errors are printed to stderr.
+/// Return the process exit code; errors are thrown for the caller's error boundary to report
+/// (tools/lagrsim_main.cc).
 int SelectSensors(const ExperimentArgs& a);
 int ExperimentProprio(const ExperimentArgs& a);
 

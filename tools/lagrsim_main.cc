@@ -14,7 +14,13 @@
 #include <string>
 #include <vector>
 
+#include <functional>
+#include <stdexcept>
+
 #include <opencv2/imgcodecs.hpp>
+
+#include "core/atomic_file.h"
+#include "core/progress.h"
 
 #include "scenarios/experiment_spec.h"
 #include "scenarios/scenario.h"
@@ -22,14 +28,37 @@
 #include "scenes/top_view.h"
 #include "sensors/simulate.h"
 #include "tools/experiment_commands.h"
-#include "tools/extero_figures.h"
+#include "report/extero_figures.h"
 #include "tools/extero_truth.h"
-#include "tools/proprio_figures.h"
-#include "tools/signal_table.h"
+#include "report/proprio_figures.h"
+#include "report/signal_table.h"
 
 namespace {
 
 using lagr::scenarios::ConfigError;
+
+// The one error boundary of the commands: runs `command` and maps an escaping exception
+// (scenarios::ConfigError, core::IoError, any std::exception) to its message on stderr and exit
+// code 1. With a `context` (the input file) the message reads "CONTEXT: error: MESSAGE".
+int Guarded(const std::function<int()>& command, const std::string& context = "") {
+  try {
+    return command();
+  } catch (const std::exception& e) {
+    if (context.empty())
+      std::fprintf(stderr, "%s\n", e.what());
+    else
+      std::fprintf(stderr, "%s: error: %s\n", context.c_str(), e.what());
+    return 1;
+  }
+}
+
+// A PNG written through a temporary sibling renamed into place (core/atomic_file.h).
+void WritePngAtomic(const cv::Mat& img, const std::string& path) {
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", img, bytes)) throw std::runtime_error("cannot write " + path);
+  lagr::core::WriteFileAtomic(path,
+                              std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
 
 int Validate(const std::vector<std::string>& files, bool experiment) {
   int bad = 0;
@@ -49,7 +78,7 @@ int Validate(const std::vector<std::string>& files, bool experiment) {
 }
 
 int Scene(const std::string& file, const std::string& png, int seed) {
-  try {
+  return Guarded([&] {
     auto sc = lagr::scenarios::LoadScenario(file);
     if (seed >= 0) sc.seed = static_cast<uint64_t>(seed);
     const auto scene = lagr::scenes::BuildScene(sc);
@@ -64,53 +93,26 @@ int Scene(const std::string& file, const std::string& png, int seed) {
       }
     }
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 1;
-  }
+  });
 }
-
-// Progress on a terminal: one updating line; elsewhere a line every 25 %.
-class Progress {
- public:
-  explicit Progress(std::string name) : name_(std::move(name)), tty_(isatty(2)) {}
-  void operator()(double t, double expected) {
-    const int pct = std::min(100, static_cast<int>(100 * t / std::max(1e-9, expected)));
-    if (tty_) {
-      std::fprintf(stderr, "\r[%s] simulated %.1f of ~%.0f s (%d%%)   ", name_.c_str(), t, expected, pct);
-    } else if (pct >= next_) {
-      std::fprintf(stderr, "[%s] %d%%\n", name_.c_str(), pct);
-      next_ = pct / 25 * 25 + 25;
-    }
-  }
-  void Done() {
-    if (tty_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  std::string name_;
-  bool tty_;
-  int next_ = 0;
-};
 
 int Simulate(const std::string& file, const std::string& out, int64_t seed, bool force, int threads, bool no_extero) {
   lagr::scenarios::Scenario sc;
   lagr::scenarios::SuiteSpec suite;
-  try {
-    sc = lagr::scenarios::LoadScenario(file, &suite);
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 1;
-  }
+  if (const int rc = Guarded([&] {
+        sc = lagr::scenarios::LoadScenario(file, &suite);
+        return 0;
+      }))
+    return rc;
   if (seed >= 0) sc.seed = static_cast<uint64_t>(seed);
   if (no_extero) {
     sc.lidar.enabled = false;
     sc.cameras.enabled = false;
   }
-  try {
-    Progress prog(sc.name);
+  return Guarded([&] {
+    lagr::core::Progress prog(sc.name, "s simulated", 25);
     const auto r = lagr::sensors::SimulateToLog(sc, sc.suite.empty() ? nullptr : &suite, out, force,
-                                                [&](double t, double e) { prog(t, e); }, threads);
+                                                [&](double t, double e) { prog.Update(t, e); }, threads);
     prog.Done();
     std::printf("%s", lagr::sim::TrialSummary::Header().c_str());
     std::printf("%s", r.summary.Row(sc.name).c_str());
@@ -118,10 +120,7 @@ int Simulate(const std::string& file, const std::string& out, int64_t seed, bool
                 out.c_str(), r.summary.duration_s, r.wall_s, r.physics_s,
                 r.summary.duration_s / std::max(1e-9, r.physics_s), r.proprio_s);
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", file.c_str(), e.what());
-    return 1;
-  }
+  }, file);
 }
 
 // Simulates several scenarios in parallel into OUT/<name>/ and writes OUT/summary.md.
@@ -188,43 +187,37 @@ int Batch(const std::vector<std::string>& files, const std::string& out, int thr
 
 int Spectrogram(const std::vector<std::string>& logs, const std::string& signal, const std::string& out,
                 double fmax, bool log_freq) {
-  try {
-    lagr::tools::SpectrogramOptions o;
+  return Guarded([&] {
+    lagr::report::SpectrogramOptions o;
     o.fmax_hz = fmax;
     o.log_freq = log_freq;
-    lagr::tools::WritePng(lagr::tools::SpectrogramFigure(logs, signal, o), out);
+    lagr::report::WritePng(lagr::report::SpectrogramFigure(logs, signal, o), out);
     std::printf("wrote %s\n", out.c_str());
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 int Listen(const std::string& log, const std::string& signal, const std::string& out) {
-  try {
-    const auto info = lagr::tools::WriteListenWav(log, signal, out);
+  return Guarded([&] {
+    const auto info = lagr::report::WriteListenWav(log, signal, out);
     std::printf("wrote %s (%.1f s at 44.1 kHz, gain %+.1f dB)\n", out.c_str(), info.duration_s, info.gain_db);
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 // Draws a stop's cloud on its image and reports how the points agree with the painted mask.
 int Project(const std::string& log, int stop, const std::string& camera, const std::string& colour,
             bool on_mask, const std::string& out, bool check) {
-  try {
+  return Guarded([&] {
     if (check) {
       std::printf("| stop | points | in image | hidden from the camera | mixed echoes | near a boundary | checked | agree | fraction |\n"
                   "|---|---|---|---|---|---|---|---|---|\n");
       int64_t checked = 0, agree = 0;
       std::string mismatches;
       const lagr::tools::TruthVisibility vis(log);
-      for (int s = 0; s < lagr::tools::ExteroStops(log); ++s) {
+      for (int s = 0; s < lagr::report::ExteroStops(log); ++s) {
         const auto v = vis.Visible(s, camera);
-        const auto c = lagr::tools::CheckProjection(log, s, camera, 3, &v);
+        const auto c = lagr::report::CheckProjection(log, s, camera, 3, &v);
         std::printf("| %d | %lld | %lld | %lld | %lld | %lld | %lld | %lld | %.4f |\n", s, (long long)c.points,
                     (long long)c.in_image, (long long)c.occluded, (long long)c.off_surface, (long long)c.near_boundary,
                     (long long)c.checked,
@@ -247,24 +240,19 @@ int Project(const std::string& log, int stop, const std::string& camera, const s
       std::printf("\n%s", mismatches.c_str());
     }
     if (!out.empty()) {
-      lagr::tools::ProjectionOptions o;
+      lagr::report::ProjectionOptions o;
       o.camera = camera;
       o.on_mask = on_mask;
       if (colour == "range")
-        o.colour = lagr::tools::PointColour::kRange;
+        o.colour = lagr::report::PointColour::kRange;
       else if (colour != "class")
         throw std::runtime_error("--color must be class or range, got '" + colour + "'");
-      const cv::Mat img = lagr::tools::DrawProjection(log, stop, o);
-      const std::string tmp = out + ".tmp.png";
-      if (!cv::imwrite(tmp, img)) throw std::runtime_error("cannot write " + out);
-      std::filesystem::rename(tmp, out);
+      const cv::Mat img = lagr::report::DrawProjection(log, stop, o);
+      WritePngAtomic(img, out);
       std::printf("wrote %s\n", out.c_str());
     }
     return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace
@@ -369,17 +357,13 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   if (*project) return Project(proj_log, proj_stop, proj_camera, proj_colour, proj_mask, proj_out, proj_check);
-  if (*select) return lagr::tools::SelectSensors(sel_args);
-  if (*exp_proprio) return lagr::tools::ExperimentProprio(exp_args);
-  if (*table) {
-    try {
-      std::printf("%s", lagr::tools::SignalTable(table_logs, table_signal).c_str());
+  if (*select) return Guarded([&] { return lagr::tools::SelectSensors(sel_args); });
+  if (*exp_proprio) return Guarded([&] { return lagr::tools::ExperimentProprio(exp_args); });
+  if (*table)
+    return Guarded([&] {
+      std::printf("%s", lagr::report::SignalTable(table_logs, table_signal).c_str());
       return 0;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s\n", e.what());
-      return 1;
-    }
-  }
+    });
   if (*spec) return Spectrogram(spec_logs, spec_signal, spec_out, spec_fmax, spec_log);
   if (*listen) return Listen(listen_log, listen_signal, listen_out);
   if (*simulate) return Simulate(sim_file, sim_out, sim_seed, sim_force, sim_threads, sim_no_extero);

@@ -14,9 +14,8 @@ add_test(NAME docs_scenario_reference_up_to_date
 add_test(NAME docs_experiment_reference_up_to_date
          COMMAND bash -c "diff <($<TARGET_FILE:lagrsim> schema --experiment) <(sed -n '/^| key |/,$p' ${PROJECT_SOURCE_DIR}/docs/experiment_reference.md)")
 
-# Figures and audio of proprioceptive signals (tools/proprio_figures).
-include(${PROJECT_SOURCE_DIR}/tools/figures.cmake)
+# Figures and audio of proprioceptive signals, confusion figures (report/).
 add_executable(figures_test proprio_figures_test.cc confusion_figure_test.cc)
 lagr_target_defaults(figures_test)
-target_link_libraries(figures_test PRIVATE lagr_figures GTest::gtest_main)
+target_link_libraries(figures_test PRIVATE lagr_report GTest::gtest_main)
 gtest_discover_tests(figures_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS figures)

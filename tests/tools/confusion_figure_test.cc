@@ -1,4 +1,4 @@
-#include "tools/confusion_figure.h"
+#include "report/confusion_figure.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace lagr::tools {
+namespace lagr::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -84,4 +84,4 @@ TEST(ConfusionFigureTest, WritesAPngAtomically) {
 }
 
 }  // namespace
-}  // namespace lagr::tools
+}  // namespace lagr::report

@@ -1,4 +1,4 @@
-#include "tools/proprio_figures.h"
+#include "report/proprio_figures.h"
 
 #include <gtest/gtest.h>
 #include <sndfile.h>
@@ -16,7 +16,7 @@
 
 #include "perception/proprio_io.h"
 
-namespace lagr::tools {
+namespace lagr::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -446,4 +446,4 @@ TEST_F(ProprioFiguresTest, ListenWavOfA400HzImu) {
 }
 
 }  // namespace
-}  // namespace lagr::tools
+}  // namespace lagr::report

@@ -1,15 +1,15 @@
-#include "tools/confusion_figure.h"
+#include "report/confusion_figure.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <stdexcept>
 #include <vector>
 
-#include "tools/proprio_figures.h"
+#include "core/format.h"
+#include "report/proprio_figures.h"
 
-namespace lagr::tools {
+namespace lagr::report {
 namespace {
 
 using perception::ConfusionMatrix;
@@ -48,11 +48,8 @@ void PutVertical(cv::Mat& img, const std::string& s, int cx, int cy, double scal
   r.copyTo(img(cv::Rect(x0, y0, r.cols, r.rows)));
 }
 
-std::string Fixed(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2f", perception::RoundTo(v, 2));
-  return b;
-}
+// Two decimals, rounded as the thesis prints its tables.
+std::string Fixed(double v) { return core::Rounded(v, 2); }
 std::string Fixed(const std::optional<double>& v) { return v ? Fixed(*v) : "NA"; }
 
 // White at 0 to dark blue at 1 (BGR).
@@ -161,4 +158,4 @@ void DrawConfusionPng(const ConfusionMatrix& m, const std::string& title, const 
   WritePng(RenderConfusion(m, title), path);
 }
 
-}  // namespace lagr::tools
+}  // namespace lagr::report

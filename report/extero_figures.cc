@@ -1,19 +1,19 @@
-#include "tools/extero_figures.h"
+#include "report/extero_figures.h"
+
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
-#include <stdexcept>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <yaml-cpp/yaml.h>
+#include <stdexcept>
 
 #include "perception/calibration.h"
 #include "perception/lidar_io.h"
 
-namespace lagr::tools {
+namespace lagr::report {
 
 namespace {
 
@@ -33,7 +33,8 @@ YAML::Node Extero(const std::string& dir) {
   }
   const YAML::Node ex = root["extero"];
   if (!ex || !ex.IsSequence())
-    throw std::runtime_error(ty + ": no 'extero:' list (a TrialLog without lidar and cameras, or of version 1)");
+    throw std::runtime_error(
+        ty + ": no 'extero:' list (a TrialLog without lidar and cameras, or of version 1)");
   return ex;
 }
 
@@ -43,8 +44,8 @@ StopFiles FilesOf(const std::string& dir, int stop, const std::string& camera) {
     if (e["stop"] && e["stop"].as<int>() == stop) {
       const YAML::Node img = e[camera], lab = e[camera + "_label"];
       if (!img || !lab)
-        throw std::runtime_error(dir + "/trial.yaml: extero: stop " + std::to_string(stop) + " has no '" + camera +
-                                 "' image and label");
+        throw std::runtime_error(dir + "/trial.yaml: extero: stop " + std::to_string(stop) +
+                                 " has no '" + camera + "' image and label");
       return {dir + "/" + img.as<std::string>(), dir + "/" + lab.as<std::string>()};
     }
   throw std::runtime_error(dir + "/trial.yaml: extero: no stop " + std::to_string(stop));
@@ -107,12 +108,14 @@ cv::Mat DrawProjection(const std::string& dir, int stop, const ProjectionOptions
   if (opt.colour == PointColour::kClass) {
     truth = perception::ReadLidarTruthPly(perception::LidarTruthPlyPath(dir, stop));
     if (truth.size() != p.pts.size())
-      throw std::runtime_error(perception::LidarTruthPlyPath(dir, stop) + ": " + std::to_string(truth.size()) +
-                               " points, but the cloud has " + std::to_string(p.pts.size()));
+      throw std::runtime_error(perception::LidarTruthPlyPath(dir, stop) + ": " +
+                               std::to_string(truth.size()) + " points, but the cloud has " +
+                               std::to_string(p.pts.size()));
   }
   std::vector<size_t> order(p.pts.size());
   std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return p.pts[a].range > p.pts[b].range; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return p.pts[a].range > p.pts[b].range; });
   cv::Mat lut(1, 256, CV_8UC3);
   {
     cv::Mat ramp(1, 256, CV_8U);
@@ -121,12 +124,14 @@ cv::Mat DrawProjection(const std::string& dir, int stop, const ProjectionOptions
   }
   for (size_t i : order) {
     if (!p.front[i]) continue;
-    const cv::Point q(static_cast<int>(std::lround(p.px[i].x)), static_cast<int>(std::lround(p.px[i].y)));
+    const cv::Point q(static_cast<int>(std::lround(p.px[i].x)),
+                      static_cast<int>(std::lround(p.px[i].y)));
     if (q.x < 0 || q.y < 0 || q.x >= img.cols || q.y >= img.rows) continue;
     cv::Scalar c;
     if (opt.colour == PointColour::kClass) {
       const auto k = scenarios::ClassColorBgr(truth[i].cls);
-      c = opt.on_mask ? cv::Scalar(255 - k[0], 255 - k[1], 255 - k[2]) : cv::Scalar(k[0], k[1], k[2]);
+      c = opt.on_mask ? cv::Scalar(255 - k[0], 255 - k[1], 255 - k[2])
+                      : cv::Scalar(k[0], k[1], k[2]);
     } else {
       const int b = std::clamp(static_cast<int>(255 * p.pts[i].range / opt.max_range_m), 0, 255);
       const cv::Vec3b v = lut.at<cv::Vec3b>(0, b);
@@ -137,28 +142,32 @@ cv::Mat DrawProjection(const std::string& dir, int stop, const ProjectionOptions
   return img;
 }
 
-ProjectionCheck CheckProjection(const std::string& dir, int stop, const std::string& camera, int boundary_px,
-                                const std::vector<uint8_t>* visible) {
+ProjectionCheck CheckProjection(const std::string& dir, int stop, const std::string& camera,
+                                int boundary_px, const std::vector<uint8_t>* visible) {
   const StopFiles f = FilesOf(dir, stop, camera);
   const cv::Mat cls = MaskClasses(ReadPng(f.mask), f.mask);
   // Pixels within boundary_px of another class (or of no class): the max and min of the class
   // index over the square neighbourhood differ.
   cv::Mat hi, lo;
-  const cv::Mat k = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * boundary_px + 1, 2 * boundary_px + 1));
+  const cv::Mat k =
+      cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * boundary_px + 1, 2 * boundary_px + 1));
   cv::dilate(cls, hi, k);
   cv::erode(cls, lo, k);
   const Projected p = Project(dir, stop, camera);
   const auto truth = perception::ReadLidarTruthPly(perception::LidarTruthPlyPath(dir, stop));
   if (truth.size() != p.pts.size())
-    throw std::runtime_error(perception::LidarTruthPlyPath(dir, stop) + ": point count differs from the cloud's");
+    throw std::runtime_error(perception::LidarTruthPlyPath(dir, stop) +
+                             ": point count differs from the cloud's");
   if (visible && visible->size() != p.pts.size())
-    throw std::invalid_argument("CheckProjection: visibility flags for " + std::to_string(visible->size()) +
-                                " points, the cloud has " + std::to_string(p.pts.size()));
+    throw std::invalid_argument("CheckProjection: visibility flags for " +
+                                std::to_string(visible->size()) + " points, the cloud has " +
+                                std::to_string(p.pts.size()));
   ProjectionCheck r;
   r.points = static_cast<int64_t>(p.pts.size());
   for (size_t i = 0; i < p.pts.size(); ++i) {
     if (!p.front[i]) continue;
-    const int x = static_cast<int>(std::lround(p.px[i].x)), y = static_cast<int>(std::lround(p.px[i].y));
+    const int x = static_cast<int>(std::lround(p.px[i].x)),
+              y = static_cast<int>(std::lround(p.px[i].y));
     if (x < 0 || y < 0 || x >= cls.cols || y >= cls.rows) continue;
     ++r.in_image;
     if (visible && (*visible)[i] != 1) {
@@ -179,4 +188,4 @@ ProjectionCheck CheckProjection(const std::string& dir, int stop, const std::str
   return r;
 }
 
-}  // namespace lagr::tools
+}  // namespace lagr::report

@@ -6,23 +6,22 @@
 // projected points' true classes and the painted class masks.
 #include <array>
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
 #include "scenarios/terrain_class.h"
 
-namespace lagr::tools {
+namespace lagr::report {
 
 enum class PointColour { kClass, kRange };
 
 struct ProjectionOptions {
   std::string camera = "left";
   PointColour colour = PointColour::kClass;
-  bool on_mask = false;       ///< draw over the painted mask instead of the image
-  double max_range_m = 20;    ///< range colour scale [0, max_range_m]
-  int radius_px = 1;          ///< drawn point radius
+  bool on_mask = false;     ///< draw over the painted mask instead of the image
+  double max_range_m = 20;  ///< range colour scale [0, max_range_m]
+  int radius_px = 1;        ///< drawn point radius
 };
 
 /// The image (or mask) of stop `stop` of the log in `dir` with its lidar points drawn. Points
@@ -32,14 +31,14 @@ cv::Mat DrawProjection(const std::string& dir, int stop, const ProjectionOptions
 
 /// How the projected points of a stop agree with the painted mask.
 struct ProjectionCheck {
-  int64_t points = 0;          ///< points of the cloud
-  int64_t in_image = 0;        ///< in front of the camera and inside the image
-  int64_t occluded = 0;        ///< of those, hidden from the camera (when visibility is given)
-  int64_t off_surface = 0;     ///< of those, mixed echoes on no surface (when visibility is given)
-  int64_t near_boundary = 0;   ///< of the rest, within boundary_px of a class boundary (or sky)
-  int64_t checked = 0;         ///< in_image - occluded - off_surface - near_boundary
-  int64_t agree = 0;           ///< checked points whose pixel shows their true class
-  int64_t on_no_class = 0;     ///< checked points on a pixel of no class (sky colour)
+  int64_t points = 0;         ///< points of the cloud
+  int64_t in_image = 0;       ///< in front of the camera and inside the image
+  int64_t occluded = 0;       ///< of those, hidden from the camera (when visibility is given)
+  int64_t off_surface = 0;    ///< of those, mixed echoes on no surface (when visibility is given)
+  int64_t near_boundary = 0;  ///< of the rest, within boundary_px of a class boundary (or sky)
+  int64_t checked = 0;        ///< in_image - occluded - off_surface - near_boundary
+  int64_t agree = 0;          ///< checked points whose pixel shows their true class
+  int64_t on_no_class = 0;    ///< checked points on a pixel of no class (sky colour)
   /// confusion[true class][painted class], painted index kNumClasses = no class.
   std::array<std::array<int64_t, scenarios::kNumClasses + 1>, scenarios::kNumClasses> confusion{};
   double Fraction() const { return checked ? static_cast<double>(agree) / checked : 0.0; }
@@ -51,10 +50,11 @@ struct ProjectionCheck {
 /// per point: 0 hidden, 1 visible, 2 off any surface; tools/extero_truth.h), the points the
 /// camera cannot see and the mixed echoes. Throws
 /// std::runtime_error for a log without lidar, cameras or truth.
-ProjectionCheck CheckProjection(const std::string& dir, int stop, const std::string& camera = "left",
-                                int boundary_px = 3, const std::vector<uint8_t>* visible = nullptr);
+ProjectionCheck CheckProjection(const std::string& dir, int stop,
+                                const std::string& camera = "left", int boundary_px = 3,
+                                const std::vector<uint8_t>* visible = nullptr);
 
 /// Number of stops with exteroceptive products in the log (trial.yaml `extero:`).
 int ExteroStops(const std::string& dir);
 
-}  // namespace lagr::tools
+}  // namespace lagr::report

@@ -1,16 +1,15 @@
-#include "tools/signal_table.h"
-
-#include <opencv2/core.hpp>
+#include "report/signal_table.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <opencv2/core.hpp>
 
 #include "perception/proprio_io.h"
 #include "perception/trial_log.h"
 
-namespace lagr::tools {
+namespace lagr::report {
 namespace {
 
 struct Acc {
@@ -31,7 +30,8 @@ double StdOf(const std::vector<double>& v) {
 
 }  // namespace
 
-std::string SignalTable(const std::vector<std::string>& logs, const std::string& signal, double window_s) {
+std::string SignalTable(const std::vector<std::string>& logs, const std::string& signal,
+                        double window_s) {
   // (class, locale) -> window statistics.
   std::map<std::pair<int, std::string>, Acc> acc;
   for (const auto& dir : logs) {
@@ -69,15 +69,17 @@ std::string SignalTable(const std::vector<std::string>& logs, const std::string&
       }
     }
   }
-  std::string s = "| class | locale | windows | log10 rms: mean | std | centroid (Hz): mean | std |\n"
-                  "|---|---|---|---|---|---|---|\n";
+  std::string s =
+      "| class | locale | windows | log10 rms: mean | std | centroid (Hz): mean | std |\n"
+      "|---|---|---|---|---|---|---|\n";
   char buf[256];
   std::map<int, Acc> per_class;
   for (const auto& [key, a] : acc) {
-    std::snprintf(buf, sizeof(buf), "| %s | %s | %zu | %.2f | %.2f | %.0f | %.0f |\n",
-                  std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(key.first))).c_str(),
-                  key.second.c_str(), a.logrms.size(), MeanOf(a.logrms), StdOf(a.logrms), MeanOf(a.centroid),
-                  StdOf(a.centroid));
+    std::snprintf(
+        buf, sizeof(buf), "| %s | %s | %zu | %.2f | %.2f | %.0f | %.0f |\n",
+        std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(key.first))).c_str(),
+        key.second.c_str(), a.logrms.size(), MeanOf(a.logrms), StdOf(a.logrms), MeanOf(a.centroid),
+        StdOf(a.centroid));
     s += buf;
     auto& pc = per_class[key.first];
     pc.logrms.insert(pc.logrms.end(), a.logrms.begin(), a.logrms.end());
@@ -91,13 +93,15 @@ std::string SignalTable(const std::vector<std::string>& logs, const std::string&
         const double p = std::sqrt(0.5 * (StdOf(x) * StdOf(x) + StdOf(y) * StdOf(y)));
         return p > 0 ? std::abs(MeanOf(x) - MeanOf(y)) / p : 0.0;
       };
-      std::snprintf(buf, sizeof(buf), "| %s | %s | %.2f | %.2f |\n",
-                    std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(a->first))).c_str(),
-                    std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(b->first))).c_str(),
-                    dprime(a->second.logrms, b->second.logrms), dprime(a->second.centroid, b->second.centroid));
+      std::snprintf(
+          buf, sizeof(buf), "| %s | %s | %.2f | %.2f |\n",
+          std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(a->first))).c_str(),
+          std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(b->first))).c_str(),
+          dprime(a->second.logrms, b->second.logrms),
+          dprime(a->second.centroid, b->second.centroid));
       s += buf;
     }
   return s;
 }
 
-}  // namespace lagr::tools
+}  // namespace lagr::report

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace lagr::tools {
+namespace lagr::report {
 
 /// Markdown table: class, locale, windows, mean and std of log10 rms (in the sensor's unit)
 /// and of the spectral centroid (Hz), followed by the separation d' = |mean difference| /
@@ -12,4 +12,4 @@ namespace lagr::tools {
 std::string SignalTable(const std::vector<std::string>& log_dirs, const std::string& signal,
                         double window_s = 0.2);
 
-}  // namespace lagr::tools
+}  // namespace lagr::report

@@ -8,7 +8,7 @@
 
 #include "scenarios/terrain_class.h"
 
-namespace lagr::tools {
+namespace lagr::report {
 
 /// How SpectrogramFigure computes and draws. The defaults follow SPEC.md §7 and Figure 5.1.
 struct SpectrogramOptions {
@@ -62,6 +62,9 @@ struct ClassSpectrogram {
 /// Throws std::runtime_error (perception::TrialLogError for a bad log) naming the file: a log
 /// that cannot be read, a signal it lacks, different rates in different logs, no labelled
 /// window at all, bad options.
+/// Throws std::runtime_error "spectrogram: error: bad options: ..." listing every bad option.
+void CheckSpectrogramOptions(const SpectrogramOptions& options);
+
 ClassSpectrogram ComputeClassSpectrogram(const std::vector<std::string>& log_dirs,
                                          const std::string& signal,
                                          const SpectrogramOptions& options = {});
@@ -108,4 +111,4 @@ struct ListenInfo {
 ListenInfo WriteListenWav(const std::string& log_dir, const std::string& signal,
                           const std::string& out_path, int rate_hz = 44100);
 
-}  // namespace lagr::tools
+}  // namespace lagr::report

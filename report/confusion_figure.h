@@ -6,7 +6,7 @@
 
 #include "perception/metrics.h"
 
-namespace lagr::tools {
+namespace lagr::report {
 
 /// Draws `m` over all seven classes in the thesis's order (grass, grass-leaves, pavement,
 /// vegSoft, bramble, bush, treeBig): columns = actual class (with its number of points),
@@ -29,4 +29,4 @@ cv::Mat RenderConfusion(const perception::ConfusionMatrix& m, const std::string&
 void DrawConfusionPng(const perception::ConfusionMatrix& m, const std::string& title,
                       const std::string& path);
 
-}  // namespace lagr::tools
+}  // namespace lagr::report
