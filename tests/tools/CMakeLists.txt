@@ -24,9 +24,8 @@ add_test(NAME docs_experiment_reference_up_to_date
 set_tests_properties(docs_scenario_reference_up_to_date docs_experiment_reference_up_to_date
   PROPERTIES LABELS "docs;cli" TIMEOUT 60)
 
-# Figures and audio of proprioceptive signals (tools/proprio_figures).
-include(${PROJECT_SOURCE_DIR}/tools/figures.cmake)
+# Figures and audio of proprioceptive signals, confusion figures (report/).
 add_executable(figures_test proprio_figures_test.cc confusion_figure_test.cc)
 lagr_target_defaults(figures_test)
-target_link_libraries(figures_test PRIVATE lagr_figures GTest::gtest_main)
+target_link_libraries(figures_test PRIVATE lagr_report GTest::gtest_main)
 lagr_gtest(figures_test LABELS figures tools TIMEOUT 300)
