@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry.h"
 #include "scenarios/config_io.h"
 
 namespace lagr::scenarios {
@@ -375,44 +376,8 @@ struct CameraSpec {
 template <class V, class Vehicle>
 void CheckCameraRig(V& v, const CameraSpec& cams, const Vehicle& veh) {
   if (!cams.enabled) return;
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  struct Box {
-    const char* name;
-    double lo[3], hi[3];
-  };
-  const double hw = veh.chassis_width_m / 2, bw = veh.bumper_width_m / 2;
-  const double wt = veh.wheel_track_m / 2, ww = veh.wheel_width_m / 2, wr = veh.wheel_radius_m;
-  const Box boxes[] = {
-      {"body box",
-       {veh.chassis_rear_x_m, -hw, veh.chassis_z_m[0]},
-       {veh.chassis_front_x_m, hw, veh.chassis_z_m[1]}},
-      {"bumper",
-       {veh.bumper_front_x_m - veh.bumper_depth_m, -bw, veh.bumper_z_m[0]},
-       {veh.bumper_front_x_m, bw, veh.bumper_z_m[1]}},
-      {"left wheel", {-wr, wt - ww, 0}, {wr, wt + ww, 2 * wr}},
-      {"right wheel", {-wr, -wt - ww, 0}, {wr, -wt + ww, 2 * wr}},
-  };
-  auto inside = [](const Box& b, const double* p) {
-    for (int k = 0; k < 3; ++k)
-      if (p[k] < b.lo[k] || p[k] > b.hi[k]) return false;
-    return true;
-  };
-  // Distance along a ray to a box (slab test), or -1.
-  auto hit = [](const Box& b, const double* o, const double* d) {
-    double t0 = 0, t1 = 1e9;
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(d[k]) < 1e-12) {
-        if (o[k] < b.lo[k] || o[k] > b.hi[k]) return -1.0;
-        continue;
-      }
-      double a = (b.lo[k] - o[k]) / d[k], c = (b.hi[k] - o[k]) / d[k];
-      if (a > c) std::swap(a, c);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, c);
-      if (t0 > t1) return -1.0;
-    }
-    return t0;
-  };
+  using core::kDeg;
+  const auto boxes = VehicleBodyBoxes(veh);
   const bool given = v.Given("cameras");
   const CameraUnitSpec* units[2] = {&cams.left, &cams.right};
   const char* names[2] = {"left", "right"};
@@ -431,11 +396,11 @@ void CheckCameraRig(V& v, const CameraSpec& cams, const Vehicle& veh) {
                       "' (vehicle.mounts: " + (all.empty() ? std::string("none") : all) + ")");
       continue;
     }
-    const double* p = veh.mounts[mount].pos_m.data();
+    const core::Vec3& p = veh.mounts[mount].pos_m;
     const std::string mkey = "vehicle.mounts[" + std::to_string(mount) + "].pos_m";
     bool in = false;
-    for (const Box& b : boxes)
-      if (inside(b, p)) {
+    for (const auto& b : boxes)
+      if (b.box.Contains(p)) {
         v.Require(false, mkey.c_str(),
                   std::string("camera '") + names[c] + "' at mount '" + u.mount +
                       "' lies inside the vehicle's " + b.name);
@@ -443,10 +408,10 @@ void CheckCameraRig(V& v, const CameraSpec& cams, const Vehicle& veh) {
         break;
       }
     if (in) continue;
-    // Rays through a grid of pixels of the pinhole image.
-    const double cy = std::cos(u.yaw_deg * kDeg), sy = std::sin(u.yaw_deg * kDeg);
-    const double cp = std::cos(u.pitch_deg * kDeg), sp = std::sin(u.pitch_deg * kDeg);
-    const double cr = std::cos(u.roll_deg * kDeg), sr = std::sin(u.roll_deg * kDeg);
+    // Rays through a grid of pixels of the pinhole image, turned into V by Rx(roll), then
+    // Ry(pitch), then Rz(yaw), one after the other.
+    const core::Mat3 rx = core::Rx(u.roll_deg * kDeg), ry = core::Ry(u.pitch_deg * kDeg);
+    const core::Mat3 rz = core::Rz(u.yaw_deg * kDeg);
     const double fx = cams.Fx(u), fy = cams.Fy(u);
     if (!(fx > 0) || !(fy > 0)) continue;
     int blocked = 0, total = 0;
@@ -456,18 +421,9 @@ void CheckCameraRig(V& v, const CameraSpec& cams, const Vehicle& veh) {
         // Camera-frame direction (OpenCV), then V: R_0 maps (x, y, z)_C to (z, -x, -y)_V.
         const double xn = ((gx + 0.5) / 16 - 0.5) * cams.width_px / fx;
         const double yn = ((gy + 0.5) / 11 - 0.5) * cams.height_px / fy;
-        double d[3] = {1.0, -xn, -yn};
-        // Rx(roll)
-        double t1 = cr * d[1] - sr * d[2], t2 = sr * d[1] + cr * d[2];
-        d[1] = t1, d[2] = t2;
-        // Ry(pitch): x' = c x + s z, z' = -s x + c z
-        t1 = cp * d[0] + sp * d[2], t2 = -sp * d[0] + cp * d[2];
-        d[0] = t1, d[2] = t2;
-        // Rz(yaw)
-        t1 = cy * d[0] - sy * d[1], t2 = sy * d[0] + cy * d[1];
-        d[0] = t1, d[1] = t2;
-        for (const Box& b : boxes)
-          if (hit(b, p, d) >= 0) {
+        const core::Vec3 d = core::Apply(rz, core::Apply(ry, core::Apply(rx, {1.0, -xn, -yn})));
+        for (const auto& b : boxes)
+          if (std::isfinite(core::RayBoxEntry(b.box, p, d))) {
             ++blocked;
             what = b.name;
             break;

@@ -23,6 +23,7 @@
 #include <string>
 #include <utility>
 
+#include "core/geometry.h"
 #include "scenarios/config_io.h"
 
 namespace lagr::scenarios {
@@ -231,61 +232,26 @@ void CheckLidarMount(V& v, const LidarSpec& l, const Vehicle& veh, const Trial& 
                   (all.empty() ? std::string("none") : all) + ")");
     return;
   }
-  struct Box {
-    const char* name;
-    double lo[3], hi[3];
-  };
-  const double hw = veh.chassis_width_m / 2, bw = veh.bumper_width_m / 2;
-  const double wt = veh.wheel_track_m / 2, ww = veh.wheel_width_m / 2, wr = veh.wheel_radius_m;
-  const Box boxes[] = {
-      {"body box", {veh.chassis_rear_x_m, -hw, veh.chassis_z_m[0]},
-       {veh.chassis_front_x_m, hw, veh.chassis_z_m[1]}},
-      {"bumper", {veh.bumper_front_x_m - veh.bumper_depth_m, -bw, veh.bumper_z_m[0]},
-       {veh.bumper_front_x_m, bw, veh.bumper_z_m[1]}},
-      {"left wheel", {-wr, wt - ww, 0}, {wr, wt + ww, 2 * wr}},
-      {"right wheel", {-wr, -wt - ww, 0}, {wr, -wt + ww, 2 * wr}},
-  };
-  auto inside = [](const Box& b, const double* p) {
-    for (int k = 0; k < 3; ++k)
-      if (p[k] < b.lo[k] || p[k] > b.hi[k]) return false;
-    return true;
-  };
-  auto hits = [](const Box& b, const double* o, const double* d) {
-    double t0 = 0, t1 = 1e9;
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(d[k]) < 1e-12) {
-        if (o[k] < b.lo[k] || o[k] > b.hi[k]) return false;
-        continue;
-      }
-      double a = (b.lo[k] - o[k]) / d[k], c = (b.hi[k] - o[k]) / d[k];
-      if (a > c) std::swap(a, c);
-      t0 = std::max(t0, a);
-      t1 = std::min(t1, c);
-      if (t0 > t1) return false;
-    }
-    return true;
-  };
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  const double cr = std::cos(l.rpy_deg[0] * kDeg), sr = std::sin(l.rpy_deg[0] * kDeg);
-  const double cp = std::cos(l.rpy_deg[1] * kDeg), sp = std::sin(l.rpy_deg[1] * kDeg);
-  const double cy = std::cos(l.rpy_deg[2] * kDeg), sy = std::sin(l.rpy_deg[2] * kDeg);
+  const auto boxes = VehicleBodyBoxes(veh);
+  using core::kDeg;
   // Columns of R_VM = Rz(yaw) Ry(pitch) Rx(roll): M's x (forward) and z (up) in V.
-  const double fwd[3] = {cy * cp, sy * cp, -sp};
-  const double up[3] = {cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr};
-  const double* p = veh.mounts[mount].pos_m.data();
+  const core::Mat3 r_vm = core::Rpy(l.rpy_deg[0] * kDeg, l.rpy_deg[1] * kDeg, l.rpy_deg[2] * kDeg);
+  const core::Vec3 fwd = {r_vm[0], r_vm[3], r_vm[6]};
+  const core::Vec3 up = {r_vm[2], r_vm[5], r_vm[8]};
+  const core::Vec3& p = veh.mounts[mount].pos_m;
   const double o = l.wobbler.scan_plane_offset_m;
-  const double head[3] = {p[0] + o * up[0], p[1] + o * up[1], p[2] + o * up[2]};
+  const core::Vec3 head = {p[0] + o * up[0], p[1] + o * up[1], p[2] + o * up[2]};
   const std::string mkey = "vehicle.mounts[" + std::to_string(mount) + "].pos_m";
   const std::string rkey = v.Given("lidar") ? "lidar.rpy_deg" : mkey;
-  for (const Box& b : boxes) {
-    if (inside(b, p) || inside(b, head)) {
+  for (const auto& b : boxes) {
+    if (b.box.Contains(p) || b.box.Contains(head)) {
       v.Require(false, mkey.c_str(),
                 "the lidar at mount '" + l.site + "' lies inside the vehicle's " + b.name);
       return;
     }
   }
-  for (const Box& b : boxes)
-    if (hits(b, head, fwd)) {
+  for (const auto& b : boxes)
+    if (std::isfinite(core::RayBoxEntry(b.box, head, fwd))) {
       v.Require(false, rkey.c_str(),
                 "the lidar's scan centre points into the vehicle's " + std::string(b.name));
       return;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry.h"
 #include "scenarios/config_io.h"
 #include "scenarios/camera_spec.h"
 #include "scenarios/lidar_spec.h"
@@ -415,6 +416,31 @@ struct VehicleSpec {
         }
   }
 };
+
+/// A named solid part of the vehicle, an axis-aligned box in V (m).
+struct VehicleBox {
+  const char* name;
+  core::Box box;
+};
+
+/// The vehicle's body as the four boxes every consumer agrees on (the MuJoCo geoms in
+/// sim/lagr_model.cc, the lidar's self-occlusion, the camera and lidar mount checks), in this
+/// order: "body box" (the chassis), "bumper", "left wheel", "right wheel" (each wheel's bounding
+/// box, from the ground to twice its radius).
+inline std::array<VehicleBox, 4> VehicleBodyBoxes(const VehicleSpec& veh) {
+  const double hw = veh.chassis_width_m / 2, bw = veh.bumper_width_m / 2;
+  const double wt = veh.wheel_track_m / 2, ww = veh.wheel_width_m / 2, wr = veh.wheel_radius_m;
+  return {{
+      {"body box",
+       {{veh.chassis_rear_x_m, -hw, veh.chassis_z_m[0]},
+        {veh.chassis_front_x_m, hw, veh.chassis_z_m[1]}}},
+      {"bumper",
+       {{veh.bumper_front_x_m - veh.bumper_depth_m, -bw, veh.bumper_z_m[0]},
+        {veh.bumper_front_x_m, bw, veh.bumper_z_m[1]}}},
+      {"left wheel", {{-wr, wt - ww, 0}, {wr, wt + ww, 2 * wr}}},
+      {"right wheel", {{-wr, -wt - ww, 0}, {wr, -wt + ww, 2 * wr}}},
+  }};
+}
 
 /// The data-collection procedure of SPEC.md §3.
 struct TrialSpec {

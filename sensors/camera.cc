@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/geometry.h"
 #include "core/rng.h"
 #include "scenes/appearance.h"
 
@@ -26,7 +27,7 @@ using scenarios::CameraSpec;
 using scenarios::CameraUnitSpec;
 using scenarios::TerrainClass;
 using scenes::Part;
-using Mat3 = std::array<double, 9>;  // row-major
+using core::Mat3;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
@@ -34,24 +35,15 @@ constexpr double kChunkM = 2.0;  // side of the culling and level-of-detail chun
 constexpr int kLevels = 6;       // ground levels of detail: every 1, 2, 4, ..., 32 grid points
 constexpr double kNearM = 8.0;   // ground chunks nearer than this blend two texture lookups
 
-Mat3 Mul(const Mat3& a, const Mat3& b) {
-  Mat3 c{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) c[3 * i + j] += a[3 * i + k] * b[3 * k + j];
-  return c;
-}
-Mat3 Transpose(const Mat3& a) { return {a[0], a[3], a[6], a[1], a[4], a[7], a[2], a[5], a[8]}; }
-Vec3 Apply(const Mat3& a, const Vec3& v) {
-  return {a[0] * v[0] + a[1] * v[1] + a[2] * v[2], a[3] * v[0] + a[4] * v[1] + a[5] * v[2],
-          a[6] * v[0] + a[7] * v[1] + a[8] * v[2]};
-}
-Mat3 Rx(double a) { return {1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)}; }
-Mat3 Ry(double a) { return {std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a)}; }
-Mat3 Rz(double a) { return {std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1}; }
+using core::Apply;
+using core::Mul;
+using core::Rx;
+using core::Ry;
+using core::Rz;
+using core::Transpose;
 
 // R_WV of a vehicle pose.
-Mat3 VehicleRotation(const VehiclePose& p) { return Mul(Rz(p.yaw), Mul(Ry(p.pitch), Rx(p.roll))); }
+Mat3 VehicleRotation(const VehiclePose& p) { return p.R(); }
 
 // Counter-based noise: SplitMix64 finaliser.
 inline uint64_t Mix64(uint64_t z) {

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry.h"
 #include "scenarios/scenario.h"
 #include "scenes/mesh.h"
 #include "scenes/scene.h"
@@ -46,9 +47,7 @@ inline constexpr uint8_t kNoClassIndex = 255;
 
 /// Pose of the vehicle frame V in W: position (m) and R_WV = Rz(yaw) Ry(pitch) Rx(roll) (rad),
 /// as in sim::StateSample.
-struct VehiclePose {
-  double x = 0, y = 0, z = 0, roll = 0, pitch = 0, yaw = 0;
-};
+using VehiclePose = core::Pose6;
 VehiclePose PoseOf(const sim::StateSample& s);
 
 /// Intrinsic and extrinsic calibration of one camera in OpenCV convention.

@@ -5,58 +5,29 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/geometry.h"
 #include "core/rng.h"
 
 namespace lagr::sensors {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using core::kDeg;
+using core::kPi;
 constexpr double kGoldenAngle = 2.39996322972865332;  // pi (3 - sqrt 5)
 constexpr int kMaxPasses = 8;  // surfaces a ray may pass through (foliage entries, exits)
 constexpr uint32_t kScansPerBatch = 16;
 constexpr double kMastHalfWidth = 0.03;  // the mast's radius in sim/lagr_model.cc
 
-using M3 = std::array<double, 9>;
-using V3 = std::array<double, 3>;
-
-M3 Mul(const M3& a, const M3& b) {
-  M3 c{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      c[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
-  return c;
-}
-V3 Apply(const M3& m, const V3& v) {
-  return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
-          m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
-}
-M3 Rx(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {1, 0, 0, 0, c, -s, 0, s, c};
-}
-M3 Ry(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {c, 0, s, 0, 1, 0, -s, 0, c};
-}
-M3 Rz(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {c, -s, 0, s, c, 0, 0, 0, 1};
-}
-M3 Rpy(double roll, double pitch, double yaw) { return Mul(Rz(yaw), Mul(Ry(pitch), Rx(roll))); }
-V3 Cross(const V3& a, const V3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-V3 Unit(const V3& a) {
-  const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  return {a[0] / n, a[1] / n, a[2] / n};
-}
-
-double WrapPi(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a < 0) a += 2 * kPi;
-  return a - kPi;
-}
+using M3 = core::Mat3;
+using V3 = core::Vec3;
+using core::Apply;
+using core::Cross;
+using core::Mul;
+using core::Rpy;
+using core::Rx;
+using core::Ry;
+using core::Unit;
+using core::WrapPi;
 
 uint64_t SplitMix(uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;
@@ -69,22 +40,6 @@ uint64_t SplitMix(uint64_t x) {
 double Uniform(uint64_t key, uint64_t a, uint64_t b, uint64_t c) {
   const uint64_t h = SplitMix(SplitMix(SplitMix(key ^ a) ^ b) ^ c);
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
-}
-
-// Distance along a ray to a box, or +inf.
-double BoxEntry(const double lo[3], const double hi[3], const V3& o, const V3& d) {
-  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(d[k]) < 1e-15) {
-      if (o[k] < lo[k] || o[k] > hi[k]) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double a = (lo[k] - o[k]) / d[k], b = (hi[k] - o[k]) / d[k];
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a), t1 = std::min(t1, b);
-    if (t0 > t1) return std::numeric_limits<double>::infinity();
-  }
-  return t0;
 }
 
 // Where one footprint ray ended.
@@ -134,18 +89,10 @@ WobblerLidar::WobblerLidar(const scenarios::LidarSpec& spec, const scenarios::Ve
   if (!found)
     throw std::invalid_argument("WobblerLidar: the vehicle has no mount site '" + spec.site + "'");
   r_vm_ = Rpy(spec.rpy_deg[0] * kDeg, spec.rpy_deg[1] * kDeg, spec.rpy_deg[2] * kDeg);
-  const double hw = veh.chassis_width_m / 2, bw = veh.bumper_width_m / 2;
-  const double wt = veh.wheel_track_m / 2, ww = veh.wheel_width_m / 2, wr = veh.wheel_radius_m;
-  vehicle_ = {
-      {{veh.chassis_rear_x_m, -hw, veh.chassis_z_m[0]},
-       {veh.chassis_front_x_m, hw, veh.chassis_z_m[1]}},
-      {{veh.bumper_front_x_m - veh.bumper_depth_m, -bw, veh.bumper_z_m[0]},
-       {veh.bumper_front_x_m, bw, veh.bumper_z_m[1]}},
-      {{-wr, wt - ww, 0}, {wr, wt + ww, 2 * wr}},
-      {{-wr, -wt - ww, 0}, {wr, -wt + ww, 2 * wr}},
-      {{veh.mast_x_m - kMastHalfWidth, -kMastHalfWidth, veh.chassis_z_m[1]},
-       {veh.mast_x_m + kMastHalfWidth, kMastHalfWidth, veh.mast_height_m}},
-  };
+  // The body as the MuJoCo model has it, and the mast (a cylinder there, its bounding box here).
+  for (const auto& b : scenarios::VehicleBodyBoxes(veh)) vehicle_.push_back(b.box);
+  vehicle_.push_back({{veh.mast_x_m - kMastHalfWidth, -kMastHalfWidth, veh.chassis_z_m[1]},
+                      {veh.mast_x_m + kMastHalfWidth, kMastHalfWidth, veh.mast_height_m}});
   const int n = sc.beam_samples;
   samples_.push_back({0.0, 1.0, 0.0});
   for (int j = 1; j < n; ++j) {
@@ -238,7 +185,7 @@ void WobblerLidar::MakeRays(uint32_t kb, uint32_t ke, const PoseFn& pose_fn,
         for (int c = 0; c < 3; ++c) d[c] = B.dir_v[c] + half_div * off[c];
         d = Unit(d);
         double t_block = std::numeric_limits<double>::infinity();
-        for (const Box& box : vehicle_) t_block = std::min(t_block, BoxEntry(box.lo, box.hi, o, d));
+        for (const core::Box& box : vehicle_) t_block = std::min(t_block, core::RayBoxEntry(box, o, d));
         const V3 ow = Apply(r_wv, o), dw = Apply(r_wv, d);
         Ray& r = rays[bi * ns + j];
         for (int c = 0; c < 3; ++c) r.org[c] = static_cast<float>(ow[c] + p_wv[c]);

@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geometry.h"
 #include "scenarios/scenario.h"
 #include "scenes/mesh.h"
 #include "sensors/ray_caster.h"
@@ -40,9 +41,7 @@ namespace lagr::sensors {
 
 /// A pose of the vehicle frame V in W, as in sim::StateSample: position (m) and
 /// R_WV = Rz(yaw) Ry(pitch) Rx(roll) (rad).
-struct Pose6 {
-  double x = 0, y = 0, z = 0, roll = 0, pitch = 0, yaw = 0;
-};
+using Pose6 = core::Pose6;
 /// The vehicle's true pose at robot time t (s).
 using PoseFn = std::function<Pose6(double t)>;
 
@@ -130,16 +129,13 @@ class WobblerLidar {
   int beams_ = 0;
   std::array<double, 3> p_vm_{};
   std::array<double, 9> r_vm_{};
-  struct Box {
-    double lo[3], hi[3];
-  };
   struct Beam;
   // Scans [k0, k1) of the window: every beam's axis and its footprint rays.
   void MakeRays(uint32_t k0, uint32_t k1, const PoseFn& pose, std::vector<Beam>* beams,
                 std::vector<Ray>* rays) const;
   // Scan indices [k0, k1) that start in the window centred on t_center.
   void WindowScans(double t_center, uint32_t* k0, uint32_t* k1) const;
-  std::vector<Box> vehicle_;                    // occluders in V
+  std::vector<core::Box> vehicle_;              // occluders in V
   std::vector<std::array<double, 3>> samples_;  // (radial fraction, cos phi, sin phi)
 };
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/geometry.h"
+
 namespace lagr::sim {
 
 std::string names::WheelProxyName(int side, int ground_class) {
@@ -68,11 +70,15 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
   o << "    <body name=\"" << names::kChassis << "\" pos=\"0 0 " << scene.ground.Height(0, 0)
     << "\" quat=\"" << cy << " 0 0 " << sy << "\">\n";
   o << "      <freejoint name=\"root\"/>\n";
-  const double bx = 0.5 * (v.chassis_front_x_m + v.chassis_rear_x_m);
-  const double hx = 0.5 * (v.chassis_front_x_m - v.chassis_rear_x_m);
-  const double hy = 0.5 * v.chassis_width_m;
-  const double hz = 0.5 * (v.chassis_z_m[1] - v.chassis_z_m[0]);
-  const double bz = 0.5 * (v.chassis_z_m[1] + v.chassis_z_m[0]);
+  // The body box and the bumper as every other consumer sees them (scenarios::VehicleBodyBoxes).
+  const auto boxes = scenarios::VehicleBodyBoxes(v);
+  const core::Box& body = boxes[0].box;
+  const core::Box& bumper = boxes[1].box;
+  const double bx = 0.5 * (body.hi[0] + body.lo[0]);
+  const double hx = 0.5 * (body.hi[0] - body.lo[0]);
+  const double hy = body.hi[1];
+  const double hz = 0.5 * (body.hi[2] - body.lo[2]);
+  const double bz = 0.5 * (body.hi[2] + body.lo[2]);
   const double m = v.chassis_mass_kg;
   o << "      <inertial pos=\"" << com_x << " 0 " << bz - 0.05 << "\" mass=\"" << m
     << "\" diaginertia=\"" << m / 3 * (hy * hy + hz * hz) << " " << m / 3 * (hx * hx + hz * hz)
@@ -80,11 +86,13 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
   o << "      <geom name=\"" << names::kBodyBox << "\" type=\"box\" pos=\"" << bx << " 0 " << bz
     << "\" size=\"" << hx << " " << hy << " " << hz
     << "\" contype=\"1\" conaffinity=\"0\" mass=\"0\" rgba=\"0.15 0.15 0.18 1\"/>\n";
-  const double bbx = v.bumper_front_x_m - v.bumper_depth_m / 2;
-  const double bbz = 0.5 * (v.bumper_z_m[0] + v.bumper_z_m[1]);
+  // Half the depth from the spec, not (hi - lo) / 2: front - (front - depth) need not round
+  // back to depth.
+  const double bbx = bumper.hi[0] - v.bumper_depth_m / 2;
+  const double bbz = 0.5 * (bumper.lo[2] + bumper.hi[2]);
   o << "      <geom name=\"" << names::kBumper << "\" type=\"box\" pos=\"" << bbx << " 0 " << bbz
-    << "\" size=\"" << v.bumper_depth_m / 2 << " " << v.bumper_width_m / 2 << " "
-    << 0.5 * (v.bumper_z_m[1] - v.bumper_z_m[0])
+    << "\" size=\"" << v.bumper_depth_m / 2 << " " << bumper.hi[1] << " "
+    << 0.5 * (bumper.hi[2] - bumper.lo[2])
     << "\" contype=\"1\" conaffinity=\"0\" mass=\"0\" rgba=\"0.8 0.6 0.1 1\"/>\n";
   o << "      <geom name=\"mast\" type=\"cylinder\" fromto=\"" << v.mast_x_m << " 0 "
     << v.chassis_z_m[1] << " " << v.mast_x_m << " 0 " << v.mast_height_m

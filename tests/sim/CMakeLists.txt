@@ -1,4 +1,5 @@
-add_executable(sim_test mujoco_env_test.cc trial_test.cc trial_controller_test.cc vegetation_test.cc)
+add_executable(sim_test mujoco_env_test.cc trial_test.cc trial_controller_test.cc vegetation_test.cc
+  vehicle_boxes_test.cc)
 target_link_libraries(sim_test PRIVATE lagr_sensors GTest::gtest_main)
 target_compile_definitions(sim_test PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sim_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "sim")
