@@ -185,7 +185,8 @@ void WobblerLidar::MakeRays(uint32_t kb, uint32_t ke, const PoseFn& pose_fn,
         for (int c = 0; c < 3; ++c) d[c] = B.dir_v[c] + half_div * off[c];
         d = Unit(d);
         double t_block = std::numeric_limits<double>::infinity();
-        for (const core::Box& box : vehicle_) t_block = std::min(t_block, core::RayBoxEntry(box, o, d));
+        for (const core::Box& box : vehicle_)
+          t_block = std::min(t_block, core::RayBoxEntry(box, o, d));
         const V3 ow = Apply(r_wv, o), dw = Apply(r_wv, d);
         Ray& r = rays[bi * ns + j];
         for (int c = 0; c < 3; ++c) r.org[c] = static_cast<float>(ow[c] + p_wv[c]);

@@ -1,7 +1,9 @@
 #pragma once
 // The data-collection trial of SPEC.md §3 in MuJoCo: a straight line, stops every 2 m back from
 // the boundary with the above-ground class, constant speed between stops, then up to 4 m into
-// the above-ground class, braking on a bumper hit and giving up on a stall.
+// the above-ground class, braking on a bumper hit and giving up on a stall. The procedure's
+// decisions are the pure state machine of sim/trial_controller.h; RunTrial steps MuJoCo and
+// feeds it.
 #include <functional>
 #include <memory>
 

@@ -94,7 +94,8 @@ TEST(VegetationTest, StiffnessIsPerClassNotPerStemRadius) {
   EXPECT_GT(force[0], 0);
   EXPECT_EQ(force[0], force[1]);
   // A stiffer class pushes back harder at the same deflection.
-  sc.classes.bramble.stiffness_n_per_m = 2 * sc.classes.Stems(TerrainClass::kBramble).stiffness_n_per_m;
+  auto& bramble = sc.classes.bramble;
+  bramble.stiffness_n_per_m = 2 * bramble.stiffness_n_per_m;
   scenes::Scene scene = FlatScene();
   scene.stems.push_back(VerticalStem(TerrainClass::kBramble, 3.0));
   Drive d(sc, scene);
@@ -111,7 +112,8 @@ TEST(VegetationTest, StemSlipsUnderThenScrapesTheUndersideUntilItIsBehind) {
   Drive d(sc, scene);
   d.At(XForDeflection(sc.vehicle, 3.0, 0.0));
   // Past the override deflection: it slips under the bumper (event, no bumper force).
-  const VegetationForce over = d.At(XForDeflection(sc.vehicle, 3.0, sp.override_deflection_m + 0.01));
+  const VegetationForce over =
+      d.At(XForDeflection(sc.vehicle, 3.0, sp.override_deflection_m + 0.01));
   EXPECT_EQ(d.Count("stem_override"), 1);
   EXPECT_EQ(over.bent, 0);
   EXPECT_EQ(over.bumper_push_n, 0.0);
@@ -165,7 +167,8 @@ TEST(VegetationTest, StemOutsideTheBumperWidthOrTooShortIsNotTouched) {
   scenarios::Scenario sc;
   scenes::Scene scene = FlatScene();
   const double hw = sc.vehicle.bumper_width_m / 2;
-  scene.stems.push_back({TerrainClass::kVegSoft, {3.0, hw + 0.05, 0}, {3.0, hw + 0.05, 1.0}, 0.004});
+  scene.stems.push_back(
+      {TerrainClass::kVegSoft, {3.0, hw + 0.05, 0}, {3.0, hw + 0.05, 1.0}, 0.004});
   scene.stems.push_back({TerrainClass::kVegSoft, {3.0, 0, 0}, {3.0, 0, 0.05}, 0.004});  // short
   Drive d(sc, scene);
   for (double defl = -0.02; defl < 0.1; defl += 0.01)
@@ -226,7 +229,8 @@ TEST(VegetationTest, BushDampingResistsCompressionMoreInTheCore) {
   const scenes::Scene scene = BushScene();
   Drive d(sc, scene);
   const double x = 4.0 - 0.8 - sc.vehicle.bumper_front_x_m;
-  for (int k = 1; k <= 5; ++k) EXPECT_EQ(d.At(x + 0.01 * k).cls, static_cast<int>(TerrainClass::kBush));
+  for (int k = 1; k <= 5; ++k)
+    EXPECT_EQ(d.At(x + 0.01 * k).cls, static_cast<int>(TerrainClass::kBush));
   EXPECT_EQ(d.Count("stem_contact"), 1);
   EXPECT_EQ(d.events[0].detail, scenarios::ClassName(TerrainClass::kBush));
 }
