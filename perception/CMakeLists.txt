@@ -1,8 +1,9 @@
-# The hardware-agnostic perception core. It must not link MuJoCo, Embree, OSMesa, nor sim/,
-# scenes/, sensors/ (DESIGN.md boundary 1): checked at configure time below and by a test.
-add_library(lagr_perception trial_log.cc features.cc metrics.cc mode_filter.cc classifier.cc)
+# The hardware-agnostic perception core. It reads TrialLogs through triallog/ only and must not
+# link MuJoCo, Embree, OSMesa, nor sim/, scenes/, sensors/, pipeline/ (DESIGN.md boundary 1):
+# checked at configure time below and by tests/perception/check_boundary.sh.
+add_library(lagr_perception features.cc metrics.cc mode_filter.cc classifier.cc)
 lagr_target_defaults(lagr_perception)
-target_link_libraries(lagr_perception PUBLIC lagr_scenarios yaml-cpp)
+target_link_libraries(lagr_perception PUBLIC lagr_triallog lagr_core lagr_scenarios yaml-cpp)
 # Window features: cv::dft (OpenCV core only).
 target_link_libraries(lagr_perception PUBLIC opencv_core)
 target_include_directories(lagr_perception SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -14,22 +15,9 @@ set_source_files_properties(classifier.cc PROPERTIES COMPILE_OPTIONS -fno-trappi
 # Clock synchronisation from the mallet bangs; labelled windows and their feature cache.
 target_sources(lagr_perception PRIVATE clock_sync.cc dataset.cc proprio_experiment.cc)
 
-# Proprioceptive signals (proprio/*.wav): libsndfile.
-if(NOT TARGET PkgConfig::SNDFILE)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET GLOBAL sndfile)
-endif()
-target_sources(lagr_perception PRIVATE proprio_io.cc)
-target_link_libraries(lagr_perception PUBLIC PkgConfig::SNDFILE)
-# Lidar clouds (lidar/stop_NNN.ply, truth/lidar/): our own PLY reader, no dependency.
-target_sources(lagr_perception PRIVATE lidar_io.cc)
-# Camera calibration (trial.yaml `calibration:`) and cv::projectPoints: OpenCV calib3d.
-target_sources(lagr_perception PRIVATE calibration.cc)
-target_link_libraries(lagr_perception PUBLIC opencv_calib3d)
-
 get_target_property(_lagr_perception_libs lagr_perception LINK_LIBRARIES)
 foreach(_lib IN LISTS _lagr_perception_libs)
-  if(_lib MATCHES "mujoco|embree|OSMesa|osmesa|lagr_sim|lagr_scenes|lagr_sensors")
+  if(_lib MATCHES "mujoco|embree|OSMesa|osmesa|sndfile|lagr_sim|lagr_scenes|lagr_sensors|lagr_pipeline")
     message(FATAL_ERROR "perception/ must not link ${_lib} (DESIGN.md boundary 1)")
   endif()
 endforeach()

@@ -76,8 +76,7 @@
 #include <string>
 #include <vector>
 
-#include "perception/proprio_io.h"
-#include "perception/trial_log.h"
+#include "perception/log_types.h"
 
 namespace lagr::perception {
 

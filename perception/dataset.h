@@ -31,8 +31,7 @@
 
 #include "perception/clock_sync.h"
 #include "perception/features.h"
-#include "perception/proprio_io.h"
-#include "perception/trial_log.h"
+#include "perception/log_types.h"
 #include "scenarios/terrain_class.h"
 
 namespace lagr::perception {

@@ -27,7 +27,7 @@
 #include <string_view>
 #include <vector>
 
-#include "perception/proprio_io.h"
+#include "perception/log_types.h"
 
 namespace lagr::perception {
 

@@ -3,16 +3,12 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/gl.h>
 #include <GL/glext.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <thread>
 
@@ -77,12 +73,6 @@ const std::vector<float>& NormalTable() {
     return t;
   }();
   return table;
-}
-
-std::string Fmt(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.10g", v == 0 ? 0.0 : v);  // no "-0"
-  return b;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -410,63 +400,6 @@ std::array<float, 16> Mat4(const Mat3& R, const Vec3& t) {
 
 VehiclePose PoseOf(const sim::StateSample& s) { return {s.x, s.y, s.z, s.roll, s.pitch, s.yaw}; }
 
-Vec3 CameraCalibration::CameraFromVehicle(const Vec3& X) const {
-  const Vec3 r = Apply(R_CV, X);
-  return {r[0] + t_CV[0], r[1] + t_CV[1], r[2] + t_CV[2]};
-}
-
-Vec3 CameraCalibration::PositionInVehicle() const {
-  const Vec3 p = Apply(Transpose(R_CV), t_CV);
-  return {-p[0], -p[1], -p[2]};
-}
-
-std::array<double, 2> CameraCalibration::Distort(double x, double y) const {
-  const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
-  const double r2 = x * x + y * y;
-  const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
-  return {x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x),
-          y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y};
-}
-
-bool CameraCalibration::Undistort(double xd, double yd, double* xo, double* yo) const {
-  const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
-  double x = xd, y = yd;
-  for (int it = 0; it < 60; ++it) {
-    const auto d = Distort(x, y);
-    const double ex = d[0] - xd, ey = d[1] - yd;
-    if (std::abs(ex) < 1e-13 && std::abs(ey) < 1e-13) {
-      *xo = x, *yo = y;
-      return true;
-    }
-    const double r2 = x * x + y * y;
-    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const double dr = k1 + r2 * (2 * k2 + 3 * k3 * r2);
-    const double a = radial + 2 * x * x * dr + 2 * p1 * y + 6 * p2 * x;
-    const double b = 2 * x * y * dr + 2 * p1 * x + 2 * p2 * y;
-    const double c = b;
-    const double e = radial + 2 * y * y * dr + 6 * p1 * y + 2 * p2 * x;
-    const double det = a * e - b * c;
-    if (std::abs(det) < 1e-12) return false;
-    x -= (e * ex - b * ey) / det;
-    y -= (-c * ex + a * ey) / det;
-  }
-  const auto d = Distort(x, y);
-  if (std::abs(d[0] - xd) < 1e-12 && std::abs(d[1] - yd) < 1e-12) {
-    *xo = x, *yo = y;
-    return true;
-  }
-  return false;
-}
-
-bool CameraCalibration::Project(const Vec3& X_V, double* u, double* v) const {
-  const Vec3 c = CameraFromVehicle(X_V);
-  if (!(c[2] > 1e-9)) return false;
-  const auto d = Distort(c[0] / c[2], c[1] / c[2]);
-  *u = fx * d[0] + cx;
-  *v = fy * d[1] + cy;
-  return true;
-}
-
 std::vector<CameraCalibration> MakeCalibration(const scenarios::Scenario& sc) {
   const CameraSpec& cs = sc.cameras;
   std::vector<CameraCalibration> out;
@@ -500,32 +433,6 @@ std::vector<CameraCalibration> MakeCalibration(const scenarios::Scenario& sc) {
     out.push_back(k);
   }
   return out;
-}
-
-std::string CalibrationYaml(const std::vector<CameraCalibration>& cams) {
-  std::string o;
-  o += "calibration:  # OpenCV pinhole + distortion; camera frame C: x right, y down, z forward; "
-       "X_C = R_CV X_V + t_CV\n";
-  o += "  cameras:\n";
-  for (const auto& c : cams) {
-    o += "    - name: " + c.name + "\n";
-    o += "      mount: " + c.mount + "\n";
-    o += "      image_size_px: [" + std::to_string(c.width) + ", " + std::to_string(c.height) +
-         "]\n";
-    o += "      K: [[" + Fmt(c.fx) + ", 0, " + Fmt(c.cx) + "], [0, " + Fmt(c.fy) + ", " +
-         Fmt(c.cy) + "], [0, 0, 1]]\n";
-    o += "      distortion: [" + Fmt(c.dist[0]) + ", " + Fmt(c.dist[1]) + ", " + Fmt(c.dist[2]) +
-         ", " + Fmt(c.dist[3]) + ", " + Fmt(c.dist[4]) + "]  # k1, k2, p1, p2, k3\n";
-    o += "      R_CV: [";
-    for (int i = 0; i < 3; ++i) {
-      o += i ? ", [" : "[";
-      for (int j = 0; j < 3; ++j) o += (j ? ", " : "") + Fmt(c.R_CV[3 * i + j]);
-      o += "]";
-    }
-    o += "]\n";
-    o += "      t_CV_m: [" + Fmt(c.t_CV[0]) + ", " + Fmt(c.t_CV[1]) + ", " + Fmt(c.t_CV[2]) + "]\n";
-  }
-  return o;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1684,31 +1591,6 @@ std::string CameraRig::renderer() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
   impl_->ctx->MakeCurrent();
   return impl_->ctx->Renderer() + ", OpenGL " + impl_->ctx->Version();
-}
-
-void WritePngAtomic(const cv::Mat& img, const std::string& path) {
-  namespace fs = std::filesystem;
-  std::vector<uint8_t> buf;
-  if (img.empty() || !cv::imencode(".png", img, buf))
-    throw std::runtime_error(path + ": cannot encode the image as PNG");
-  static std::atomic<uint64_t> counter{0};
-  const std::string tmp =
-      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  FILE* fp = std::fopen(tmp.c_str(), "wb");
-  if (!fp) throw std::runtime_error(path + ": cannot create " + tmp);
-  const bool ok = std::fwrite(buf.data(), 1, buf.size(), fp) == buf.size();
-  const bool closed = std::fclose(fp) == 0;
-  std::error_code ec;
-  if (!ok || !closed) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": write failed");
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ec2;
-    fs::remove(tmp, ec2);
-    throw std::runtime_error(path + ": cannot rename into place: " + ec.message());
-  }
 }
 
 }  // namespace lagr::sensors

@@ -34,6 +34,7 @@
 #include "scenes/scene.h"
 #include "sensors/gl_context.h"
 #include "sim/timeline.h"
+#include "triallog/calibration.h"
 
 namespace lagr::sensors {
 
@@ -51,36 +52,13 @@ struct VehiclePose {
 };
 VehiclePose PoseOf(const sim::StateSample& s);
 
-/// Intrinsic and extrinsic calibration of one camera in OpenCV convention.
-struct CameraCalibration {
-  std::string name;                       ///< "left" or "right"
-  std::string mount;                      ///< mount site in vehicle.mounts
-  int width = 0, height = 0;              ///< image size, px
-  double fx = 0, fy = 0, cx = 0, cy = 0;  ///< pinhole intrinsics K, px
-  std::array<double, 5> dist = {};        ///< k1, k2, p1, p2, k3
-  std::array<double, 9> R_CV = {};        ///< rotation V -> C, row-major
-  std::array<double, 3> t_CV = {};        ///< translation V -> C, m
-
-  /// X_C = R_CV X_V + t_CV.
-  Vec3 CameraFromVehicle(const Vec3& X_V) const;
-  /// The camera's optical centre in V, m.
-  Vec3 PositionInVehicle() const;
-  /// OpenCV distortion of normalised pinhole coordinates (x, y) = (X/Z, Y/Z).
-  std::array<double, 2> Distort(double x, double y) const;
-  /// Inverse of Distort (Newton's method). False when it does not converge to 1e-12.
-  bool Undistort(double xd, double yd, double* x, double* y) const;
-  /// Pixel coordinates of a point of V. False (u, v untouched) when it is not in front of the
-  /// camera (Z_C <= 1e-9 m); the pixel may lie outside the image.
-  bool Project(const Vec3& X_V, double* u, double* v) const;
-};
+/// Intrinsic and extrinsic calibration of one camera in OpenCV convention: the TrialLog's type,
+/// written to and read from trial.yaml by triallog/calibration.h.
+using triallog::CameraCalibration;
 
 /// Both cameras' calibrations (left, right) from vehicle.mounts and scenario.cameras. Throws
 /// std::invalid_argument when a camera's mount site does not exist.
 std::vector<CameraCalibration> MakeCalibration(const scenarios::Scenario& sc);
-
-/// trial.yaml's `calibration:` section (layout in docs/triallog.md, "Cameras and
-/// calibration"): the top-level key and its block, fixed precision, ending in a newline.
-std::string CalibrationYaml(const std::vector<CameraCalibration>& cams);
 
 /// One camera's products at a stop.
 struct CameraFrame {
@@ -132,9 +110,5 @@ class CameraRig {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-/// Writes `img` as PNG to `path` atomically: a temporary file beside it, renamed into place.
-/// Throws std::runtime_error naming the path on failure (nothing is left behind).
-void WritePngAtomic(const cv::Mat& img, const std::string& path);
 
 }  // namespace lagr::sensors

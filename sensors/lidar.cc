@@ -401,7 +401,7 @@ LidarCloud WobblerLidar::ScanStop(const RayCaster& caster, const PoseFn& pose_fn
         p.beam_index = static_cast<uint16_t>(b);
         p.ret = static_cast<uint8_t>(q + 1);
         p.cls = mesh.tri_class[E.tri];
-        p.part = mesh.tri_part[E.tri];
+        p.part = static_cast<uint8_t>(mesh.tri_part[E.tri]);
         p.object = mesh.tri_object[E.tri];
         p.true_range = static_cast<float>(E.range);
         for (int c = 0; c < 3; ++c)

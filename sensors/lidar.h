@@ -35,6 +35,7 @@
 #include "scenes/mesh.h"
 #include "sensors/ray_caster.h"
 #include "sim/timeline.h"
+#include "triallog/lidar_cloud.h"
 
 namespace lagr::sensors {
 
@@ -51,39 +52,9 @@ using PoseFn = std::function<Pose6(double t)>;
 /// std::invalid_argument for an empty timeline.
 Pose6 PoseAt(const sim::Timeline& timeline, double t);
 
-/// One return of one beam.
-struct LidarPoint {
-  float x = 0, y = 0, z = 0;  ///< the measured point in V (noisy range, ideal angles), m
-  double t = 0;               ///< fire time on the robot clock, s
-  float range = 0;            ///< measured range from the scan head, m
-  float intensity = 0;        ///< echo power * range^2: reflectivity * cos(incidence) *
-                              ///< spot fraction, summed over the echo (1 = a white
-                              ///< Lambertian target filling the spot at normal incidence)
-  float roll = 0, pitch = 0;  ///< mechanism angles at the fire time, rad
-  float beam = 0;             ///< beam angle in the scan plane, rad (0 forward, + left)
-  uint32_t scan = 0;          ///< global scan index (starts at scan / scan_rate_hz)
-  uint16_t beam_index = 0;    ///< 0 .. beams - 1, in firing order
-  uint8_t ret = 1;            ///< 1 = first echo, 2 = last echo
-  uint8_t returns = 1;        ///< returns reported for this beam (1 or 2)
-  // Truth (simulation only: truth/lidar/).
-  uint8_t cls = 0;                            ///< TerrainClass that gave most of the echo's power
-  scenes::Part part = scenes::Part::kGround;  ///< what it was
-  uint32_t object = 0;                        ///< Mesh::tri_object of it
-  float true_range = 0;                       ///< noise-free echo range, m
-  std::array<float, 3> true_w{0, 0, 0};       ///< noise-free point on the beam axis in W, m
-};
-
-/// The points of one stop: every return of every beam of the scans that start within the
-/// window, in firing order (scan, beam, return).
-struct LidarCloud {
-  int stop = -1;                  ///< stop index (the noise stream)
-  double t_center = 0;            ///< midpoint of the window, s
-  double t_start = 0, t_end = 0;  ///< the window [t_start, t_end), s
-  uint32_t first_scan = 0;        ///< first scan index
-  uint32_t scans = 0;             ///< scans fired
-  uint64_t beams_fired = 0;       ///< scans * beams
-  std::vector<LidarPoint> points;
-};
+/// The points of a stop, one type from the model to the TrialLog's files and their reader.
+using triallog::LidarCloud;
+using triallog::LidarPoint;
 
 /// True when `scenario` carries a lidar: enabled and its site is a mount of the vehicle (a
 /// scenario whose vehicle has no such site and that does not write a `lidar` section has none;

@@ -1,12 +1,9 @@
 #include "sensors/proprio_synth.h"
 
-#include <sndfile.h>
-
 #include <algorithm>
 #include <array>
 #include <barrier>
 #include <cmath>
-#include <filesystem>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -193,37 +190,6 @@ struct MountState {
   bool any_air = false, any_solid = false;  // which media its sensors measure
 };
 
-/// Output file of one sensor (libsndfile; float WAV).
-class WavOut {
- public:
-  WavOut(const std::string& path, int rate) : path_(path) {
-    SF_INFO info{};
-    info.samplerate = rate;
-    info.channels = 1;
-    info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
-    f_ = sf_open(path.c_str(), SFM_WRITE, &info);
-    if (!f_) throw std::runtime_error("cannot create " + path + ": " + sf_strerror(nullptr));
-    // No PEAK chunk: it carries a time stamp, and the files must be byte-reproducible.
-    sf_command(f_, SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);
-  }
-  ~WavOut() {
-    if (f_) sf_close(f_);
-  }
-  void Write(const std::vector<float>& x) {
-    if (x.empty()) return;
-    if (sf_write_float(f_, x.data(), static_cast<sf_count_t>(x.size())) != static_cast<sf_count_t>(x.size()))
-      throw std::runtime_error("cannot write " + path_ + ": " + sf_strerror(f_));
-  }
-  void Close() {
-    if (f_ && sf_close(f_) != 0) throw std::runtime_error("cannot close " + path_);
-    f_ = nullptr;
-  }
-
- private:
-  std::string path_;
-  SNDFILE* f_ = nullptr;
-};
-
 struct SensorState {
   const scenarios::SensorSpec* spec;
   const scenarios::SensorTypeSpec* type;
@@ -240,7 +206,7 @@ struct SensorState {
   int64_t hist_start = 0;
   int64_t next_k = 0, total_k = 0;
   double lsb;
-  std::unique_ptr<WavOut> out;
+  std::unique_ptr<SignalSink> out;
   SignalStats stats;
   double sum_sq = 0;
 };
@@ -248,10 +214,8 @@ struct SensorState {
 }  // namespace
 
 ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::SuiteSpec& suite,
-                                const sim::Timeline& tl,
-                                const std::string& dir, int threads,
-                                const std::function<void(double, double)>& progress) {
-  namespace fs = std::filesystem;
+                                const sim::Timeline& tl, const SignalSinkFactory& make_sink,
+                                int threads, const std::function<void(double, double)>& progress) {
   const auto& pm = sc.proprio;
   const double fm = pm.master_rate_hz;
   for (const auto& b : suite.boards)
@@ -259,7 +223,6 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
       throw std::runtime_error("board '" + b.name + "' samples at " + scenarios::FormatNumber(b.rate_hz) +
                                " Hz, above proprio.master_rate_hz = " + scenarios::FormatNumber(fm) + " Hz");
   if (tl.samples.empty()) throw std::runtime_error("empty timeline");
-  fs::create_directories(dir);
   const TimelineView tv{tl};
   const double t_end = tl.samples.back().t;
   const auto& veh = sc.vehicle;
@@ -321,8 +284,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     const double d = 1 + s.board->clock_drift_ppm * 1e-6;
     s.total_k = static_cast<int64_t>(std::floor((s.board->clock_offset_s + d * t_end) * rate));
     s.lsb = 2 * s.range / std::pow(2.0, s.board->bits);
-    s.out = std::make_unique<WavOut>((fs::path(dir) / (s.spec->name + ".wav")).string(),
-                                     static_cast<int>(std::lround(rate)));
+    s.out = make_sink(s.spec->name, static_cast<int>(std::lround(rate)));
     s.stats.name = s.spec->name;
     s.stats.rate_hz = rate;
   }

@@ -17,7 +17,10 @@
 //  3. transducers: input-referred noise, high-pass, element resonance, Butterworth roll-off,
 //     gain, then each board's clock (offset, drift) and rate by windowed-sinc resampling, clipping
 //     at the full range and quantisation.
+// The samples go to a sink per signal (the pipeline writes them to the TrialLog's WAVs); this
+// file does no I/O.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,12 +45,25 @@ struct ProprioResult {
   double master_samples = 0;
 };
 
-/// Synthesises every sensor of `suite` for the trial and writes `dir`/<signal>.wav. `threads`
-/// workers (0 = all cores) process the sensors of each block; the result does not depend on it.
-/// `progress(done_s, total_s)` is called once per block. Throws std::runtime_error on I/O errors.
-ProprioResult SynthesizeProprio(const scenarios::Scenario& scenario, const scenarios::SuiteSpec& suite,
-                                const sim::Timeline& timeline,
-                                const std::string& dir, int threads = 0,
+/// Where the samples of one signal go, block by block, in order: stored units (output / range,
+/// |v| <= 1). Write() of one sink is called by one worker at a time; Close() once at the end.
+class SignalSink {
+ public:
+  virtual ~SignalSink() = default;
+  virtual void Write(const std::vector<float>& samples) = 0;
+  virtual void Close() = 0;
+};
+/// Makes the sink of signal `name` sampled at `rate_hz` (a whole number of Hz), in suite order.
+using SignalSinkFactory =
+    std::function<std::unique_ptr<SignalSink>(const std::string& name, int rate_hz)>;
+
+/// Synthesises every sensor of `suite` for the trial into the sinks `make_sink` returns.
+/// `threads` workers (0 = all cores) process the sensors of each block; the result does not
+/// depend on it. `progress(done_s, total_s)` is called once per block. Throws
+/// std::runtime_error for an inconsistent suite and passes on the sinks' exceptions.
+ProprioResult SynthesizeProprio(const scenarios::Scenario& scenario,
+                                const scenarios::SuiteSpec& suite, const sim::Timeline& timeline,
+                                const SignalSinkFactory& make_sink, int threads = 0,
                                 const std::function<void(double, double)>& progress = nullptr);
 
 }  // namespace lagr::sensors

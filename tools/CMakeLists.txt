@@ -1,9 +1,9 @@
 include(${PROJECT_SOURCE_DIR}/tools/figures.cmake)
 
-add_executable(lagrsim lagrsim_main.cc locale_cache.cc experiment_commands.cc extero_truth.cc)
+add_executable(lagrsim lagrsim_main.cc experiment_commands.cc extero_truth.cc)
 lagr_target_defaults(lagrsim)
-target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_sensors lagr_figures opencv_imgcodecs
-                      Threads::Threads)
+target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_pipeline lagr_figures
+                      opencv_imgcodecs Threads::Threads)
 
 add_executable(lagrsim_bench bench_physics.cc)
 lagr_target_defaults(lagrsim_bench)
@@ -12,7 +12,7 @@ target_compile_definitions(lagrsim_bench PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOUR
 
 add_executable(lagrsim_bench_proprio bench_proprio.cc)
 lagr_target_defaults(lagrsim_bench_proprio)
-target_link_libraries(lagrsim_bench_proprio PRIVATE lagr_sensors)
+target_link_libraries(lagrsim_bench_proprio PRIVATE lagr_pipeline)
 target_compile_definitions(lagrsim_bench_proprio PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Training time of the sensor-selection classifier (perception/classifier).

@@ -22,6 +22,7 @@
 #include "scenes/mesh.h"
 #include "scenes/scene.h"
 #include "sensors/camera.h"
+#include "triallog/writer.h"
 
 namespace {
 
@@ -132,10 +133,10 @@ int main(int argc, char** argv) {
         char b[64];
         std::snprintf(b, sizeof b, "_stop_%03zu", s);
         const std::string base = write_dir + "/" + sc.locale.id + b;
-        sensors::WritePngAtomic(imgs.left.image, base + "_left.png");
-        sensors::WritePngAtomic(imgs.right.image, base + "_right.png");
-        sensors::WritePngAtomic(imgs.left.mask, base + "_left_mask.png");
-        sensors::WritePngAtomic(imgs.right.mask, base + "_right_mask.png");
+        lagr::triallog::WritePng(base + "_left.png", imgs.left.image);
+        lagr::triallog::WritePng(base + "_right.png", imgs.right.image);
+        lagr::triallog::WritePng(base + "_left_mask.png", imgs.left.mask);
+        lagr::triallog::WritePng(base + "_right_mask.png", imgs.right.mask);
       }
     }
     const Timing t = Measure(rig, poses, frames);

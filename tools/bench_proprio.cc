@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "pipeline/proprio_sinks.h"
 #include "scenes/scene.h"
 #include "sensors/odometry.h"
 #include "sensors/proprio_synth.h"
@@ -33,7 +34,7 @@ Result Run(const std::string& file, double path_m, int threads) {
   const double before = ru.ru_maxrss / 1024.0;
   const auto dir = std::filesystem::temp_directory_path() / ("lagr_bench_proprio_" + std::to_string(::getpid()));
   const auto t0 = std::chrono::steady_clock::now();
-  lagr::sensors::SynthesizeProprio(sc, suite, tl, dir.string(), threads);
+  lagr::sensors::SynthesizeProprio(sc, suite, tl, lagr::pipeline::WavSinks(dir.string()), threads);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   getrusage(RUSAGE_SELF, &ru);
   std::filesystem::remove_all(dir);

@@ -12,7 +12,7 @@
 #include "perception/proprio_experiment.h"
 #include "scenarios/experiment_spec.h"
 #include "tools/confusion_figure.h"
-#include "tools/locale_cache.h"
+#include "pipeline/locale_cache.h"
 
 namespace lagr::tools {
 
@@ -116,7 +116,7 @@ Loaded LoadSuiteLocales(const ExperimentArgs& a, const std::vector<std::string>&
   const std::string cache = CacheDir(a, l.suite);
   for (const auto& loc : l.suite.locales) {
     if (std::find(roles.begin(), roles.end(), loc.role) == roles.end()) continue;
-    const ResolvedLocale r = ResolveLocale(loc, cache, true, a.threads);
+    const pipeline::ResolvedLocale r = pipeline::ResolveLocale(loc, cache, true, a.threads);
     std::fprintf(stderr, "[%s] %s log %s\n", loc.name.c_str(), r.simulated ? "simulated" : "using", r.dir.c_str());
     l.locales.push_back(perception::LoadLocale(loc.name, loc.role, r.dir, l.suite.pipeline, a.threads));
     for (const auto& w : l.locales.back().clocks.warnings)

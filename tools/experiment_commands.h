@@ -1,7 +1,7 @@
 #pragma once
 // `lagrsim select-sensors SUITE --out DIR` and `lagrsim experiment proprio SUITE --out DIR`:
 // resolve the suite's locales to TrialLogs (simulating and caching scenario locales,
-// tools/locale_cache.h), run the perception core's experiments (perception/proprio_experiment.h)
+// pipeline/locale_cache.h), run the perception core's experiments (perception/proprio_experiment.h)
 // and write tables (Markdown, CSV), confusion matrices (PNG) and the model into DIR, atomically
 // (a temporary sibling folder renamed into place when complete).
 #include <string>

@@ -10,8 +10,9 @@
 #include <opencv2/imgproc.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "perception/calibration.h"
-#include "perception/lidar_io.h"
+#include "triallog/calibration.h"
+#include "triallog/lidar_io.h"
+#include "triallog/trial_log.h"
 
 namespace lagr::tools {
 
@@ -23,29 +24,23 @@ struct StopFiles {
   std::string image, mask;
 };
 
-YAML::Node Extero(const std::string& dir) {
-  const std::string ty = dir + "/trial.yaml";
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(ty);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(ty + ": " + e.what());
-  }
-  const YAML::Node ex = root["extero"];
-  if (!ex || !ex.IsSequence())
-    throw std::runtime_error(ty + ": no 'extero:' list (a TrialLog without lidar and cameras, or of version 1)");
+// trial.yaml's `extero:` list, through the TrialLog reader.
+std::vector<triallog::ExteroStop> Extero(const std::string& dir) {
+  auto ex = triallog::ReadTrialLog(dir).extero;
+  if (ex.empty())
+    throw std::runtime_error(dir + "/trial.yaml: no 'extero:' list (a TrialLog without lidar and cameras, or of version 1)");
   return ex;
 }
 
 StopFiles FilesOf(const std::string& dir, int stop, const std::string& camera) {
-  const YAML::Node ex = Extero(dir);
-  for (const auto& e : ex)
-    if (e["stop"] && e["stop"].as<int>() == stop) {
-      const YAML::Node img = e[camera], lab = e[camera + "_label"];
-      if (!img || !lab)
+  for (const auto& e : Extero(dir))
+    if (e.stop == stop) {
+      const std::string img = camera == "left" ? e.left : camera == "right" ? e.right : "";
+      const std::string lab = camera == "left" ? e.left_label : camera == "right" ? e.right_label : "";
+      if (img.empty() || lab.empty())
         throw std::runtime_error(dir + "/trial.yaml: extero: stop " + std::to_string(stop) + " has no '" + camera +
                                  "' image and label");
-      return {dir + "/" + img.as<std::string>(), dir + "/" + lab.as<std::string>()};
+      return {dir + "/" + img, dir + "/" + lab};
     }
   throw std::runtime_error(dir + "/trial.yaml: extero: no stop " + std::to_string(stop));
 }
@@ -80,18 +75,18 @@ cv::Mat MaskClasses(const cv::Mat& mask, const std::string& path) {
 struct Projected {
   std::vector<cv::Point2d> px;
   std::vector<uint8_t> front;
-  std::vector<perception::LidarReturn> pts;
+  std::vector<triallog::LidarPoint> pts;
 };
 
 Projected Project(const std::string& dir, int stop, const std::string& camera) {
   Projected p;
-  const auto cams = perception::ReadCalibrationFile(dir + "/trial.yaml");
-  const auto& cam = perception::FindCamera(cams, camera);
-  p.pts = perception::ReadLidarPly(perception::LidarPlyPath(dir, stop));
+  const auto cams = triallog::ReadCalibrationFile(dir + "/trial.yaml");
+  const auto& cam = triallog::FindCamera(cams, camera);
+  p.pts = triallog::ReadLidarPly(triallog::LidarPlyPath(dir, stop));
   std::vector<cv::Point3d> v;
   v.reserve(p.pts.size());
   for (const auto& q : p.pts) v.emplace_back(q.x, q.y, q.z);
-  p.px = perception::ProjectPoints(cam, v, &p.front);
+  p.px = triallog::ProjectPoints(cam, v, &p.front);
   return p;
 }
 
@@ -103,13 +98,8 @@ cv::Mat DrawProjection(const std::string& dir, int stop, const ProjectionOptions
   const StopFiles f = FilesOf(dir, stop, opt.camera);
   cv::Mat img = ReadPng(opt.on_mask ? f.mask : f.image);
   const Projected p = Project(dir, stop, opt.camera);
-  std::vector<perception::LidarTruth> truth;
-  if (opt.colour == PointColour::kClass) {
-    truth = perception::ReadLidarTruthPly(perception::LidarTruthPlyPath(dir, stop));
-    if (truth.size() != p.pts.size())
-      throw std::runtime_error(perception::LidarTruthPlyPath(dir, stop) + ": " + std::to_string(truth.size()) +
-                               " points, but the cloud has " + std::to_string(p.pts.size()));
-  }
+  std::vector<triallog::LidarPoint> truth = p.pts;  // the truth fields are read when needed
+  if (opt.colour == PointColour::kClass) triallog::ReadLidarTruthPly(triallog::LidarTruthPlyPath(dir, stop), &truth);
   std::vector<size_t> order(p.pts.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return p.pts[a].range > p.pts[b].range; });
@@ -125,7 +115,7 @@ cv::Mat DrawProjection(const std::string& dir, int stop, const ProjectionOptions
     if (q.x < 0 || q.y < 0 || q.x >= img.cols || q.y >= img.rows) continue;
     cv::Scalar c;
     if (opt.colour == PointColour::kClass) {
-      const auto k = scenarios::ClassColorBgr(truth[i].cls);
+      const auto k = scenarios::ClassColorBgr(static_cast<TerrainClass>(truth[i].cls));
       c = opt.on_mask ? cv::Scalar(255 - k[0], 255 - k[1], 255 - k[2]) : cv::Scalar(k[0], k[1], k[2]);
     } else {
       const int b = std::clamp(static_cast<int>(255 * p.pts[i].range / opt.max_range_m), 0, 255);
@@ -148,9 +138,8 @@ ProjectionCheck CheckProjection(const std::string& dir, int stop, const std::str
   cv::dilate(cls, hi, k);
   cv::erode(cls, lo, k);
   const Projected p = Project(dir, stop, camera);
-  const auto truth = perception::ReadLidarTruthPly(perception::LidarTruthPlyPath(dir, stop));
-  if (truth.size() != p.pts.size())
-    throw std::runtime_error(perception::LidarTruthPlyPath(dir, stop) + ": point count differs from the cloud's");
+  std::vector<triallog::LidarPoint> truth = p.pts;
+  triallog::ReadLidarTruthPly(triallog::LidarTruthPlyPath(dir, stop), &truth);
   if (visible && visible->size() != p.pts.size())
     throw std::invalid_argument("CheckProjection: visibility flags for " + std::to_string(visible->size()) +
                                 " points, the cloud has " + std::to_string(p.pts.size()));

@@ -7,8 +7,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "perception/calibration.h"
-#include "perception/lidar_io.h"
+#include "triallog/calibration.h"
+#include "triallog/lidar_io.h"
+#include "triallog/trial_log.h"
 #include "scenarios/scenario.h"
 #include "scenes/mesh.h"
 #include "scenes/scene.h"
@@ -21,9 +22,9 @@ struct TruthVisibility::Impl {
   std::string dir;
   scenes::Mesh mesh;
   std::unique_ptr<sensors::EmbreeCaster> caster;
-  std::vector<perception::CameraCalibration> cams;
+  std::vector<triallog::CameraCalibration> cams;
   std::vector<std::array<double, 7>> pose;  // t, x, y, z, roll, pitch, yaw
-  YAML::Node extero;
+  std::vector<triallog::ExteroStop> extero;
 };
 
 TruthVisibility::TruthVisibility(const std::string& dir) : impl_(std::make_unique<Impl>()) {
@@ -32,8 +33,8 @@ TruthVisibility::TruthVisibility(const std::string& dir) : impl_(std::make_uniqu
   const scenes::Scene scene = scenes::BuildScene(sc);
   impl_->mesh = scenes::TriangulateScene(scene);
   impl_->caster = std::make_unique<sensors::EmbreeCaster>(impl_->mesh);
-  impl_->cams = perception::ReadCalibrationFile(dir + "/trial.yaml");
-  impl_->extero = YAML::LoadFile(dir + "/trial.yaml")["extero"];
+  impl_->cams = triallog::ReadCalibrationFile(dir + "/trial.yaml");
+  impl_->extero = triallog::ReadTrialLog(dir).extero;
   std::ifstream in(dir + "/truth/pose.csv");
   if (!in) throw std::runtime_error(dir + "/truth/pose.csv: cannot read");
   std::string line;
@@ -53,19 +54,19 @@ TruthVisibility::~TruthVisibility() = default;
 std::vector<uint8_t> TruthVisibility::Visible(int stop, const std::string& camera, float slack_m) const {
   double t_image = -1;
   for (const auto& e : impl_->extero)
-    if (e["stop"].as<int>() == stop) t_image = e["t_image"].as<double>();
+    if (e.stop == stop) t_image = e.t_image;
   if (t_image < 0) throw std::runtime_error(impl_->dir + "/trial.yaml: extero: no stop " + std::to_string(stop));
   // The vehicle at rest: the truth sample nearest the image time.
   const std::array<double, 7>* best = &impl_->pose[0];
   for (const auto& p : impl_->pose)
     if (std::abs(p[0] - t_image) < std::abs((*best)[0] - t_image)) best = &p;
   const auto& P = *best;
-  const auto& cam = perception::FindCamera(impl_->cams, camera);
+  const auto& cam = triallog::FindCamera(impl_->cams, camera);
   // Optical centre in V: -R^T t.
   double c_v[3];
   for (int i = 0; i < 3; ++i) {
     c_v[i] = 0;
-    for (int k = 0; k < 3; ++k) c_v[i] -= cam.R.at<double>(k, i) * cam.t.at<double>(k);
+    for (int k = 0; k < 3; ++k) c_v[i] -= cam.R_CV[3 * k + i] * cam.t_CV[k];
   }
   const double cr = std::cos(P[4]), sr = std::sin(P[4]), cp = std::cos(P[5]), sp = std::sin(P[5]),
                cy = std::cos(P[6]), sy = std::sin(P[6]);
@@ -76,11 +77,11 @@ std::vector<uint8_t> TruthVisibility::Visible(int stop, const std::string& camer
   float c_w[3];
   for (int i = 0; i < 3; ++i)
     c_w[i] = static_cast<float>(P[1 + i] + R[3 * i] * c_v[0] + R[3 * i + 1] * c_v[1] + R[3 * i + 2] * c_v[2]);
-  const auto truth = perception::ReadLidarTruthPly(perception::LidarTruthPlyPath(impl_->dir, stop));
+  const auto truth = triallog::ReadStopCloud(impl_->dir, stop, /*with_truth=*/true).points;
   std::vector<sensors::Ray> rays(truth.size());
   std::vector<float> dist(truth.size());
   for (size_t i = 0; i < truth.size(); ++i) {
-    const float d[3] = {truth[i].true_x - c_w[0], truth[i].true_y - c_w[1], truth[i].true_z - c_w[2]};
+    const float d[3] = {truth[i].true_w[0] - c_w[0], truth[i].true_w[1] - c_w[1], truth[i].true_w[2] - c_w[2]};
     const float n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     dist[i] = n;
     rays[i].org = {c_w[0], c_w[1], c_w[2]};

@@ -20,7 +20,8 @@
 #include "scenarios/scenario.h"
 #include "scenes/scene.h"
 #include "scenes/top_view.h"
-#include "sensors/simulate.h"
+#include "pipeline/batch.h"
+#include "pipeline/simulate.h"
 #include "tools/experiment_commands.h"
 #include "tools/extero_figures.h"
 #include "tools/extero_truth.h"
@@ -109,7 +110,7 @@ int Simulate(const std::string& file, const std::string& out, int64_t seed, bool
   }
   try {
     Progress prog(sc.name);
-    const auto r = lagr::sensors::SimulateToLog(sc, sc.suite.empty() ? nullptr : &suite, out, force,
+    const auto r = lagr::pipeline::SimulateToLog(sc, sc.suite.empty() ? nullptr : &suite, out, force,
                                                 [&](double t, double e) { prog(t, e); }, threads);
     prog.Done();
     std::printf("%s", lagr::sim::TrialSummary::Header().c_str());
@@ -126,63 +127,17 @@ int Simulate(const std::string& file, const std::string& out, int64_t seed, bool
 
 // Simulates several scenarios in parallel into OUT/<name>/ and writes OUT/summary.md.
 int Batch(const std::vector<std::string>& files, const std::string& out, int threads, bool force) {
-  std::vector<lagr::scenarios::Scenario> scs;
-  std::vector<lagr::scenarios::SuiteSpec> suites;
-  int bad = 0;
-  for (const auto& f : files) {
-    try {
-      suites.emplace_back();
-      scs.push_back(lagr::scenarios::LoadScenario(f, &suites.back()));
-    } catch (const ConfigError& e) {
-      std::fprintf(stderr, "%s\n", e.what());
-      ++bad;
-    }
+  lagr::pipeline::BatchResult r;
+  try {
+    r = lagr::pipeline::RunBatch(files, out, threads, force);
+  } catch (const std::exception& e) {  // the summary could not be written
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
   }
-  if (bad) return 1;
-  std::vector<std::string> rows(scs.size());
-  std::vector<std::string> errors(scs.size());
-  std::atomic<size_t> next{0};
-  std::mutex io;
-  auto worker = [&] {
-    for (size_t i; (i = next++) < scs.size();) {
-      const auto& sc = scs[i];
-      try {
-        const auto r = lagr::sensors::SimulateToLog(sc, sc.suite.empty() ? nullptr : &suites[i],
-                                                    (std::filesystem::path(out) / sc.name).string(), force,
-                                                    nullptr, 1);
-        rows[i] = r.summary.Row(sc.name);
-        std::lock_guard<std::mutex> lock(io);
-        std::fprintf(stderr, "[%zu/%zu] %s: %.1f s simulated in %.2f s (%s)\n", i + 1, scs.size(),
-                     sc.name.c_str(), r.summary.duration_s, r.wall_s, r.summary.end_reason.c_str());
-      } catch (const std::exception& e) {
-        errors[i] = files[i] + ": error: " + e.what();
-        std::lock_guard<std::mutex> lock(io);
-        std::fprintf(stderr, "%s\n", errors[i].c_str());
-      }
-    }
-  };
-  const int n = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
-                                          static_cast<int>(scs.size())));
-  std::vector<std::thread> pool;
-  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  std::string table = lagr::sim::TrialSummary::Header();
-  for (const auto& r : rows) table += r;
-  std::printf("%s", table.c_str());
-  for (const auto& e : errors)
-    if (!e.empty()) return 1;
-  const auto path = std::filesystem::path(out) / "summary.md";
-  const auto tmp = std::filesystem::path(out) / ".summary.md.tmp";
-  {
-    std::ofstream f(tmp);
-    f << "# lagrsim: simulated thesis locales\n\n" << table;
-    if (!f) {
-      std::fprintf(stderr, "error: cannot write %s\n", tmp.c_str());
-      return 1;
-    }
-  }
-  std::filesystem::rename(tmp, path);
-  std::printf("wrote %s\n", path.c_str());
+  if (!r.load_errors.empty()) return 1;
+  std::printf("%s", r.table.c_str());
+  if (!r.ok()) return 1;
+  std::printf("wrote %s\n", r.summary.c_str());
   return 0;
 }
 

@@ -1,6 +1,5 @@
 #include "tools/proprio_figures.h"
 
-#include <sndfile.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,8 +16,9 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "perception/proprio_io.h"
-#include "perception/trial_log.h"
+#include "triallog/proprio_io.h"
+#include "triallog/trial_log.h"
+#include "triallog/wav.h"
 
 namespace lagr::tools {
 namespace {
@@ -228,11 +228,11 @@ ClassSpectrogram ComputeClassSpectrogram(const std::vector<std::string>& log_dir
   std::string first_dir;
   int rows = 0;
   for (const std::string& dir : log_dirs) {
-    const perception::TrialLog log = perception::ReadTrialLog(dir);
-    const perception::ProprioLog proprio = perception::ReadProprio(dir);
-    const perception::Signal sig = perception::LoadSignal(proprio, signal);
-    const perception::TrueClocks truth = perception::ReadTrueClocks(dir);
-    const perception::BoardClock clock = truth.Of(sig.board);
+    const triallog::TrialLog log = triallog::ReadTrialLog(dir);
+    const triallog::ProprioLog proprio = triallog::ReadProprio(dir);
+    const triallog::Signal sig = triallog::LoadSignal(proprio, signal);
+    const triallog::TrueClocks truth = triallog::ReadTrueClocks(dir);
+    const triallog::BoardClock clock = truth.Of(sig.board);
     out.logs_with_true_clocks += truth.present;
     if (std::find(out.locales.begin(), out.locales.end(), log.locale_id) == out.locales.end())
       out.locales.push_back(log.locale_id);
@@ -260,10 +260,10 @@ ClassSpectrogram ComputeClassSpectrogram(const std::vector<std::string>& log_dir
       Fail(dir + ": error: signal '" + signal + "' is sampled at " + Num(sig.rate_hz) +
            " Hz here but at " + Num(out.rate_hz) + " Hz in " + first_dir);
     }
-    for (const perception::TimeLabel& l : log.labels) {
+    for (const triallog::TimeLabel& l : log.labels) {
       const int c = static_cast<int>(l.cls);
       ++labelled[c];
-      const std::vector<float> x = perception::ExtractInterval(sig, clock, l.t_start, l.t_end);
+      const std::vector<float> x = triallog::ExtractInterval(sig, clock, l.t_start, l.t_end);
       const int before = seg[c].num_cols;
       const int added = stft->Add(x, columns[c]);
       if (added == 0) {
@@ -689,8 +689,8 @@ ListenInfo WriteListenWav(const std::string& log_dir, const std::string& signal,
   if (rate_hz < 8000 || rate_hz > 192000)
     Fail(out_path + ": error: audio rate must be in [8000, 192000] Hz, got " +
          std::to_string(rate_hz));
-  const perception::ProprioLog proprio = perception::ReadProprio(log_dir);
-  const perception::Signal sig = perception::LoadSignal(proprio, signal);
+  const triallog::ProprioLog proprio = triallog::ReadProprio(log_dir);
+  const triallog::Signal sig = triallog::LoadSignal(proprio, signal);
   std::vector<float> x = sig.samples;
   double mean = 0;
   for (float v : x) mean += v;
@@ -715,23 +715,18 @@ ListenInfo WriteListenWav(const std::string& log_dir, const std::string& signal,
     info.gain_db = 20 * std::log10(g);
   }
   const std::string tmp = TempPath(out_path, ".wav");
-  SF_INFO sfi{};
-  sfi.samplerate = rate_hz;
-  sfi.channels = 1;
-  sfi.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-  SNDFILE* f = sf_open(tmp.c_str(), SFM_WRITE, &sfi);
-  if (!f)
-    Fail(out_path + ": error: cannot write WAV: " + sf_strerror(nullptr) +
-         " (does the folder exist?)");
-  sf_command(f, SFC_SET_CLIPPING, nullptr, SF_TRUE);
-  const auto count = static_cast<sf_count_t>(y.size());
-  const bool wrote = sf_writef_float(f, y.data(), count) == count;
-  const std::string err = sf_strerror(f);
-  const bool closed = sf_close(f) == 0;
-  if (!wrote || !closed) {
+  try {
+    triallog::WavWriter w(tmp, rate_hz, triallog::WavSamples::kPcm16, /*clip=*/true);
+    w.Write(y);
+    w.Close();
+  } catch (const std::runtime_error& e) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    Fail(out_path + ": error: cannot write WAV: " + err);
+    // e.what() names the temporary file; the user named out_path.
+    const std::string what = e.what();
+    const size_t at = what.find(": error: ");
+    Fail(out_path + ": error: " + (at == std::string::npos ? what : what.substr(at + 9)) +
+         " (does the folder exist?)");
   }
   RenameIntoPlace(tmp, out_path);
   return info;

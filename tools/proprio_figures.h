@@ -59,7 +59,7 @@ struct ClassSpectrogram {
 /// the TrialLogs in `log_dirs` (in order; sequences in file order). Robot time maps to samples
 /// with truth/clocks.yaml when present, else with offset 0 s and drift 0 ppm. Each window of
 /// options.window_s (Hamming, hop window * (1 - overlap)) lies inside one labelled sequence.
-/// Throws std::runtime_error (perception::TrialLogError for a bad log) naming the file: a log
+/// Throws std::runtime_error (triallog::TrialLogError for a bad log) naming the file: a log
 /// that cannot be read, a signal it lacks, different rates in different logs, no labelled
 /// window at all, bad options.
 ClassSpectrogram ComputeClassSpectrogram(const std::vector<std::string>& log_dirs,
@@ -103,7 +103,7 @@ struct ListenInfo {
 /// rate_hz (windowed sinc, see Resample; low-rate signals such as a 400 Hz IMU are upsampled),
 /// 10 ms fades at both ends, normalised to a peak of -1 dBFS, mono 16-bit PCM. The whole
 /// recording, on the board's time axis. Written through a temporary file renamed into place;
-/// `out_path` must end in .wav. Throws std::runtime_error (perception::TrialLogError for a bad
+/// `out_path` must end in .wav. Throws std::runtime_error (triallog::TrialLogError for a bad
 /// log) naming the path on failure.
 ListenInfo WriteListenWav(const std::string& log_dir, const std::string& signal,
                           const std::string& out_path, int rate_hz = 44100);

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <map>
 
-#include "perception/proprio_io.h"
-#include "perception/trial_log.h"
+#include "triallog/proprio_io.h"
+#include "triallog/trial_log.h"
 
 namespace lagr::tools {
 namespace {
@@ -35,17 +35,17 @@ std::string SignalTable(const std::vector<std::string>& logs, const std::string&
   // (class, locale) -> window statistics.
   std::map<std::pair<int, std::string>, Acc> acc;
   for (const auto& dir : logs) {
-    const auto log = perception::ReadTrialLog(dir);
-    const auto pl = perception::ReadProprio(dir);
-    const auto sig = perception::LoadSignal(pl, signal);
-    const auto clocks = perception::ReadTrueClocks(dir);
+    const auto log = triallog::ReadTrialLog(dir);
+    const auto pl = triallog::ReadProprio(dir);
+    const auto sig = triallog::LoadSignal(pl, signal);
+    const auto clocks = triallog::ReadTrueClocks(dir);
     const auto clock = clocks.Of(sig.board);
     const double range = pl.Sensor(signal).range / pl.Sensor(signal).gain;
     const int n = static_cast<int>(std::lround(window_s * sig.rate_hz));
     cv::Mat in(1, n, CV_64F), out;
     for (const auto& lab : log.labels) {
       for (double t = lab.t_start; t + window_s <= lab.t_end; t += window_s / 2) {
-        const auto x = perception::ExtractInterval(sig, clock, t, t + window_s);
+        const auto x = triallog::ExtractInterval(sig, clock, t, t + window_s);
         if (static_cast<int>(x.size()) < n) continue;
         double mean = 0, ss = 0;
         for (int i = 0; i < n; ++i) mean += x[i];

@@ -203,7 +203,7 @@ void WriteSynthLog(const fs::path& dir, const SynthLog& s) {
         if (board == x.board) val += 0.2 * h.At(t - ts);
       v[k] = static_cast<float>(std::clamp(val, -1.0, 1.0));
     }
-    WriteSignalWav((dir / "proprio" / (x.name + ".wav")).string(), v, bd->rate_hz);
+    triallog::WriteSignalWav((dir / "proprio" / (x.name + ".wav")).string(), v, bd->rate_hz);
   }
 }
 

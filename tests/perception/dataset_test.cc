@@ -106,7 +106,7 @@ void WriteGoodLog(const fs::path& dir, std::vector<Board> boards = kBoards, doub
     std::vector<float> x(n);
     for (uint64_t k = 0; k < n; ++k)
       x[k] = ChirpAt((k / b.rate_hz - b.offset_s) / scale, b.rate_hz, k);
-    WriteSignalWav((dir / "proprio" / (sensor_of.at(b.name) + ".wav")).string(), x, b.rate_hz);
+    triallog::WriteSignalWav((dir / "proprio" / (sensor_of.at(b.name) + ".wav")).string(), x, b.rate_hz);
   }
 }
 

@@ -1,4 +1,4 @@
-// The camera pair (sensors/camera.h): the calibration and its reader (perception/calibration.h)
+// The camera pair (sensors/camera.h): the calibration and its reader (triallog/calibration.h)
 // agree with the renderer's projection; a hand-made scene (a plane, a pavement patch, one trunk)
 // renders the expected mask pixels at projected positions; lidar-like points cast against a
 // thesis locale's mesh land on pixels of their own class; masks hold only documented colours;
@@ -21,7 +21,8 @@
 #include <random>
 #include <sstream>
 
-#include "perception/calibration.h"
+#include "triallog/calibration.h"
+#include "triallog/writer.h"
 #include "core/rng.h"
 #include "scenes/mesh.h"
 #include "sensors/embree_caster.h"
@@ -182,11 +183,11 @@ TEST(CameraCalibration, ReaderAndOpenCvReproduceTheRenderersProjection) {
   sc.cameras.left.roll_deg = 1.5;  // exercise every rotation
   const auto cal = MakeCalibration(sc);
   const std::string yaml =
-      "format: lagrsim-triallog\nversion: 1\n" + CalibrationYaml(cal) + "stops: []\n";
+      "format: lagrsim-triallog\nversion: 1\n" + triallog::CalibrationYaml(cal) + "stops: []\n";
   const fs::path dir = fs::temp_directory_path() / ("lagr_calib_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   { std::ofstream(dir / "trial.yaml") << yaml; }
-  const auto read = perception::ReadCalibrationFile((dir / "trial.yaml").string());
+  const auto read = triallog::ReadCalibrationFile((dir / "trial.yaml").string());
   fs::remove_all(dir);
   ASSERT_EQ(read.size(), 2u);
   std::mt19937_64 gen(7);
@@ -194,8 +195,8 @@ TEST(CameraCalibration, ReaderAndOpenCvReproduceTheRenderersProjection) {
   double worst = 0;
   int n = 0;
   for (int c = 0; c < 2; ++c) {
-    const auto& k = perception::FindCamera(read, cal[c].name);
-    EXPECT_EQ(k.size, cv::Size(720, 487));
+    const auto& k = triallog::FindCamera(read, cal[c].name);
+    EXPECT_EQ(cv::Size(k.width, k.height), cv::Size(720, 487));
     EXPECT_EQ(k.mount, cal[c].mount);
     std::vector<cv::Point3d> pts;
     std::vector<std::array<double, 2>> want;
@@ -207,7 +208,7 @@ TEST(CameraCalibration, ReaderAndOpenCvReproduceTheRenderersProjection) {
       want.push_back({u, v});
     }
     std::vector<uint8_t> front;
-    const auto px = perception::ProjectPoints(k, pts, &front);
+    const auto px = triallog::ProjectPoints(k, pts, &front);
     for (size_t i = 0; i < pts.size(); ++i, ++n) {
       EXPECT_EQ(front[i], 1);
       worst = std::max({worst, std::abs(px[i].x - want[i][0]), std::abs(px[i].y - want[i][1])});
@@ -220,10 +221,10 @@ TEST(CameraCalibration, ReaderAndOpenCvReproduceTheRenderersProjection) {
 
 TEST(CameraCalibration, ReaderRejectsBrokenEntries) {
   const auto cal = MakeCalibration(scenarios::Scenario{});
-  std::string y = CalibrationYaml(cal);
+  std::string y = triallog::CalibrationYaml(cal);
   auto read = [](const std::string& text) {
     try {
-      perception::ReadCalibration(YAML::Load(text)["calibration"]);
+      triallog::ReadCalibration(YAML::Load(text)["calibration"]);
     } catch (const std::runtime_error& e) {
       return std::string(e.what());
     }
@@ -336,8 +337,8 @@ TEST(CameraRender, KnownSceneGivesTheExpectedMaskAtProjectedPoints) {
   EXPECT_EQ(edge_rows, 4);
   const std::string out = std::string(LAGR_TEST_OUT) + "/camera_known_scene";
   fs::create_directories(out);
-  WritePngAtomic(imgs.left.image, out + "/left.png");
-  WritePngAtomic(imgs.left.mask, out + "/left_mask.png");
+  triallog::WritePng(out + "/left.png", imgs.left.image);
+  triallog::WritePng(out + "/left_mask.png", imgs.left.mask);
 }
 
 TEST(CameraRender, PitchedAndYawedPoseStillProjectsExactly) {
@@ -581,8 +582,8 @@ TEST(CameraAppearance, LocalesDifferMoreThanStopsOfOneLocale) {
     for (size_t s = 0; s < stops.size(); ++s) {
       const CameraFrame f = rig.Render(0, stops[s], 2 * s);
       if (s == 0 || s + 1 == stops.size()) {
-        WritePngAtomic(f.image, out + "/" + id + "_stop" + std::to_string(s) + "_left.png");
-        WritePngAtomic(f.mask, out + "/" + id + "_stop" + std::to_string(s) + "_left_mask.png");
+        triallog::WritePng(out + "/" + id + "_stop" + std::to_string(s) + "_left.png", f.image);
+        triallog::WritePng(out + "/" + id + "_stop" + std::to_string(s) + "_left_mask.png", f.mask);
       }
       const cv::Mat near = NearBoundary(f.class_index, 3);
       cv::Mat lab, grey, blur, hp;
@@ -703,21 +704,6 @@ TEST(CameraRig, RejectsBrokenMeshesAndMissingMounts) {
   scenarios::Scenario sc = k.sc;
   sc.cameras.right.mount = "no-such-mount";
   EXPECT_THROW(CameraRig(sc, k.scene, k.mesh), std::invalid_argument);
-}
-
-TEST(WritePngAtomic, WritesAtomicallyAndFailsCleanly) {
-  const fs::path dir = fs::temp_directory_path() / ("lagr_png_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  cv::Mat img(20, 30, CV_8UC3, cv::Scalar(10, 200, 30));
-  WritePngAtomic(img, (dir / "a.png").string());
-  const cv::Mat back = cv::imread((dir / "a.png").string(), cv::IMREAD_UNCHANGED);
-  ASSERT_FALSE(back.empty());
-  EXPECT_EQ(cv::norm(back, img, cv::NORM_INF), 0);
-  EXPECT_THROW(WritePngAtomic(img, (dir / "missing" / "b.png").string()), std::runtime_error);
-  int files = 0;
-  for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
-  EXPECT_EQ(files, 1);  // no temporary left behind
-  fs::remove_all(dir);
 }
 
 }  // namespace

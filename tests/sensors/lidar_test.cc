@@ -1,7 +1,8 @@
-// The wobbler lidar (sensors/lidar.h) and its files (sensors/lidar_ply.h, read back with
-// perception/lidar_io.h): ray pattern and timing, geometry against a flat ground, range limits,
-// the detection threshold, two returns through a stem, self-occlusion, density and uniformity
-// over a revolution on a thesis locale, determinism, and the PLY format.
+// The wobbler lidar (sensors/lidar.h) and its clouds in TrialLog files (triallog/lidar_ply.h,
+// read back with triallog/lidar_io.h): ray pattern and timing, geometry against a flat ground,
+// range limits, the detection threshold, two returns through a stem, self-occlusion, density and
+// uniformity over a revolution on a thesis locale, determinism of the files. The PLY format's
+// own checks are in tests/triallog/lidar_io_test.cc.
 #include "sensors/lidar.h"
 
 #include <gtest/gtest.h>
@@ -17,11 +18,11 @@
 #include <set>
 #include <sstream>
 
-#include "perception/lidar_io.h"
+#include "triallog/lidar_io.h"
 #include "scenes/mesh.h"
 #include "sensors/brute_caster.h"
 #include "sensors/embree_caster.h"
-#include "sensors/lidar_ply.h"
+#include "triallog/lidar_ply.h"
 
 namespace lagr::sensors {
 namespace {
@@ -148,7 +149,7 @@ TEST(LidarTest, FlatGroundGeometryIsExact) {
     worst_v = std::max({worst_v, std::abs(xw - p.true_w[0]), std::abs(yw - p.true_w[1])});
     EXPECT_EQ(p.range, p.true_range);
     EXPECT_EQ(p.cls, static_cast<uint8_t>(TerrainClass::kGrass));
-    EXPECT_EQ(p.part, Part::kGround);
+    EXPECT_EQ(p.part, static_cast<uint8_t>(Part::kGround));
     EXPECT_EQ(p.returns, 1);
   }
   EXPECT_LT(worst_range, 2e-4);
@@ -283,7 +284,7 @@ TEST(LidarTest, TwoReturnsThroughAStem) {
     EXPECT_EQ(pts[1].ret, 2);
     EXPECT_EQ(pts[0].returns, 2);
     EXPECT_EQ(pts[0].cls, static_cast<uint8_t>(TerrainClass::kBramble));
-    EXPECT_EQ(pts[0].part, Part::kStem);
+    EXPECT_EQ(pts[0].part, static_cast<uint8_t>(Part::kStem));
     EXPECT_NEAR(pts[0].range, at, 0.03);
     EXPECT_EQ(pts[1].cls, static_cast<uint8_t>(TerrainClass::kGrass));
     EXPECT_NEAR(pts[1].range, ground, 0.05);
@@ -293,7 +294,7 @@ TEST(LidarTest, TwoReturnsThroughAStem) {
   {
     const auto pts = beam_points(world_with(0.15, 0.0));
     ASSERT_EQ(pts.size(), 1u);
-    EXPECT_EQ(pts[0].part, Part::kStem);
+    EXPECT_EQ(pts[0].part, static_cast<uint8_t>(Part::kStem));
     EXPECT_EQ(pts[0].returns, 1);
     EXPECT_NEAR(pts[0].range, at - 0.15, 0.03);
   }
@@ -448,10 +449,10 @@ TEST(LidarTest, DeterministicBytesWhateverTheThreads) {
   const double xw = world.path.waypoints_x.back();
   const Pose6 pose{xw, 0.05, world.ground.Height(xw, 0), 0.01, -0.02, 0.03};
   TempDir a, b, c;
-  WriteStopCloud(a.path.string(), lidar.ScanStop(one, pose, 40.0, 3));
-  WriteStopCloud(b.path.string(), lidar.ScanStop(two, pose, 40.0, 3));
+  triallog::WriteStopCloud(a.path.string(), lidar.ScanStop(one, pose, 40.0, 3));
+  triallog::WriteStopCloud(b.path.string(), lidar.ScanStop(two, pose, 40.0, 3));
   const WobblerLidar other(sc.lidar, sc.vehicle, sc.seed + 1);
-  WriteStopCloud(c.path.string(), other.ScanStop(two, pose, 40.0, 3));
+  triallog::WriteStopCloud(c.path.string(), other.ScanStop(two, pose, 40.0, 3));
   for (const char* f : {"lidar/stop_003.ply", "truth/lidar/stop_003.ply"}) {
     const std::string x = ReadBytes(a.path / f), y = ReadBytes(b.path / f),
                       z = ReadBytes(c.path / f);
@@ -459,10 +460,11 @@ TEST(LidarTest, DeterministicBytesWhateverTheThreads) {
     EXPECT_TRUE(x == y) << f << " differs between 1 and 2 threads";
     EXPECT_FALSE(x == z) << f << " is the same for another seed";
   }
-  EXPECT_FALSE(fs::exists(a.path / "lidar/stop_003.ply.tmp"));
+  for (const auto& e : fs::recursive_directory_iterator(a.path))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }
 
-TEST(LidarTest, PlyFilesReadBackThroughThePerceptionReader) {
+TEST(LidarTest, PlyFilesReadBackThroughTheTrialLogReader) {
   const auto sc = Locale("wood1-7");
   const scenes::Scene world = scenes::BuildScene(sc);
   const scenes::Mesh mesh = scenes::TriangulateScene(world);
@@ -471,13 +473,12 @@ TEST(LidarTest, PlyFilesReadBackThroughThePerceptionReader) {
   const LidarCloud c =
       lidar.ScanStop(caster, Pose6{2.0, 0, world.ground.Height(2, 0), 0, 0, 0}, 20.0, 12);
   TempDir dir;
-  WriteStopCloud(dir.path.string(), c);
+  triallog::WriteStopCloud(dir.path.string(), c);
   const std::string dirs = dir.path.string();
-  EXPECT_TRUE(fs::exists(perception::LidarPlyPath(dirs, 12)));
-  const auto pts = perception::ReadLidarPly(perception::LidarPlyPath(dirs, 12));
-  const auto truth = perception::ReadLidarTruthPly(perception::LidarTruthPlyPath(dirs, 12));
+  EXPECT_TRUE(fs::exists(triallog::LidarPlyPath(dirs, 12)));
+  const auto pts = triallog::ReadStopCloud(dirs, 12, /*with_truth=*/true).points;
+  const auto& truth = pts;
   ASSERT_EQ(pts.size(), c.points.size());
-  ASSERT_EQ(truth.size(), c.points.size());
   for (size_t i = 0; i < pts.size(); ++i) {
     const auto& p = c.points[i];
     const auto& q = pts[i];
@@ -494,72 +495,12 @@ TEST(LidarTest, PlyFilesReadBackThroughThePerceptionReader) {
     ASSERT_EQ(q.beam, p.beam);
     ASSERT_EQ(q.scan, p.scan);
     ASSERT_EQ(q.beam_index, p.beam_index);
-    ASSERT_EQ(static_cast<uint8_t>(truth[i].cls), p.cls);
-    ASSERT_EQ(truth[i].part, static_cast<uint8_t>(p.part));
+    ASSERT_EQ(truth[i].cls, p.cls);
+    ASSERT_EQ(truth[i].part, p.part);
     ASSERT_EQ(truth[i].object, p.object);
     ASSERT_EQ(truth[i].true_range, p.true_range);
-    ASSERT_EQ(truth[i].true_x, p.true_w[0]);
-    ASSERT_EQ(truth[i].true_z, p.true_w[2]);
+    ASSERT_EQ(truth[i].true_w, p.true_w);
   }
-}
-
-// The reader refuses what the format does not allow, naming the file and the header line.
-TEST(LidarTest, ReaderRejectsMalformedFiles) {
-  LidarCloud c;
-  c.stop = 1;
-  LidarPoint p;
-  p.x = 1, p.y = 2, p.z = 3, p.t = 4, p.range = 5, p.intensity = 0.5f;
-  c.points = {p, p};
-  TempDir dir;
-  const fs::path good = dir.path / "good.ply";
-  WriteLidarPly(good.string(), c);
-  const std::string bytes = ReadBytes(good);
-  EXPECT_EQ(perception::ReadLidarPly(good.string()).size(), 2u);
-  const size_t body = bytes.find("end_header\n") + 11;
-  auto expect_error = [&](const std::string& content, const std::string& what) {
-    const fs::path f = dir.path / "bad.ply";
-    std::ofstream(f, std::ios::binary) << content;
-    try {
-      perception::ReadLidarPly(f.string());
-      ADD_FAILURE() << "accepted: " << what;
-    } catch (const perception::TrialLogError& e) {
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-      EXPECT_EQ(std::string(e.what()).rfind(f.string(), 0), 0u) << e.what();
-    }
-  };
-  expect_error(bytes.substr(0, bytes.size() - 3), "truncated");
-  expect_error(bytes + "x", "expected " + std::to_string(bytes.size() - body));
-  auto replace = [&](std::string s, const std::string& from, const std::string& to) {
-    const size_t at = s.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    return s.replace(at, from.size(), to);
-  };
-  expect_error(replace(bytes, "binary_little_endian", "ascii"),
-               ":2: error: expected 'format binary_little_endian 1.0'");
-  expect_error(replace(bytes, "property float beam\n", "property float bearing\n"),
-               "unknown property 'bearing'");
-  expect_error(replace(bytes, "property float roll\n", "property double roll\n"),
-               "property 'roll' must be float");
-  expect_error(replace(bytes, "property float intensity\n", ""), "missing property 'intensity'");
-  expect_error(replace(bytes, "end_header\n", "element face 0\nend_header\n"), "a second element");
-  std::string nan = bytes;
-  const float bad = NAN;
-  std::memcpy(nan.data() + body + 4, &bad, 4);  // y of vertex 0
-  expect_error(nan, "vertex 0: y is not finite");
-  std::string ret3 = bytes;
-  ret3[body + 12 + 8 + 8] = 3;  // x y z t range intensity, then return
-  expect_error(ret3, "return must be 1 or 2");
-  try {
-    perception::ReadLidarPly((dir.path / "missing.ply").string());
-    ADD_FAILURE() << "a missing file was accepted";
-  } catch (const perception::TrialLogError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
-  }
-  // The writer leaves nothing behind when it cannot write.
-  EXPECT_THROW(WriteLidarPly((dir.path / "no_such_dir" / "x.ply").string(), c), std::runtime_error);
-  EXPECT_FALSE(fs::exists(dir.path / "no_such_dir"));
-  EXPECT_EQ(StopCloudFileName(7), "stop_007.ply");
-  EXPECT_EQ(StopCloudFileName(1234), "stop_1234.ply");
 }
 
 TEST(LidarTest, PoseAtInterpolatesTheTimeline) {

@@ -2,10 +2,11 @@
 // controls exactly what happens: rolling on one class, a trunk impact, bramble, the mallet bangs.
 #include "sensors/proprio_synth.h"
 #include "core/dsp.h"
+#include "pipeline/proprio_sinks.h"
+#include "triallog/wav.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
-#include <sndfile.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -80,15 +81,9 @@ Fixture Thesis(const std::string& name) {
 }
 
 std::vector<float> ReadWav(const fs::path& p, double* rate) {
-  SF_INFO info{};
-  SNDFILE* f = sf_open(p.c_str(), SFM_READ, &info);
-  EXPECT_NE(f, nullptr) << p;
-  if (!f) return {};
-  std::vector<float> x(static_cast<size_t>(info.frames));
-  sf_read_float(f, x.data(), info.frames);
-  sf_close(f);
-  *rate = info.samplerate;
-  return x;
+  triallog::WavReader r(p.string());
+  *rate = r.header().rate_hz;
+  return r.ReadAll();
 }
 
 struct Sig {
@@ -178,7 +173,7 @@ double Db(double ratio) { return 20 * std::log10(ratio); }
 TEST(ProprioTest, WritesEverySignalAtItsRateCoveringTheWholeTrial) {
   Fixture f = Thesis("coverage");
   const auto tl = MakeTimeline(6, [](double t) { return Act{t > 2 ? 0.5 : 0.0}; });
-  const auto r = SynthesizeProprio(f.sc, f.suite, tl, f.dir.string(), 2);
+  const auto r = SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
   ASSERT_EQ(r.signals.size(), 19u);
   for (const auto& s : r.signals) {
     const Sig sig = Load(f, s.name);
@@ -195,7 +190,7 @@ TEST(ProprioTest, EnergyAboveEachSensorsBandwidthIsAtLeast40DbBelowTheBand) {
   Fixture f = Thesis("bandwidth");
   // Rolling on pavement: broadband texture, grit and joints.
   const auto tl = MakeTimeline(8, [](double t) { return Act{t > 2 ? 0.5 : 0.0, true, 2}; });
-  SynthesizeProprio(f.sc, f.suite, tl, f.dir.string(), 2);
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
   int checked = 0;
   for (const auto& sen : f.suite.sensors) {
     const Sig s = Load(f, sen.name);
@@ -224,7 +219,7 @@ TEST(ProprioTest, TrunkImpactClipsThe3gAdxlButNotThe50gIepe) {
     }
     return a;
   });
-  SynthesizeProprio(f.sc, f.suite, tl, f.dir.string(), 2);
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
   auto peak = [&](const std::string& n) {
     const auto x = Load(f, n).Between(3.98, 4.1);
     double p = 0;
@@ -240,7 +235,7 @@ TEST(ProprioTest, TrunkImpactClipsThe3gAdxlButNotThe50gIepe) {
 TEST(ProprioTest, ImuZHasNoGravityOffsetWhileTheAdxlFeelsOneG) {
   Fixture f = Thesis("gravity");
   const auto tl = MakeTimeline(4, [](double) { return Act{}; });
-  SynthesizeProprio(f.sc, f.suite, tl, f.dir.string(), 2);
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
   EXPECT_NEAR(Mean(Load(f, "imu-zAccel").Between(2.0, 3.9)), 0.0, 0.005);
   EXPECT_NEAR(Mean(Load(f, "adxl-axle-up").Between(2.0, 3.9)), 1.0, 0.02);
   EXPECT_NEAR(Mean(Load(f, "adxl-axle-forward").Between(2.0, 3.9)), 0.0, 0.02);
@@ -251,7 +246,7 @@ TEST(ProprioTest, GroundTextureIsStrongerAtTheAxleThanAtTheBumper) {
   for (int cls : {0, 1, 2}) {
     Fixture f = Thesis("ground" + std::to_string(cls));
     const auto tl = MakeTimeline(7, [cls](double t) { return Act{t > 2 ? 0.5 : 0.0, true, cls}; });
-    SynthesizeProprio(f.sc, f.suite, tl, f.dir.string(), 2);
+    SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
     for (const char* kind : {"iepe10g", "adxl", "contact"}) {
       const std::string axle = std::string(kind) + "-axle-up", bumper = std::string(kind) + "-bumper-up";
       const Sig a = Load(f, axle), b = Load(f, bumper);
@@ -273,7 +268,7 @@ TEST(ProprioTest, AboveGroundContactsDominateTheBumperForwardAxis) {
   for (double t = 4.02; t < 8; t += 0.07) events.events.push_back({t, "stem_contact", "bramble", 0, 0, 0, 0});
   for (double t = 4.05; t < 8; t += 0.21) events.events.push_back({t, "stem_override", "bramble", 0, 0, 0, 0});
   std::sort(events.events.begin(), events.events.end(), [](auto& x, auto& y) { return x.t < y.t; });
-  SynthesizeProprio(f.sc, f.suite, events, f.dir.string(), 2);
+  SynthesizeProprio(f.sc, f.suite, events, pipeline::WavSinks(f.dir.string()), 2);
   const Sig bf = Load(f, "iepe10g-bumper-forward"), au = Load(f, "iepe10g-axle-up");
   const double in_bramble = HighPassRms(bf.Between(4.5, 7.5), bf.rate, 100);
   const double axle = HighPassRms(au.Between(4.5, 7.5), au.rate, 100);
@@ -309,7 +304,7 @@ TEST(ProprioTest, AirMicrophoneTwiceAsFarHearsASourceAbout6DbQuieter) {
                    {"far", "mic", "mic-far", "audio", {0, 0, 1}, 0, 0, 0}};
   f.suite = suite;
   const auto tl = MakeTimeline(6, [](double t) { return Act{t > 2 ? 0.5 : 0.0, false, 1}; });
-  SynthesizeProprio(f.sc, f.suite, tl, f.dir.string(), 2);
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
   const double near = Rms(Load(f, "near").Between(3, 5.5)), far = Rms(Load(f, "far").Between(3, 5.5));
   EXPECT_NEAR(Db(far / near), -6.0, 1.0);
   fs::remove_all(f.dir);
@@ -318,7 +313,7 @@ TEST(ProprioTest, AirMicrophoneTwiceAsFarHearsASourceAbout6DbQuieter) {
 TEST(ProprioTest, MalletBangRecoversEveryBoardClockWithin1Ms) {
   Fixture f = Thesis("clocks");
   const auto tl = MakeTimeline(3, [](double) { return Act{}; });
-  SynthesizeProprio(f.sc, f.suite, tl, f.dir.string(), 2);
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
   const double c = f.sc.proprio.air.speed_of_sound_mps;
   for (const auto& b : f.suite.boards) {
     if (b.clock_offset_s == 0 && b.clock_drift_ppm == 0) continue;  // the robot's own clock
@@ -375,8 +370,8 @@ TEST(ProprioTest, MalletBangRecoversEveryBoardClockWithin1Ms) {
 TEST(ProprioTest, SameSeedSameSignalsAtOneAndTwoThreads) {
   Fixture a = Thesis("det1"), b = Thesis("det2");
   const auto tl = MakeTimeline(5, [](double t) { return Act{t > 2 ? 0.5 : 0.0, true, 1}; });
-  SynthesizeProprio(a.sc, a.suite, tl, a.dir.string(), 1);
-  SynthesizeProprio(b.sc, b.suite, tl, b.dir.string(), 2);
+  SynthesizeProprio(a.sc, a.suite, tl, pipeline::WavSinks(a.dir.string()), 1);
+  SynthesizeProprio(b.sc, b.suite, tl, pipeline::WavSinks(b.dir.string()), 2);
   for (const auto& s : a.suite.sensors) {
     std::ifstream fa(a.dir / (s.name + ".wav"), std::ios::binary), fb(b.dir / (s.name + ".wav"), std::ios::binary);
     std::stringstream sa, sb;

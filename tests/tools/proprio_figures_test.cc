@@ -14,13 +14,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
-#include "perception/proprio_io.h"
+#include "triallog/proprio_io.h"
 
 namespace lagr::tools {
 namespace {
 
 namespace fs = std::filesystem;
-using perception::BoardClock;
+using triallog::BoardClock;
 using scenarios::TerrainClass;
 constexpr double kPi = std::numbers::pi;
 
@@ -74,14 +74,14 @@ sensors:
       mic[k] = static_cast<float>(0.3 * std::sin(2 * kPi * 3000 * t));
     }
   }
-  perception::WriteSignalWav((dir / "proprio/snowball.wav").string(), mic, 44100);
+  triallog::WriteSignalWav((dir / "proprio/snowball.wav").string(), mic, 44100);
   std::vector<float> imu(4000);
   for (size_t k = 0; k < imu.size(); ++k) {
     const double t = k / 400.0;
     imu[k] =
         static_cast<float>(0.3 * std::sin(2 * kPi * 50 * t) + 0.2 * std::sin(2 * kPi * 150 * t));
   }
-  perception::WriteSignalWav((dir / "proprio/imu-zAccel.wav").string(), imu, 400);
+  triallog::WriteSignalWav((dir / "proprio/imu-zAccel.wav").string(), imu, 400);
 }
 
 // Amplitude of the component at f_hz in x[a, b) (Hann window, so leakage falls off fast).
@@ -207,7 +207,7 @@ TEST_F(ProprioFiguresTest, SeveralLogsConcatenatePerClass) {
   WriteText(dir_ / "log_b/proprio/clocks.yaml",
             "boards:\n  - {name: mics, rate_hz: 22050, signals: [snowball]}\n"
             "  - {name: xsens, rate_hz: 400, signals: [imu-zAccel]}\n");
-  perception::WriteSignalWav((dir_ / "log_b/proprio/snowball.wav").string(),
+  triallog::WriteSignalWav((dir_ / "log_b/proprio/snowball.wav").string(),
                              std::vector<float>(22050, 0.f), 22050);
   try {
     ComputeClassSpectrogram({A(), b}, "snowball");
@@ -442,7 +442,7 @@ TEST_F(ProprioFiguresTest, ListenWavOfA400HzImu) {
   EXPECT_THROW(WriteListenWav(A(), "imu-zAccel", (dir_ / "imu.mp3").string()), std::runtime_error);
   EXPECT_THROW(WriteListenWav(A(), "imu-zAccel", (dir_ / "no/dir/imu.wav").string()),
                std::runtime_error);
-  EXPECT_THROW(WriteListenWav(A(), "nope", wav), perception::TrialLogError);
+  EXPECT_THROW(WriteListenWav(A(), "nope", wav), triallog::TrialLogError);
 }
 
 }  // namespace

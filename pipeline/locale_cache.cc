@@ -1,4 +1,4 @@
-#include "tools/locale_cache.h"
+#include "pipeline/locale_cache.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -11,9 +11,9 @@
 #include "core/rng.h"
 #include "scenarios/scenario.h"
 #include "scenarios/suite.h"
-#include "sensors/simulate.h"
+#include "pipeline/simulate.h"
 
-namespace lagr::tools {
+namespace lagr::pipeline {
 
 namespace fs = std::filesystem;
 
@@ -73,7 +73,7 @@ ResolvedLocale ResolveLocale(const scenarios::SuiteLocale& loc, const std::strin
   fs::create_directories(cache_dir);
   if (verbose) std::fprintf(stderr, "[%s] simulating %s into %s\n", loc.name.c_str(), loc.scenario.c_str(), r.dir.c_str());
   try {
-    sensors::SimulateToLog(l.sc, l.sc.suite.empty() ? nullptr : &l.suite, r.dir, false, nullptr, threads);
+    SimulateToLog(l.sc, l.sc.suite.empty() ? nullptr : &l.suite, r.dir, false, nullptr, threads);
   } catch (const std::exception& e) {
     // Another process may have simulated the same key meanwhile: its complete log is as good.
     if (fs::exists(fs::path(r.dir) / "trial.yaml")) return r;
@@ -83,4 +83,4 @@ ResolvedLocale ResolveLocale(const scenarios::SuiteLocale& loc, const std::strin
   return r;
 }
 
-}  // namespace lagr::tools
+}  // namespace lagr::pipeline

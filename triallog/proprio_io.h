@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "perception/trial_log.h"
+#include "triallog/trial_log.h"
 #include "scenarios/config_io.h"
 
-namespace lagr::perception {
+namespace lagr::triallog {
 
 /// One entry of trial.yaml's `sensors:` list. Every key but `samples` and `clipped` is required;
 /// unknown keys are errors.
@@ -182,4 +182,4 @@ std::vector<float> ExtractInterval(const Signal& s, const BoardClock& clock, dou
 /// Throws std::runtime_error naming `path` for a non-finite sample, |v| > 1, or an I/O error.
 void WriteSignalWav(const std::string& path, const std::vector<float>& samples, double rate_hz);
 
-}  // namespace lagr::perception
+}  // namespace lagr::triallog

@@ -1,15 +1,15 @@
-#include "sensors/simulate.h"
+#include "pipeline/simulate.h"
 
 #include <chrono>
 #include <filesystem>
 #include <stdexcept>
 
+#include "pipeline/assemble.h"
 #include "scenes/scene.h"
 #include "sensors/odometry.h"
-#include "sensors/trial_log_writer.h"
 #include "sim/labels.h"
 
-namespace lagr::sensors {
+namespace lagr::pipeline {
 
 SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::SuiteSpec* suite,
                                const std::string& out_dir, bool overwrite,
@@ -19,7 +19,7 @@ SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::S
     throw std::runtime_error(out_dir + ": already exists (pass --force to replace it)");
   const auto t0 = Clock::now();
   const scenes::Scene scene = scenes::BuildScene(sc);
-  PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m, sc.physics.timestep_s, sc.seed);
+  sensors::PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m, sc.physics.timestep_s, sc.seed);
   const auto t1 = Clock::now();
   // Progress: physics first, then the signal synthesis, as one fraction of the whole.
   const double t_phys = sim::ExpectedDuration(sc, scene);
@@ -42,4 +42,4 @@ SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::S
   return r;
 }
 
-}  // namespace lagr::sensors
+}  // namespace lagr::pipeline

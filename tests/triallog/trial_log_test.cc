@@ -1,4 +1,4 @@
-#include "perception/trial_log.h"
+#include "triallog/trial_log.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <functional>
 
-namespace lagr::perception {
+namespace lagr::triallog {
 namespace {
 
 namespace fs = std::filesystem;
@@ -87,4 +87,4 @@ TEST(TrialLogTest, BadLogsGiveClearErrors) {
 }
 
 }  // namespace
-}  // namespace lagr::perception
+}  // namespace lagr::triallog

@@ -12,7 +12,7 @@
 
 #include "scenarios/experiment_spec.h"
 
-namespace lagr::tools {
+namespace lagr::pipeline {
 
 struct ResolvedLocale {
   std::string name;
@@ -30,4 +30,4 @@ ResolvedLocale ResolveLocale(const scenarios::SuiteLocale& loc, const std::strin
 /// The cache folder name of a scenario file (see above); throws like ResolveLocale.
 std::string CacheKey(const std::string& scenario_file);
 
-}  // namespace lagr::tools
+}  // namespace lagr::pipeline

@@ -9,9 +9,9 @@
 #include <set>
 #include <sstream>
 
-#include "perception/proprio_io.h"
-#include "perception/trial_log.h"
-#include "sensors/simulate.h"
+#include "triallog/proprio_io.h"
+#include "triallog/trial_log.h"
+#include "pipeline/simulate.h"
 
 namespace lagr {
 namespace {
@@ -45,7 +45,7 @@ TEST_P(LocaleTest, RunsTheThesisProcedure) {
   scenarios::SuiteSpec suite;
   const auto sc = scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/" + e.id + ".yaml", &suite);
   const fs::path out = Tmp(e.id);
-  const auto r = sensors::SimulateToLog(sc, &suite, out.string(), false);
+  const auto r = pipeline::SimulateToLog(sc, &suite, out.string(), false);
   const auto& s = r.summary;
   EXPECT_NEAR(s.spacing_min_m, 2.0, 0.05);
   EXPECT_NEAR(s.spacing_max_m, 2.0, 0.05);
@@ -59,23 +59,29 @@ TEST_P(LocaleTest, RunsTheThesisProcedure) {
     EXPECT_GT(s.final_drive_m, 0.3);   // drove into the bramble ...
     EXPECT_LT(s.final_drive_m, 3.9);   // ... and got stuck within a few metres
   }
-  if (std::string(e.id) == "tree2-1") EXPECT_LT(s.contact_to_rest_m, 0.03);
-  if (std::string(e.id) == "bush4-1") EXPECT_LT(s.contact_to_rest_m, 0.10);
-  if (std::string(e.id) == "sea2-11") EXPECT_NEAR(s.final_drive_m, 4.0, 0.1);
+  if (std::string(e.id) == "tree2-1") {
+    EXPECT_LT(s.contact_to_rest_m, 0.03);
+  }
+  if (std::string(e.id) == "bush4-1") {
+    EXPECT_LT(s.contact_to_rest_m, 0.10);
+  }
+  if (std::string(e.id) == "sea2-11") {
+    EXPECT_NEAR(s.final_drive_m, 4.0, 0.1);
+  }
 
   // The perception side reads it back without the simulator.
-  const auto log = perception::ReadTrialLog(out.string());
+  const auto log = triallog::ReadTrialLog(out.string());
   std::set<std::string> read;
   for (const auto& l : log.labels) read.insert(std::string(scenarios::ClassName(l.cls)));
   EXPECT_EQ(read, e.classes);
   EXPECT_EQ(log.locale_id, e.id);
   EXPECT_EQ(log.stops.size(), static_cast<size_t>(s.stops));
   // The 19 signals at their rates, each covering the whole trial on its board's clock.
-  const auto pl = perception::ReadProprio(out.string());
-  const auto clocks = perception::ReadTrueClocks(out.string());
+  const auto pl = triallog::ReadProprio(out.string());
+  const auto clocks = triallog::ReadTrueClocks(out.string());
   ASSERT_EQ(pl.sensors.size(), 19u);
   for (const auto& sen : pl.sensors) {
-    const auto sig = perception::LoadSignal(pl, sen.name);
+    const auto sig = triallog::LoadSignal(pl, sen.name);
     const auto clock = clocks.Of(sig.board);
     EXPECT_LE(clock.RobotTime(0, sig.rate_hz), 0.0) << sen.name;
     EXPECT_NEAR(clock.RobotTime(static_cast<double>(sig.samples.size()), sig.rate_hz), log.duration_s,
@@ -104,11 +110,11 @@ TEST(DeterminismTest, SameScenarioAndSeedGiveByteIdenticalTrialLogs) {
   const auto sc = scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/wood1-7.yaml", &suite);
   const fs::path a = Tmp("det_a"), b = Tmp("det_b"), c = Tmp("det_c");
   // Same seed at 1 and 2 synthesis threads: byte-identical, signals included.
-  sensors::SimulateToLog(sc, &suite, a.string(), false, nullptr, 1);
-  sensors::SimulateToLog(sc, &suite, b.string(), false, nullptr, 2);
+  pipeline::SimulateToLog(sc, &suite, a.string(), false, nullptr, 1);
+  pipeline::SimulateToLog(sc, &suite, b.string(), false, nullptr, 2);
   auto other = sc;
   other.seed += 1;
-  sensors::SimulateToLog(other, &suite, c.string(), false, nullptr, 2);
+  pipeline::SimulateToLog(other, &suite, c.string(), false, nullptr, 2);
   size_t files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(a)) {
     if (!entry.is_regular_file()) continue;

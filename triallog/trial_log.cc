@@ -1,4 +1,4 @@
-#include "perception/trial_log.h"
+#include "triallog/trial_log.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace lagr::perception {
+namespace lagr::triallog {
 namespace {
 
 [[noreturn]] void Fail(const std::string& file, int line, const std::string& msg) {
@@ -60,6 +60,43 @@ T Get(const YAML::Node& n, const char* key, const std::string& file) {
   }
 }
 
+// "1 and 2", "1, 2 and 3", ...: the versions this reader knows.
+std::string KnownVersions() {
+  std::string s;
+  for (int v = kTrialLogOldestVersion; v <= kTrialLogVersion; ++v)
+    s += (v == kTrialLogOldestVersion ? "" : v == kTrialLogVersion ? " and " : ", ") +
+         std::to_string(v);
+  return s;
+}
+
+// trial.yaml's optional `extero:` list; a stop index must name a stop of the log.
+void ReadExtero(const YAML::Node& list, const std::string& ty, TrialLog* log) {
+  if (!list) return;
+  if (!list.IsSequence()) Fail(ty, list.Mark().line + 1, "extero: expected a list");
+  auto text = [&](const YAML::Node& e, const char* key) {
+    return e[key] ? Get<std::string>(e, key, ty) : std::string();
+  };
+  for (const auto& e : list) {
+    ExteroStop x;
+    x.stop = Get<int>(e, "stop", ty);
+    if (x.stop < 0 || x.stop >= static_cast<int>(log->stops.size()))
+      Fail(ty, e.Mark().line + 1,
+           "extero: stop " + std::to_string(x.stop) + " is not a stop of the log (" +
+               std::to_string(log->stops.size()) + " stops)");
+    x.t_image = Get<double>(e, "t_image", ty);
+    x.lidar = text(e, "lidar");
+    if (!x.lidar.empty()) {
+      x.t_lidar_start = Get<double>(e, "t_lidar_start", ty);
+      x.t_lidar_end = Get<double>(e, "t_lidar_end", ty);
+      x.lidar_points = Get<uint64_t>(e, "lidar_points", ty);
+      x.lidar_truth = text(e, "truth_lidar");
+    }
+    x.left = text(e, "left"), x.right = text(e, "right");
+    x.left_label = text(e, "left_label"), x.right_label = text(e, "right_label");
+    log->extero.push_back(std::move(x));
+  }
+}
+
 }  // namespace
 
 TrialLog ReadTrialLog(const std::string& dir) {
@@ -75,12 +112,13 @@ TrialLog ReadTrialLog(const std::string& dir) {
     Fail(ty, e.mark.line + 1, "invalid YAML: " + e.msg);
   }
   if (!root.IsMap()) Fail(ty, 1, "expected a mapping");
-  if (Get<std::string>(root, "format", ty) != "lagrsim-triallog")
-    Fail(ty, root["format"].Mark().line + 1, "format must be 'lagrsim-triallog'");
+  if (Get<std::string>(root, "format", ty) != kTrialLogFormat)
+    Fail(ty, root["format"].Mark().line + 1, std::string("format must be '") + kTrialLogFormat + "'");
   log.version = Get<int>(root, "version", ty);
-  if (log.version != 1 && log.version != 2)
+  if (log.version < kTrialLogOldestVersion || log.version > kTrialLogVersion)
     Fail(ty, root["version"].Mark().line + 1,
-         "unsupported TrialLog version " + std::to_string(log.version) + " (this reader knows 1 and 2)");
+         "unsupported TrialLog version " + std::to_string(log.version) + " (this reader knows " +
+             KnownVersions() + ")");
   const YAML::Node loc = root["locale"];
   if (!loc || !loc.IsMap()) Fail(ty, 0, "missing mapping 'locale'");
   log.locale_id = Get<std::string>(loc, "id", ty);
@@ -95,8 +133,15 @@ TrialLog ReadTrialLog(const std::string& dir) {
   if (!proc || !proc.IsMap()) Fail(ty, 0, "missing mapping 'procedure'");
   log.speed_mps = Get<double>(proc, "speed_mps", ty);
   log.waypoint_spacing_m = Get<double>(proc, "waypoint_spacing_m", ty);
+  if (proc["stop_duration_s"]) log.stop_duration_s = Get<double>(proc, "stop_duration_s", ty);
+  if (proc["final_drive_m"]) log.final_drive_m = Get<double>(proc, "final_drive_m", ty);
+  if (root["scenario"]) log.scenario = Get<std::string>(root, "scenario", ty);
+  if (root["seed"]) log.seed = Get<uint64_t>(root, "seed", ty);
   log.duration_s = Get<double>(root, "duration_s", ty);
-  if (const YAML::Node end = root["end"]) log.end_reason = Get<std::string>(end, "reason", ty);
+  if (const YAML::Node end = root["end"]) {
+    log.end_reason = Get<std::string>(end, "reason", ty);
+    if (end["t_rest"]) log.t_rest_s = Get<double>(end, "t_rest", ty);
+  }
   for (const auto& s : root["stops"]) {
     Stop st{Get<int>(s, "index", ty), Get<int>(s, "waypoint", ty), Get<double>(s, "t_start", ty),
             Get<double>(s, "t_end", ty), Get<double>(s, "x", ty), Get<double>(s, "y", ty),
@@ -112,6 +157,7 @@ TrialLog ReadTrialLog(const std::string& dir) {
       Fail(ty, m.Mark().line + 1, "moving interval times must satisfy t_start <= t_cv_start <= t_cv_end <= t_end");
     log.moves.push_back(mv);
   }
+  ReadExtero(root["extero"], ty, &log);
 
   const std::string pp = dir + "/pose.csv";
   ReadCsv(pp, "t,x,y,yaw,speed", [&](const std::vector<std::string>& f, int n) {
@@ -136,4 +182,4 @@ TrialLog ReadTrialLog(const std::string& dir) {
   return log;
 }
 
-}  // namespace lagr::perception
+}  // namespace lagr::triallog

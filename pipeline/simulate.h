@@ -7,7 +7,7 @@
 #include "sim/trial.h"
 #include "sim/trial_summary.h"
 
-namespace lagr::sensors {
+namespace lagr::pipeline {
 
 struct SimulationResult {
   sim::TrialSummary summary;
@@ -23,4 +23,4 @@ SimulationResult SimulateToLog(const scenarios::Scenario& scenario, const scenar
                                const std::string& out_dir, bool overwrite,
                                const sim::ProgressFn& progress = nullptr, int threads = 0);
 
-}  // namespace lagr::sensors
+}  // namespace lagr::pipeline

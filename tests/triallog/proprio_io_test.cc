@@ -1,4 +1,4 @@
-#include "perception/proprio_io.h"
+#include "triallog/proprio_io.h"
 
 #include <gtest/gtest.h>
 #include <sndfile.h>
@@ -11,7 +11,7 @@
 #include <limits>
 #include <sstream>
 
-namespace lagr::perception {
+namespace lagr::triallog {
 namespace {
 
 namespace fs = std::filesystem;
@@ -416,4 +416,4 @@ TEST_F(ProprioIoTest, BadTruthClocks) {
 }
 
 }  // namespace
-}  // namespace lagr::perception
+}  // namespace lagr::triallog

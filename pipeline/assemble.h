@@ -1,6 +1,7 @@
 #pragma once
-// Writes a TrialLog (docs/triallog.md) atomically: everything goes into a temporary folder
-// beside the destination, which is renamed into place only when complete.
+// A simulated trial into a TrialLog (docs/triallog.md): the signal synthesis, the per-stop lidar
+// and camera products and the simulator's ground truth, written through the one TrialLog writer
+// (triallog/writer.h), atomically: the log appears only when complete.
 #include <functional>
 #include <string>
 #include <vector>
@@ -11,10 +12,7 @@
 #include "sim/labels.h"
 #include "sim/timeline.h"
 
-namespace lagr::sensors {
-
-inline constexpr const char* kTrialLogFormat = "lagrsim-triallog";
-inline constexpr int kTrialLogVersion = 2;
+namespace lagr::pipeline {
 
 /// What a simulated trial produced.
 struct TrialProducts {
@@ -31,4 +29,4 @@ struct TrialProducts {
 /// Throws std::runtime_error naming the path on any I/O failure; `dir` is then untouched.
 void WriteTrialLog(const TrialProducts& p, const std::string& dir, bool overwrite);
 
-}  // namespace lagr::sensors
+}  // namespace lagr::pipeline

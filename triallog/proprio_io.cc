@@ -1,6 +1,5 @@
-#include "perception/proprio_io.h"
+#include "triallog/proprio_io.h"
 
-#include <sndfile.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -13,7 +12,9 @@
 #include <sstream>
 #include <system_error>
 
-namespace lagr::perception {
+#include "triallog/wav.h"
+
+namespace lagr::triallog {
 namespace {
 
 namespace fs = std::filesystem;
@@ -105,53 +106,38 @@ std::string EntryPosition(const std::string& path, const char* key, size_t n) {
   return path;
 }
 
-struct SndfileCloser {
-  void operator()(SNDFILE* f) const { sf_close(f); }
-};
-using SndfilePtr = std::unique_ptr<SNDFILE, SndfileCloser>;
-
 // Opens a signal WAV and checks its header against the sensor; appends problems to `errors`.
 // `where` gives the sensor's position in trial.yaml (only needed for a message).
 template <class Where>
-SndfilePtr OpenSignal(const std::string& path, const SensorInfo& s, Where&& where, SF_INFO& info,
-                      std::vector<std::string>& errors) {
+std::unique_ptr<WavReader> OpenSignal(const std::string& path, const SensorInfo& s, Where&& where,
+                                      std::vector<std::string>& errors) {
   const size_t before = errors.size();
   auto fail = [&](const std::string& msg) { errors.push_back(path + ": error: " + msg); };
-  info = SF_INFO{};
-  SndfilePtr f(sf_open(path.c_str(), SFM_READ, &info));
-  if (!f) {
-    fail(std::string("cannot read WAV: ") + sf_strerror(nullptr));
+  std::unique_ptr<WavReader> f;
+  try {
+    f = std::make_unique<WavReader>(path);
+  } catch (const std::runtime_error& e) {
+    errors.push_back(e.what());
     return nullptr;
   }
-  const int major = info.format & SF_FORMAT_TYPEMASK, sub = info.format & SF_FORMAT_SUBMASK;
-  if (major != SF_FORMAT_WAV && major != SF_FORMAT_WAVEX)
+  const WavHeader& h = f->header();
+  if (!h.is_wav)
     fail("not a WAV file (libsndfile format 0x" + [&] {
       char b[16];
-      std::snprintf(b, sizeof b, "%x", major);
+      std::snprintf(b, sizeof b, "%x", h.major_format);
       return std::string(b);
     }() + ")");
-  if (sub != SF_FORMAT_FLOAT) fail("samples must be 32-bit float (SF_FORMAT_FLOAT)");
-  if (info.channels != 1)
-    fail("expected a mono file, got " + std::to_string(info.channels) + " channels");
-  if (info.samplerate != s.rate_hz)
-    fail("sample rate " + std::to_string(info.samplerate) + " Hz differs from sensors '" + s.name +
+  if (!h.is_float32) fail("samples must be 32-bit float (SF_FORMAT_FLOAT)");
+  if (h.channels != 1) fail("expected a mono file, got " + std::to_string(h.channels) + " channels");
+  if (h.rate_hz != s.rate_hz)
+    fail("sample rate " + std::to_string(h.rate_hz) + " Hz differs from sensors '" + s.name +
          "' rate_hz " + FormatNumber(s.rate_hz) + " (" + where() + ")");
-  // libsndfile accepts a WAV cut short and reads what is there; its log says so.
-  char log[8192] = {0};
-  sf_command(f.get(), SFC_GET_LOG_INFO, log, sizeof log);
-  std::istringstream lines(log);
-  for (std::string line; std::getline(lines, line);) {
-    long long promised = 0, held = 0;
-    if (std::sscanf(line.c_str(), "data : %lld (should be %lld)", &promised, &held) == 2) {
-      const long long frame = static_cast<long long>(sizeof(float)) * std::max(1, info.channels);
-      fail("truncated WAV: its header promises " + std::to_string(promised / frame) +
-           " samples, the file holds " + std::to_string(held / frame));
-      break;
-    }
-  }
-  if (info.frames == 0) fail("no samples");
-  if (s.samples > 0 && static_cast<uint64_t>(info.frames) != s.samples)
-    fail("holds " + std::to_string(info.frames) + " samples, but sensors '" + s.name +
+  if (h.promised_frames >= 0)
+    fail("truncated WAV: its header promises " + std::to_string(h.promised_frames) +
+         " samples, the file holds " + std::to_string(h.held_frames));
+  if (h.frames == 0) fail("no samples");
+  if (s.samples > 0 && static_cast<uint64_t>(h.frames) != s.samples)
+    fail("holds " + std::to_string(h.frames) + " samples, but sensors '" + s.name +
          "' says samples: " + std::to_string(s.samples) + " (" + where() + ")");
   if (errors.size() != before) return nullptr;
   return f;
@@ -223,9 +209,7 @@ ProprioLog ReadProprio(const std::string& dir) {
                        "' does not exist)");
       continue;
     }
-    SF_INFO info;
-    OpenSignal(
-        path, s, [&] { return where; }, info, errors);
+    OpenSignal(path, s, [&] { return where; }, errors);
   }
 
   // Boards: proprio/clocks.yaml must describe every sensor's board consistently.
@@ -284,22 +268,21 @@ Signal LoadSignal(const ProprioLog& log, const std::string& name) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
     throw TrialLogError(path + ": error: cannot read WAV: no such file (signal '" + name + "')");
-  SF_INFO info;
   size_t index = 0;
   for (; index < log.sensors.size() && &log.sensors[index] != &s; ++index) {
   }
-  SndfilePtr f = OpenSignal(
-      path, s, [&] { return SensorWhere(log.dir, index); }, info, errors);
+  std::unique_ptr<WavReader> f =
+      OpenSignal(path, s, [&] { return SensorWhere(log.dir, index); }, errors);
   if (!f) throw TrialLogError(Join(errors));
   Signal sig;
   sig.name = s.name;
   sig.board = s.board;
   sig.rate_hz = s.rate_hz;
-  sig.samples.resize(static_cast<size_t>(info.frames));
-  const sf_count_t got = sf_readf_float(f.get(), sig.samples.data(), info.frames);
-  if (got != info.frames)
-    throw TrialLogError(path + ": error: read " + std::to_string(got) + " of " +
-                        std::to_string(info.frames) + " samples: " + sf_strerror(f.get()));
+  try {
+    sig.samples = f->ReadAll();
+  } catch (const std::runtime_error& e) {
+    throw TrialLogError(e.what());
+  }
   int64_t bad = 0, first = -1;
   for (size_t k = 0; k < sig.samples.size(); ++k) {
     const float v = sig.samples[k];
@@ -373,16 +356,9 @@ void WriteSignalWav(const std::string& path, const std::vector<float>& samples, 
     if (!std::isfinite(samples[k]) || std::fabs(samples[k]) > 1.0f)
       throw std::runtime_error(path + ": error: sample " + std::to_string(k) + " is " +
                                FormatNumber(samples[k]) + " (must be finite with |v| <= 1)");
-  SF_INFO info{};
-  info.samplerate = static_cast<int>(rate_hz);
-  info.channels = 1;
-  info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
-  SndfilePtr f(sf_open(path.c_str(), SFM_WRITE, &info));
-  if (!f) throw std::runtime_error(path + ": error: cannot write WAV: " + sf_strerror(nullptr));
-  const auto n = static_cast<sf_count_t>(samples.size());
-  if (sf_writef_float(f.get(), samples.data(), n) != n)
-    throw std::runtime_error(path + ": error: cannot write WAV: " + sf_strerror(f.get()));
-  if (sf_close(f.release()) != 0) throw std::runtime_error(path + ": error: cannot close WAV");
+  WavWriter w(path, static_cast<int>(rate_hz));
+  w.Write(samples);
+  w.Close();
 }
 
-}  // namespace lagr::perception
+}  // namespace lagr::triallog

@@ -1,4 +1,4 @@
-#include "perception/lidar_io.h"
+#include "triallog/lidar_io.h"
 
 #include <algorithm>
 #include <bit>
@@ -9,7 +9,7 @@
 #include <map>
 #include <sstream>
 
-namespace lagr::perception {
+namespace lagr::triallog {
 namespace {
 
 [[noreturn]] void Fail(const std::string& file, int line, const std::string& msg) {
@@ -178,7 +178,7 @@ void CheckFinite(const std::string& path, size_t i, const char* name, double v) 
 
 }  // namespace
 
-std::vector<LidarReturn> ReadLidarPly(const std::string& path) {
+std::vector<LidarPoint> ReadLidarPly(const std::string& path) {
   const Layout L = ReadLayout(path, {{"x", Type::kFloat, true},
                                      {"y", Type::kFloat, true},
                                      {"z", Type::kFloat, true},
@@ -192,9 +192,9 @@ std::vector<LidarReturn> ReadLidarPly(const std::string& path) {
                                      {"beam", Type::kFloat, true},
                                      {"scan", Type::kUint, false},
                                      {"beam_index", Type::kUshort, false}});
-  std::vector<LidarReturn> out(L.count);
+  std::vector<LidarPoint> out(L.count);
   for (size_t i = 0; i < L.count; ++i) {
-    LidarReturn& p = out[i];
+    LidarPoint& p = out[i];
     p.x = Get<float>(L, i, "x"), p.y = Get<float>(L, i, "y"), p.z = Get<float>(L, i, "z");
     p.t = Get<double>(L, i, "t");
     p.range = Get<float>(L, i, "range");
@@ -222,7 +222,7 @@ std::vector<LidarReturn> ReadLidarPly(const std::string& path) {
   return out;
 }
 
-std::vector<LidarTruth> ReadLidarTruthPly(const std::string& path) {
+void ReadLidarTruthPly(const std::string& path, std::vector<LidarPoint>* points) {
   const Layout L = ReadLayout(path, {{"class", Type::kUchar, true},
                                      {"part", Type::kUchar, true},
                                      {"object", Type::kUint, true},
@@ -230,42 +230,54 @@ std::vector<LidarTruth> ReadLidarTruthPly(const std::string& path) {
                                      {"true_x", Type::kFloat, true},
                                      {"true_y", Type::kFloat, true},
                                      {"true_z", Type::kFloat, true}});
-  std::vector<LidarTruth> out(L.count);
+  if (L.count != points->size())
+    Fail(path, 0,
+         "holds the truth of " + std::to_string(L.count) + " points, but its cloud has " +
+             std::to_string(points->size()) + " (one vertex per point of the cloud, same order)");
   for (size_t i = 0; i < L.count; ++i) {
-    LidarTruth& p = out[i];
+    LidarPoint& p = (*points)[i];
     const uint8_t c = Get<uint8_t>(L, i, "class");
     if (c >= scenarios::kNumClasses)
       Fail(path, 0,
            "vertex " + std::to_string(i) + ": class " + std::to_string(c) +
                " is not a terrain class (0-6)");
-    p.cls = static_cast<scenarios::TerrainClass>(c);
+    p.cls = c;
     p.part = Get<uint8_t>(L, i, "part");
     if (p.part > 5)
       Fail(path, 0,
            "vertex " + std::to_string(i) + ": part " + std::to_string(p.part) + " is not 0-5");
     p.object = Get<uint32_t>(L, i, "object");
     p.true_range = Get<float>(L, i, "true_range");
-    p.true_x = Get<float>(L, i, "true_x"), p.true_y = Get<float>(L, i, "true_y"),
-    p.true_z = Get<float>(L, i, "true_z");
+    p.true_w = {Get<float>(L, i, "true_x"), Get<float>(L, i, "true_y"),
+                Get<float>(L, i, "true_z")};
     for (auto [name, v] : {std::pair<const char*, double>{"true_range", p.true_range},
-                           {"true_x", p.true_x},
-                           {"true_y", p.true_y},
-                           {"true_z", p.true_z}})
+                           {"true_x", p.true_w[0]},
+                           {"true_y", p.true_w[1]},
+                           {"true_z", p.true_w[2]}})
       CheckFinite(path, i, name, v);
   }
-  return out;
+}
+
+LidarCloud ReadStopCloud(const std::string& dir, int stop, bool with_truth) {
+  LidarCloud c;
+  c.stop = stop;
+  c.points = ReadLidarPly(LidarPlyPath(dir, stop));
+  if (with_truth) ReadLidarTruthPly(LidarTruthPlyPath(dir, stop), &c.points);
+  return c;
+}
+
+std::string StopCloudFileName(int stop) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "stop_%03d.ply", stop);
+  return buf;
 }
 
 std::string LidarPlyPath(const std::string& dir, int stop) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "stop_%03d.ply", stop);
-  return dir + "/lidar/" + buf;
+  return dir + "/lidar/" + StopCloudFileName(stop);
 }
 
 std::string LidarTruthPlyPath(const std::string& dir, int stop) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "stop_%03d.ply", stop);
-  return dir + "/truth/lidar/" + buf;
+  return dir + "/truth/lidar/" + StopCloudFileName(stop);
 }
 
-}  // namespace lagr::perception
+}  // namespace lagr::triallog

@@ -2,7 +2,7 @@
 // Files of a stop's lidar cloud in a TrialLog (docs/triallog.md): lidar/stop_NNN.ply, what the
 // robot measured, and truth/lidar/stop_NNN.ply, the true class of each of those points. Both
 // are binary little-endian PLY with one vertex per point, in the same order (firing order:
-// scan, beam, return). The reader, which perception uses, is perception/lidar_io.h.
+// scan, beam, return). The reader is triallog/lidar_io.h.
 //
 // lidar/stop_NNN.ply, per vertex:
 //   float x, y, z       the point in the vehicle frame V at the stop (x forward, y left, z up,
@@ -31,18 +31,14 @@
 // gives byte-identical files.
 #include <string>
 
-#include "sensors/lidar.h"
+#include "triallog/lidar_cloud.h"
 
-namespace lagr::sensors {
+namespace lagr::triallog {
 
 inline constexpr int kLidarPlyVersion = 1;
 
-/// "stop_007.ply" for stop 7 (three digits at least).
-std::string StopCloudFileName(int stop);
-
-/// Writes the measured points of `cloud` to `path`: into `path`.tmp first, renamed into place
-/// when complete. Throws std::runtime_error naming the path on any I/O failure (nothing is left
-/// at `path` then).
+/// Writes the measured points of `cloud` to `path` atomically (core/atomic_file.h). Throws
+/// core::IoError naming the path on any I/O failure (nothing is left at `path` then).
 void WriteLidarPly(const std::string& path, const LidarCloud& cloud);
 /// Writes the truth of `cloud`'s points to `path`, the same way.
 void WriteLidarTruthPly(const std::string& path, const LidarCloud& cloud);
@@ -50,4 +46,4 @@ void WriteLidarTruthPly(const std::string& path, const LidarCloud& cloud);
 /// created as needed).
 void WriteStopCloud(const std::string& log_dir, const LidarCloud& cloud);
 
-}  // namespace lagr::sensors
+}  // namespace lagr::triallog

@@ -1,16 +1,15 @@
-#include "sensors/lidar_ply.h"
+#include "triallog/lidar_ply.h"
 
 #include <algorithm>
 #include <bit>
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <stdexcept>
-#include <system_error>
 #include <type_traits>
 
-namespace lagr::sensors {
+#include "core/atomic_file.h"
+
+namespace lagr::triallog {
 namespace {
 
 namespace fs = std::filesystem;
@@ -38,33 +37,7 @@ std::string CommonComments(const LidarCloud& c) {
          std::to_string(c.beams_fired) + "\n";
 }
 
-// Writes `bytes` to path via path.tmp and a rename.
-void WriteAtomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error(path + ": cannot create " + tmp + ": " + std::strerror(errno));
-  const size_t n = std::fwrite(bytes.data(), 1, bytes.size(), f);
-  const bool ok = n == bytes.size() && std::fflush(f) == 0;
-  const bool closed = std::fclose(f) == 0;
-  std::error_code ec;
-  if (!ok || !closed) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": write failed");
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot rename " + tmp + " into place: " + ec.message());
-  }
-}
-
 }  // namespace
-
-std::string StopCloudFileName(int stop) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "stop_%03d.ply", stop);
-  return buf;
-}
 
 void WriteLidarPly(const std::string& path, const LidarCloud& c) {
   std::string out =
@@ -92,7 +65,7 @@ void WriteLidarPly(const std::string& path, const LidarCloud& c) {
     Put(out, p.roll), Put(out, p.pitch), Put(out, p.beam);
     Put(out, p.scan), Put(out, p.beam_index);
   }
-  WriteAtomically(path, out);
+  core::WriteFileAtomic(path, out);
 }
 
 void WriteLidarTruthPly(const std::string& path, const LidarCloud& c) {
@@ -111,21 +84,16 @@ void WriteLidarTruthPly(const std::string& path, const LidarCloud& c) {
       "property float true_x\nproperty float true_y\nproperty float true_z\nend_header\n";
   out.reserve(out.size() + c.points.size() * 22);
   for (const auto& p : c.points) {
-    Put(out, p.cls), Put(out, static_cast<uint8_t>(p.part)), Put(out, p.object);
+    Put(out, p.cls), Put(out, p.part), Put(out, p.object);
     Put(out, p.true_range), Put(out, p.true_w[0]), Put(out, p.true_w[1]), Put(out, p.true_w[2]);
   }
-  WriteAtomically(path, out);
+  core::WriteFileAtomic(path, out);
 }
 
 void WriteStopCloud(const std::string& log_dir, const LidarCloud& c) {
   const fs::path dir(log_dir);
-  std::error_code ec;
-  for (const fs::path& d : {dir / "lidar", dir / "truth" / "lidar"}) {
-    fs::create_directories(d, ec);
-    if (ec) throw std::runtime_error(d.string() + ": cannot create folder: " + ec.message());
-  }
   WriteLidarPly((dir / "lidar" / StopCloudFileName(c.stop)).string(), c);
   WriteLidarTruthPly((dir / "truth" / "lidar" / StopCloudFileName(c.stop)).string(), c);
 }
 
-}  // namespace lagr::sensors
+}  // namespace lagr::triallog
