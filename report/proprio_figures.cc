@@ -1,6 +1,5 @@
 #include "report/proprio_figures.h"
 
-#include <sndfile.h>
 
 #include <algorithm>
 #include <array>
@@ -19,8 +18,9 @@
 #include "core/atomic_file.h"
 #include "core/dsp.h"
 #include "core/format.h"
-#include "perception/proprio_io.h"
-#include "perception/trial_log.h"
+#include "triallog/proprio_io.h"
+#include "triallog/trial_log.h"
+#include "triallog/wav.h"
 
 namespace lagr::report {
 namespace {
@@ -323,23 +323,18 @@ ListenInfo WriteListenWav(const std::string& log_dir, const std::string& signal,
     info.gain_db = 20 * std::log10(g);
   }
   const std::string tmp = core::TempSibling(out_path).string();
-  SF_INFO sfi{};
-  sfi.samplerate = rate_hz;
-  sfi.channels = 1;
-  sfi.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-  SNDFILE* f = sf_open(tmp.c_str(), SFM_WRITE, &sfi);
-  if (!f)
-    Fail(out_path + ": error: cannot write WAV: " + sf_strerror(nullptr) +
-         " (does the folder exist?)");
-  sf_command(f, SFC_SET_CLIPPING, nullptr, SF_TRUE);
-  const auto count = static_cast<sf_count_t>(y.size());
-  const bool wrote = sf_writef_float(f, y.data(), count) == count;
-  const std::string err = sf_strerror(f);
-  const bool closed = sf_close(f) == 0;
-  if (!wrote || !closed) {
+  try {
+    triallog::WavWriter w(tmp, rate_hz, triallog::WavSamples::kPcm16, /*clip=*/true);
+    w.Write(y);
+    w.Close();
+  } catch (const std::runtime_error& e) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    Fail(out_path + ": error: cannot write WAV: " + err);
+    // e.what() names the temporary file; the user named out_path.
+    const std::string what = e.what();
+    const size_t at = what.find(": error: ");
+    Fail(out_path + ": error: " + (at == std::string::npos ? what : what.substr(at + 9)) +
+         " (does the folder exist?)");
   }
   core::RenameIntoPlace(tmp, out_path);
   return info;

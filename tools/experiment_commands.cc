@@ -10,7 +10,7 @@
 #include "perception/proprio_experiment.h"
 #include "report/experiment_report.h"
 #include "scenarios/experiment_spec.h"
-#include "tools/locale_cache.h"
+#include "pipeline/locale_cache.h"
 
 namespace lagr::tools {
 
@@ -42,7 +42,7 @@ Loaded LoadSuiteLocales(const ExperimentArgs& a, const std::vector<std::string>&
   const std::string cache = CacheDir(a, l.suite);
   for (const auto& loc : l.suite.locales) {
     if (std::find(roles.begin(), roles.end(), loc.role) == roles.end()) continue;
-    const ResolvedLocale r = ResolveLocale(loc, cache, true, a.threads);
+    const pipeline::ResolvedLocale r = pipeline::ResolveLocale(loc, cache, true, a.threads);
     std::fprintf(stderr, "[%s] %s log %s\n", loc.name.c_str(), r.simulated ? "simulated" : "using",
                  r.dir.c_str());
     l.locales.push_back(

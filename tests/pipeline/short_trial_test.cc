@@ -9,11 +9,10 @@
 #include <set>
 #include <string>
 
-#include "perception/lidar_io.h"
-#include "perception/proprio_io.h"
-#include "perception/trial_log.h"
-#include "sensors/simulate.h"
-#include "sensors/trial_log_writer.h"
+#include "triallog/lidar_io.h"
+#include "triallog/proprio_io.h"
+#include "triallog/trial_log.h"
+#include "pipeline/simulate.h"
 
 namespace lagr {
 namespace {
@@ -36,11 +35,11 @@ TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
   scenarios::SuiteSpec suite;
   const auto sc = scenarios::LoadScenario(yaml.string(), &suite);
   const fs::path out = dir / "log";
-  const auto r = sensors::SimulateToLog(sc, &suite, out.string(), false, nullptr, 2);
+  const auto r = pipeline::SimulateToLog(sc, &suite, out.string(), false, nullptr, 2);
   ASSERT_GE(r.summary.stops, 1);
 
-  const auto log = perception::ReadTrialLog(out.string());
-  EXPECT_EQ(log.version, sensors::kTrialLogVersion);
+  const auto log = triallog::ReadTrialLog(out.string());
+  EXPECT_EQ(log.version, triallog::kTrialLogVersion);
   EXPECT_EQ(log.locale_id, "short");
   EXPECT_EQ(log.stops.size(), static_cast<size_t>(r.summary.stops));
   EXPECT_GT(log.duration_s, 4.0 / log.speed_mps);
@@ -52,13 +51,13 @@ TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
   EXPECT_TRUE(classes.count("grass"));
 
   // Every signal of the suite, covering the trial on its board's clock.
-  const auto pl = perception::ReadProprio(out.string());
-  const auto clocks = perception::ReadTrueClocks(out.string());
+  const auto pl = triallog::ReadProprio(out.string());
+  const auto clocks = triallog::ReadTrueClocks(out.string());
   ASSERT_TRUE(clocks.present);
   ASSERT_EQ(pl.sensors.size(), suite.sensors.size());
   ASSERT_FALSE(pl.sensors.empty());
   for (const auto& sen : pl.sensors) {
-    const auto sig = perception::LoadSignal(pl, sen.name);
+    const auto sig = triallog::LoadSignal(pl, sen.name);
     const double end = static_cast<double>(sig.samples.size());
     EXPECT_NEAR(clocks.Of(sig.board).RobotTime(end, sig.rate_hz), log.duration_s, 0.01)
         << sen.name;
@@ -70,13 +69,14 @@ TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
     std::snprintf(name, sizeof name, "stop_%03d", stop.index);
     SCOPED_TRACE(name);
     const fs::path ply = out / "lidar" / (std::string(name) + ".ply");
-    const auto pts = perception::ReadLidarPly(ply.string());
+    auto pts = triallog::ReadLidarPly(ply.string());
     EXPECT_GT(pts.size(), 1000u);
     bool found_truth = false;
     for (const auto& e : fs::directory_iterator(out / "truth" / "lidar"))
       if (e.path().stem() == name) {
         found_truth = true;
-        EXPECT_EQ(perception::ReadLidarTruthPly(e.path().string()).size(), pts.size());
+        // Throws unless the truth file holds exactly one vertex per point of the cloud.
+        EXPECT_NO_THROW(triallog::ReadLidarTruthPly(e.path().string(), &pts));
       }
     EXPECT_TRUE(found_truth);
     for (const char* side : {"left", "right"}) {
