@@ -9,18 +9,13 @@
 #include "pipeline/proprio_sinks.h"
 #include "scenes/top_view.h"
 #include "sensors/proprio_synth.h"
+#include "core/format.h"
 #include "triallog/writer.h"
 
 namespace lagr::pipeline {
 namespace {
 
 using scenarios::ClassName;
-
-std::string Fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), f, v);
-  return buf;
-}
 
 std::string ClassStr(uint8_t c) {
   return c == sim::kNoClass ? ""
@@ -135,9 +130,9 @@ void WriteTruthTimeline(const TrialProducts& p, triallog::TrialLogWriter& w) {
   std::string o = "t,x,y,z,roll,pitch,yaw,v_forward\n";
   for (size_t i = 0; i < tl.samples.size(); i += decim) {
     const auto& s = tl.samples[i];
-    o += Fmt("%.3f", s.t) + "," + Fmt("%.5f", s.x) + "," + Fmt("%.5f", s.y) + "," +
-         Fmt("%.5f", s.z) + "," + Fmt("%.6f", s.roll) + "," + Fmt("%.6f", s.pitch) + "," +
-         Fmt("%.6f", s.yaw) + "," + Fmt("%.4f", s.v_forward) + "\n";
+    o += core::Fixed(s.t, 3) + "," + core::Fixed(s.x, 5) + "," + core::Fixed(s.y, 5) + "," +
+         core::Fixed(s.z, 5) + "," + core::Fixed(s.roll, 6) + "," + core::Fixed(s.pitch, 6) + "," +
+         core::Fixed(s.yaw, 6) + "," + core::Fixed(s.v_forward, 4) + "\n";
   }
   w.WriteFile("truth/pose.csv", o);
   o = "t,phase,waypoint,v_forward,yaw_rate,omega_left,omega_right,torque_left,torque_right,"
@@ -147,16 +142,16 @@ void WriteTruthTimeline(const TrialProducts& p, triallog::TrialLogWriter& w) {
       "stems_bent,stems_scraping,stems_entangled\n";
   for (size_t i = 0; i < tl.samples.size(); i += decim) {
     const auto& s = tl.samples[i];
-    o += Fmt("%.3f", s.t) + "," + sim::PhaseName(s.phase) + "," + std::to_string(int(s.waypoint)) +
-         "," + Fmt("%.4f", s.v_forward) + "," + Fmt("%.5f", s.yaw_rate) + "," +
-         Fmt("%.4f", s.wheel_omega[0]) + "," + Fmt("%.4f", s.wheel_omega[1]) + "," +
-         Fmt("%.3f", s.torque[0]) + "," + Fmt("%.3f", s.torque[1]) + "," +
-         Fmt("%.5f", s.suspension[0]) + "," + Fmt("%.5f", s.suspension[1]);
+    o += core::Fixed(s.t, 3) + "," + sim::PhaseName(s.phase) + "," + std::to_string(int(s.waypoint)) +
+         "," + core::Fixed(s.v_forward, 4) + "," + core::Fixed(s.yaw_rate, 5) + "," +
+         core::Fixed(s.wheel_omega[0], 4) + "," + core::Fixed(s.wheel_omega[1], 4) + "," +
+         core::Fixed(s.torque[0], 3) + "," + core::Fixed(s.torque[1], 3) + "," +
+         core::Fixed(s.suspension[0], 5) + "," + core::Fixed(s.suspension[1], 5);
     // Appended piece by piece: GCC 12 misreports "," + std::string with -Wrestrict.
     for (const auto& c : s.contact) (o += ',') += ClassStr(c.cls);
-    for (const auto& c : s.contact) (o += ',') += Fmt("%.2f", c.normal_n);
-    (o += ',') += Fmt("%.4f", s.contact[0].slip_mps) + "," + Fmt("%.4f", s.contact[1].slip_mps) +
-         "," + Fmt("%.2f", s.bumper_force_n) + "," + Fmt("%.2f", s.veg_force[0]) + "," +
+    for (const auto& c : s.contact) (o += ',') += core::Fixed(c.normal_n, 2);
+    (o += ',') += core::Fixed(s.contact[0].slip_mps, 4) + "," + core::Fixed(s.contact[1].slip_mps, 4) +
+         "," + core::Fixed(s.bumper_force_n, 2) + "," + core::Fixed(s.veg_force[0], 2) + "," +
          ClassStr(s.veg_class) + "," + std::to_string(s.stems_bent) + "," +
          std::to_string(s.stems_scraping) + "," + std::to_string(s.stems_entangled) + "\n";
   }
@@ -169,23 +164,23 @@ void WriteTruthWorld(const TrialProducts& p, triallog::TrialLogWriter& w) {
   const auto& scene = *p.scene;
   std::string o = "t,kind,detail,x,y,z,value\n";
   for (const auto& e : tl.events)
-    o += Fmt("%.4f", e.t) + "," + e.kind + "," + e.detail + "," + Fmt("%.4f", e.x) + "," +
-         Fmt("%.4f", e.y) + "," + Fmt("%.4f", e.z) + "," + Fmt("%.3f", e.value) + "\n";
+    o += core::Fixed(e.t, 4) + "," + e.kind + "," + e.detail + "," + core::Fixed(e.x, 4) + "," +
+         core::Fixed(e.y, 4) + "," + core::Fixed(e.z, 4) + "," + core::Fixed(e.value, 3) + "\n";
   w.WriteFile("truth/events.csv", o);
   o = "kind,class,x,y,z,radius,height,tip_x,tip_y,tip_z\n";
   for (const auto& t : scene.trees)
-    o += std::string("trunk,treeBig,") + Fmt("%.4f", t.base[0]) + "," + Fmt("%.4f", t.base[1]) + "," +
-         Fmt("%.4f", t.base[2]) + "," + Fmt("%.4f", t.trunk_radius) + "," +
-         Fmt("%.4f", t.trunk_height) + ",,,\n";
+    o += std::string("trunk,treeBig,") + core::Fixed(t.base[0], 4) + "," + core::Fixed(t.base[1], 4) + "," +
+         core::Fixed(t.base[2], 4) + "," + core::Fixed(t.trunk_radius, 4) + "," +
+         core::Fixed(t.trunk_height, 4) + ",,,\n";
   for (const auto& b : scene.bushes)
-    o += std::string("bush,bush,") + Fmt("%.4f", b.base[0]) + "," + Fmt("%.4f", b.base[1]) + "," +
-         Fmt("%.4f", b.base[2]) + "," + Fmt("%.4f", b.radius) + "," + Fmt("%.4f", b.height) +
+    o += std::string("bush,bush,") + core::Fixed(b.base[0], 4) + "," + core::Fixed(b.base[1], 4) + "," +
+         core::Fixed(b.base[2], 4) + "," + core::Fixed(b.radius, 4) + "," + core::Fixed(b.height, 4) +
          ",,,\n";
   for (const auto& s : scene.stems)
-    o += std::string("stem,") + std::string(ClassName(s.cls)) + "," + Fmt("%.4f", s.base[0]) + "," +
-         Fmt("%.4f", s.base[1]) + "," + Fmt("%.4f", s.base[2]) + "," + Fmt("%.4f", s.radius) +
-         ",," + Fmt("%.4f", s.tip[0]) + "," + Fmt("%.4f", s.tip[1]) + "," +
-         Fmt("%.4f", s.tip[2]) + "\n";
+    o += std::string("stem,") + std::string(ClassName(s.cls)) + "," + core::Fixed(s.base[0], 4) + "," +
+         core::Fixed(s.base[1], 4) + "," + core::Fixed(s.base[2], 4) + "," + core::Fixed(s.radius, 4) +
+         ",," + core::Fixed(s.tip[0], 4) + "," + core::Fixed(s.tip[1], 4) + "," +
+         core::Fixed(s.tip[2], 4) + "\n";
   w.WriteFile("truth/objects.csv", o);
   w.WriteFile("truth/scenario.yaml", "# the effective scenario of this trial, every default included\n" +
                                          scenarios::ScenarioToYaml(*p.scenario) + "\n");

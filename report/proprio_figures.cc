@@ -119,11 +119,11 @@ ClassSpectrogram ComputeClassSpectrogram(const std::vector<std::string>& log_dir
   std::string first_dir;
   int rows = 0;
   for (const std::string& dir : log_dirs) {
-    const perception::TrialLog log = perception::ReadTrialLog(dir);
-    const perception::ProprioLog proprio = perception::ReadProprio(dir);
-    const perception::Signal sig = perception::LoadSignal(proprio, signal);
-    const perception::TrueClocks truth = perception::ReadTrueClocks(dir);
-    const perception::BoardClock clock = truth.Of(sig.board);
+    const triallog::TrialLog log = triallog::ReadTrialLog(dir);
+    const triallog::ProprioLog proprio = triallog::ReadProprio(dir);
+    const triallog::Signal sig = triallog::LoadSignal(proprio, signal);
+    const triallog::TrueClocks truth = triallog::ReadTrueClocks(dir);
+    const triallog::BoardClock clock = truth.Of(sig.board);
     out.logs_with_true_clocks += truth.present;
     if (std::find(out.locales.begin(), out.locales.end(), log.locale_id) == out.locales.end())
       out.locales.push_back(log.locale_id);
@@ -151,10 +151,10 @@ ClassSpectrogram ComputeClassSpectrogram(const std::vector<std::string>& log_dir
       Fail(dir + ": error: signal '" + signal + "' is sampled at " + Num(sig.rate_hz) +
            " Hz here but at " + Num(out.rate_hz) + " Hz in " + first_dir);
     }
-    for (const perception::TimeLabel& l : log.labels) {
+    for (const triallog::TimeLabel& l : log.labels) {
       const int c = static_cast<int>(l.cls);
       ++labelled[c];
-      const std::vector<float> x = perception::ExtractInterval(sig, clock, l.t_start, l.t_end);
+      const std::vector<float> x = triallog::ExtractInterval(sig, clock, l.t_start, l.t_end);
       const int before = seg[c].num_cols;
       const int added = stft->Add(x, columns[c]);
       if (added == 0) {
@@ -297,8 +297,8 @@ ListenInfo WriteListenWav(const std::string& log_dir, const std::string& signal,
   if (rate_hz < 8000 || rate_hz > 192000)
     Fail(out_path + ": error: audio rate must be in [8000, 192000] Hz, got " +
          std::to_string(rate_hz));
-  const perception::ProprioLog proprio = perception::ReadProprio(log_dir);
-  const perception::Signal sig = perception::LoadSignal(proprio, signal);
+  const triallog::ProprioLog proprio = triallog::ReadProprio(log_dir);
+  const triallog::Signal sig = triallog::LoadSignal(proprio, signal);
   std::vector<float> x = sig.samples;
   double mean = 0;
   for (float v : x) mean += v;

@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
 
+#include "core/format.h"
 #include "core/geometry.h"
 #include "triallog/trial_log.h"
 
@@ -47,11 +48,7 @@ std::array<double, 9> Matrix3(const YAML::Node& n, const std::string& key) {
 }
 
 // Fixed precision of the calibration text, no "-0".
-std::string Fmt(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.10g", v == 0 ? 0.0 : v);
-  return b;
-}
+std::string Fmt(double v) { return core::General(v, 10); }
 
 // The OpenCV forms of a calibration: K, D (1 x 5), R, rvec, t (3 x 1), all CV_64F.
 struct CvCamera {

@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "core/atomic_file.h"
+#include "core/format.h"
 
 namespace lagr::triallog {
 namespace {
@@ -24,11 +25,7 @@ void Put(std::string& out, T v) {
   out.append(reinterpret_cast<const char*>(b), sizeof(T));
 }
 
-std::string Fixed(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
+std::string Fixed(double v) { return core::Fixed(v, 6); }
 
 std::string CommonComments(const LidarCloud& c) {
   return "comment stop " + std::to_string(c.stop) + " window " + Fixed(c.t_start) + " " +

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/format.h"
 #include "scenarios/config_io.h"
 #include "triallog/lidar_ply.h"
 
@@ -16,13 +17,7 @@ namespace {
 
 using scenarios::FormatNumber;
 
-std::string Fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), f, v);
-  return buf;
-}
-
-std::string F9(double v) { return Fmt("%.9f", v); }
+std::string F9(double v) { return core::Fixed(v, 9); }
 
 std::string Matrix3(const std::array<double, 9>& m) {
   std::string o = "[";
@@ -93,28 +88,28 @@ void HeaderYaml(const TrialLog& l, std::ostringstream& o) {
   o << "  vehicle: \"V: origin at the centre of the front wheel axle projected on the ground, x "
        "forward, y left, z up\"\n";
   o << "robot:\n";
-  o << "  wheel_track_m: " << Fmt("%.4f", l.wheel_track_m) << "\n";
-  o << "  wheel_radius_m: " << Fmt("%.4f", l.wheel_radius_m) << "\n";
-  o << "  bumper_front_x_m: " << Fmt("%.4f", l.bumper_front_x_m) << "\n";
+  o << "  wheel_track_m: " << core::Fixed(l.wheel_track_m, 4) << "\n";
+  o << "  wheel_radius_m: " << core::Fixed(l.wheel_radius_m, 4) << "\n";
+  o << "  bumper_front_x_m: " << core::Fixed(l.bumper_front_x_m, 4) << "\n";
   o << "procedure:\n";
-  o << "  speed_mps: " << Fmt("%.4f", l.speed_mps) << "\n";
-  o << "  waypoint_spacing_m: " << Fmt("%.4f", l.waypoint_spacing_m) << "\n";
-  o << "  stop_duration_s: " << Fmt("%.4f", l.stop_duration_s) << "\n";
-  o << "  final_drive_m: " << Fmt("%.4f", l.final_drive_m) << "\n";
-  o << "duration_s: " << Fmt("%.3f", l.duration_s) << "\n";
-  o << "end: {reason: " << l.end_reason << ", t_rest: " << Fmt("%.3f", l.t_rest_s) << "}\n";
+  o << "  speed_mps: " << core::Fixed(l.speed_mps, 4) << "\n";
+  o << "  waypoint_spacing_m: " << core::Fixed(l.waypoint_spacing_m, 4) << "\n";
+  o << "  stop_duration_s: " << core::Fixed(l.stop_duration_s, 4) << "\n";
+  o << "  final_drive_m: " << core::Fixed(l.final_drive_m, 4) << "\n";
+  o << "duration_s: " << core::Fixed(l.duration_s, 3) << "\n";
+  o << "end: {reason: " << l.end_reason << ", t_rest: " << core::Fixed(l.t_rest_s, 3) << "}\n";
   o << "stops:  # index, waypoint, t_start, t_end (s), robot's pose estimate at the midpoint (m, "
        "m, rad)\n";
   for (const Stop& s : l.stops)
     o << "  - {index: " << s.index << ", waypoint: " << s.waypoint
-      << ", t_start: " << Fmt("%.3f", s.t_start) << ", t_end: " << Fmt("%.3f", s.t_end)
-      << ", x: " << Fmt("%.4f", s.x) << ", y: " << Fmt("%.4f", s.y)
-      << ", yaw: " << Fmt("%.5f", s.yaw) << "}\n";
+      << ", t_start: " << core::Fixed(s.t_start, 3) << ", t_end: " << core::Fixed(s.t_end, 3)
+      << ", x: " << core::Fixed(s.x, 4) << ", y: " << core::Fixed(s.y, 4)
+      << ", yaw: " << core::Fixed(s.yaw, 5) << "}\n";
   o << "moving_intervals:  # to_waypoint -1 = the final drive into the above-ground class\n";
   for (const MovingInterval& m : l.moves)
     o << "  - {index: " << m.index << ", to_waypoint: " << m.to_waypoint
-      << ", t_start: " << Fmt("%.3f", m.t_start) << ", t_end: " << Fmt("%.3f", m.t_end)
-      << ", t_cv_start: " << Fmt("%.3f", m.t_cv_start) << ", t_cv_end: " << Fmt("%.3f", m.t_cv_end)
+      << ", t_start: " << core::Fixed(m.t_start, 3) << ", t_end: " << core::Fixed(m.t_end, 3)
+      << ", t_cv_start: " << core::Fixed(m.t_cv_start, 3) << ", t_cv_end: " << core::Fixed(m.t_cv_end, 3)
       << "}\n";
 }
 
@@ -126,9 +121,9 @@ void SensorsYaml(const std::vector<SensorInfo>& sensors, std::ostringstream& o) 
     o << "  - {name: " << s.name << ", type: " << s.type << ", medium: " << s.medium
       << ", unit: " << s.unit << ", range: " << FormatNumber(s.range)
       << ", gain: " << FormatNumber(s.gain) << ", mount: " << s.mount << ", mount_pos_m: ["
-      << Fmt("%.4f", s.mount_pos_m[0]) << ", " << Fmt("%.4f", s.mount_pos_m[1]) << ", "
-      << Fmt("%.4f", s.mount_pos_m[2]) << "], axis: [" << Fmt("%.4f", s.axis[0]) << ", "
-      << Fmt("%.4f", s.axis[1]) << ", " << Fmt("%.4f", s.axis[2])
+      << core::Fixed(s.mount_pos_m[0], 4) << ", " << core::Fixed(s.mount_pos_m[1], 4) << ", "
+      << core::Fixed(s.mount_pos_m[2], 4) << "], axis: [" << core::Fixed(s.axis[0], 4) << ", "
+      << core::Fixed(s.axis[1], 4) << ", " << core::Fixed(s.axis[2], 4)
       << "], bandwidth_hz: " << FormatNumber(s.bandwidth_hz) << ", board: " << s.board
       << ", rate_hz: " << FormatNumber(s.rate_hz) << ", samples: " << s.samples
       << ", clipped: " << s.clipped << ", file: " << s.file << "}\n";
@@ -140,10 +135,10 @@ void ExteroYaml(const std::vector<ExteroStop>& extero, std::ostringstream& o) {
   o << "extero:  # per stop: image pair at t_image (the stop's midpoint), lidar cloud of "
        "[t_lidar_start, t_lidar_end)\n";
   for (const ExteroStop& e : extero) {
-    o << "  - {stop: " << e.stop << ", t_image: " << Fmt("%.3f", e.t_image);
+    o << "  - {stop: " << e.stop << ", t_image: " << core::Fixed(e.t_image, 3);
     if (!e.lidar.empty())
-      o << ", t_lidar_start: " << Fmt("%.3f", e.t_lidar_start)
-        << ", t_lidar_end: " << Fmt("%.3f", e.t_lidar_end) << ", lidar_points: " << e.lidar_points
+      o << ", t_lidar_start: " << core::Fixed(e.t_lidar_start, 3)
+        << ", t_lidar_end: " << core::Fixed(e.t_lidar_end, 3) << ", lidar_points: " << e.lidar_points
         << ", lidar: " << e.lidar << ", truth_lidar: " << e.lidar_truth;
     if (!e.left.empty())
       o << ", left: " << e.left << ", right: " << e.right << ", left_label: " << e.left_label
@@ -206,15 +201,15 @@ void TrialLogWriter::WriteTrialYaml(const TrialYaml& y) { WriteFile("trial.yaml"
 void TrialLogWriter::WritePose(const std::vector<PoseSample>& pose) {
   std::string o = "t,x,y,yaw,speed\n";
   for (const PoseSample& s : pose)
-    o += Fmt("%.3f", s.t) + "," + Fmt("%.5f", s.x) + "," + Fmt("%.5f", s.y) + "," +
-         Fmt("%.6f", s.yaw) + "," + Fmt("%.4f", s.speed) + "\n";
+    o += core::Fixed(s.t, 3) + "," + core::Fixed(s.x, 5) + "," + core::Fixed(s.y, 5) + "," +
+         core::Fixed(s.yaw, 6) + "," + core::Fixed(s.speed, 4) + "\n";
   WriteFile("pose.csv", o);
 }
 
 void TrialLogWriter::WriteLabels(const std::vector<TimeLabel>& labels) {
   std::string o = "t_start,t_end,class\n";
   for (const TimeLabel& l : labels)
-    o += Fmt("%.3f", l.t_start) + "," + Fmt("%.3f", l.t_end) + "," +
+    o += core::Fixed(l.t_start, 3) + "," + core::Fixed(l.t_end, 3) + "," +
          std::string(scenarios::ClassName(l.cls)) + "\n";
   WriteFile("labels/intervals.csv", o);
 }
