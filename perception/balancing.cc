@@ -17,8 +17,8 @@ using classifier_detail::Idx;
 using classifier_detail::ValidClass;
 using core::Full;
 using core::Rng;
-using scenarios::kNumClasses;
-using scenarios::TerrainClass;
+using triallog::kNumClasses;
+using triallog::TerrainClass;
 
 namespace {
 
@@ -99,7 +99,7 @@ int64_t BalancedClassSize(const LabelledPoints& data, BalanceRule rule) {
   for (int c = 0; c < kNumClasses; ++c) {
     if (n[c] == 0) continue;
     if (any == 0 || n[c] < any) any = n[c];
-    if (scenarios::IsGround(static_cast<TerrainClass>(c)) && (ground == 0 || n[c] < ground))
+    if (triallog::IsGround(static_cast<TerrainClass>(c)) && (ground == 0 || n[c] < ground))
       ground = n[c];
   }
   if (any == 0) throw std::invalid_argument("Balance: no point has a valid class");

@@ -41,7 +41,7 @@
 #include <string_view>
 #include <vector>
 
-#include "scenarios/terrain_class.h"
+#include "triallog/terrain_class.h"
 
 namespace lagr::perception {
 
@@ -49,17 +49,17 @@ namespace lagr::perception {
 /// the classifier is invariant to affine changes of them (each node whitens its data).
 struct LabelledPoints {
   std::vector<std::vector<double>> x;
-  std::vector<scenarios::TerrainClass> y;
+  std::vector<triallog::TerrainClass> y;
 
   /// Appends one point.
-  void Add(std::vector<double> point, scenarios::TerrainClass cls);
+  void Add(std::vector<double> point, triallog::TerrainClass cls);
   /// The number of points.
   size_t size() const { return y.size(); }
   bool empty() const { return y.empty(); }
   /// The dimension of x[0]; 0 when there is no point.
   int dim() const { return x.empty() ? 0 : static_cast<int>(x[0].size()); }
   /// The number of points of each class, indexed by static_cast<int>(TerrainClass).
-  std::array<int64_t, scenarios::kNumClasses> CountByClass() const;
+  std::array<int64_t, triallog::kNumClasses> CountByClass() const;
   /// Throws std::invalid_argument naming the first bad point, e.g.
   /// "LabelledPoints: point 12: dimension 8, but point 0 has dimension 9", for: x and y of
   /// different sizes, a point of dimension 0, a dimension different from x[0]'s, a component
@@ -182,8 +182,8 @@ class BinaryNode {
   BinaryNode(const BinaryNode&) = delete;
   BinaryNode& operator=(const BinaryNode&) = delete;
 
-  scenarios::TerrainClass first() const { return first_; }
-  scenarios::TerrainClass second() const { return second_; }
+  triallog::TerrainClass first() const { return first_; }
+  triallog::TerrainClass second() const { return second_; }
   const Whitening& whitening() const { return whitening_; }
   virtual NodeKernel kernel() const = 0;
 
@@ -194,13 +194,13 @@ class BinaryNode {
   /// The decision value of an already whitened point (whitening().out_dim() values, unchecked).
   virtual double DecisionWhitened(const double* z) const = 0;
   /// first() when Decision(x) >= 0, else second().
-  scenarios::TerrainClass Predict(std::span<const double> x) const;
+  triallog::TerrainClass Predict(std::span<const double> x) const;
 
  protected:
-  BinaryNode(scenarios::TerrainClass first, scenarios::TerrainClass second, Whitening whitening);
+  BinaryNode(triallog::TerrainClass first, triallog::TerrainClass second, Whitening whitening);
 
  private:
-  scenarios::TerrainClass first_, second_;
+  triallog::TerrainClass first_, second_;
   Whitening whitening_;
 };
 
@@ -211,7 +211,7 @@ class SvmNode final : public BinaryNode {
  public:
   /// Throws std::invalid_argument for kernel kKnn, c <= 0, gamma < 0 (rbf: <= 0), non-finite
   /// values, or sizes that disagree with the whitening.
-  SvmNode(scenarios::TerrainClass first, scenarios::TerrainClass second, Whitening whitening,
+  SvmNode(triallog::TerrainClass first, triallog::TerrainClass second, Whitening whitening,
           NodeKernel kernel, double c, double gamma, double rho,
           std::vector<std::vector<double>> support_vectors, std::vector<double> coefficients,
           double score);
@@ -248,20 +248,20 @@ class KnnNode final : public BinaryNode {
   /// `points` are whitened (whitening().out_dim() values each); labels[i] is first() or
   /// second(). Throws std::invalid_argument for k < 1, no point, sizes that disagree, non-finite
   /// values or a label of another class.
-  KnnNode(scenarios::TerrainClass first, scenarios::TerrainClass second, Whitening whitening, int k,
-          std::vector<std::vector<double>> points, std::vector<scenarios::TerrainClass> labels);
+  KnnNode(triallog::TerrainClass first, triallog::TerrainClass second, Whitening whitening, int k,
+          std::vector<std::vector<double>> points, std::vector<triallog::TerrainClass> labels);
 
   NodeKernel kernel() const override { return NodeKernel::kKnn; }
   double DecisionWhitened(const double* z) const override;
 
   int k() const { return k_; }
   const std::vector<std::vector<double>>& points() const { return points_; }
-  const std::vector<scenarios::TerrainClass>& labels() const { return labels_; }
+  const std::vector<triallog::TerrainClass>& labels() const { return labels_; }
 
  private:
   int k_;
   std::vector<std::vector<double>> points_;
-  std::vector<scenarios::TerrainClass> labels_;
+  std::vector<triallog::TerrainClass> labels_;
 };
 
 // ---- training ----
@@ -318,7 +318,7 @@ struct GridCell {
 
 /// What training did for one node.
 struct NodeReport {
-  scenarios::TerrainClass first{}, second{};
+  triallog::TerrainClass first{}, second{};
   int64_t first_points = 0, second_points = 0;  ///< the node's training points per class
   int whitened_dim = 0;
   /// SVM nodes: the grid in order C-major (c_grid[0] with every gamma, then c_grid[1], ...);
@@ -333,8 +333,8 @@ struct NodeReport {
 /// (other points are ignored; no balancing). Throws std::invalid_argument for invalid options or
 /// data, first >= second, or a class with too few points: k-fold needs >= folds points per
 /// class, holdout >= 2, k-NN >= 1.
-std::unique_ptr<BinaryNode> TrainNode(const LabelledPoints& data, scenarios::TerrainClass first,
-                                      scenarios::TerrainClass second, const TrainOptions& options,
+std::unique_ptr<BinaryNode> TrainNode(const LabelledPoints& data, triallog::TerrainClass first,
+                                      triallog::TerrainClass second, const TrainOptions& options,
                                       NodeReport* report = nullptr);
 
 // ---- the DAG ----
@@ -347,12 +347,12 @@ class DagClassifier {
   /// Assembles a classifier (as TrainDag and Load do). Throws std::invalid_argument when the
   /// classes are fewer than 2, unsorted or repeated, the nodes are not exactly the pairs in the
   /// order above, or a node's whitening does not take `dim` inputs.
-  DagClassifier(std::vector<scenarios::TerrainClass> classes, int dim, TrainOptions options,
+  DagClassifier(std::vector<triallog::TerrainClass> classes, int dim, TrainOptions options,
                 std::vector<std::unique_ptr<BinaryNode>> nodes);
   DagClassifier(DagClassifier&&) = default;
   DagClassifier& operator=(DagClassifier&&) = default;
 
-  const std::vector<scenarios::TerrainClass>& classes() const { return classes_; }
+  const std::vector<triallog::TerrainClass>& classes() const { return classes_; }
   /// The input dimension.
   int dim() const { return dim_; }
   /// The options it was trained with (threads as given to training; not saved).
@@ -361,22 +361,22 @@ class DagClassifier {
   const BinaryNode& node(int i) const { return *nodes_.at(i); }
   /// The node between classes a != b (either order). Throws std::out_of_range when a class is
   /// not in classes().
-  const BinaryNode& node(scenarios::TerrainClass a, scenarios::TerrainClass b) const;
+  const BinaryNode& node(triallog::TerrainClass a, triallog::TerrainClass b) const;
 
   /// Decision DAG (Platt et al. 2000): candidates = classes(); while more than one is left, the
   /// node of the first and the last candidate decides and its loser is removed. N - 1 node
   /// evaluations. Throws std::invalid_argument for a wrong dimension or a non-finite value.
-  scenarios::TerrainClass Predict(std::span<const double> x) const;
+  triallog::TerrainClass Predict(std::span<const double> x) const;
   /// Exhaustive one-vs-one voting: every node votes for its winner; the class with the most
   /// votes wins, ties going to the tied class with the smallest TerrainClass value. Throws as
   /// Predict.
-  scenarios::TerrainClass PredictByVoting(std::span<const double> x) const;
+  triallog::TerrainClass PredictByVoting(std::span<const double> x) const;
   /// Predict of each point, on `threads` threads (0: hardware concurrency); the result does not
   /// depend on the thread count. Throws as Predict, naming the first bad point.
-  std::vector<scenarios::TerrainClass> Predict(const std::vector<std::vector<double>>& x,
+  std::vector<triallog::TerrainClass> Predict(const std::vector<std::vector<double>>& x,
                                                int threads = 0) const;
   /// PredictByVoting of each point, as the batch Predict.
-  std::vector<scenarios::TerrainClass> PredictByVoting(const std::vector<std::vector<double>>& x,
+  std::vector<triallog::TerrainClass> PredictByVoting(const std::vector<std::vector<double>>& x,
                                                        int threads = 0) const;
 
   /// The model as text (format below; written without yaml-cpp's emitter, which is slow on 10^5
@@ -433,7 +433,7 @@ class DagClassifier {
  private:
   int NodeIndex(int i, int j) const;  // class indices i < j
 
-  std::vector<scenarios::TerrainClass> classes_;
+  std::vector<triallog::TerrainClass> classes_;
   int dim_ = 0;
   TrainOptions options_;
   std::vector<std::unique_ptr<BinaryNode>> nodes_;
@@ -453,7 +453,7 @@ class ClassifierFileError : public std::runtime_error {
 /// LabelledPoints::ValidateOrThrow), fewer than 2 classes, a repeated class in `classes`, or a
 /// class with too few points after balancing for the folds or holdout (see TrainNode).
 DagClassifier TrainDag(const LabelledPoints& data, const TrainOptions& options,
-                       std::span<const scenarios::TerrainClass> classes = {},
+                       std::span<const triallog::TerrainClass> classes = {},
                        std::vector<NodeReport>* reports = nullptr);
 
 }  // namespace lagr::perception

@@ -16,12 +16,12 @@
 
 namespace lagr::perception::classifier_detail {
 
-inline int Idx(scenarios::TerrainClass c) { return static_cast<int>(c); }
-inline bool ValidClass(scenarios::TerrainClass c) {
-  return Idx(c) >= 0 && Idx(c) < scenarios::kNumClasses;
+inline int Idx(triallog::TerrainClass c) { return static_cast<int>(c); }
+inline bool ValidClass(triallog::TerrainClass c) {
+  return Idx(c) >= 0 && Idx(c) < triallog::kNumClasses;
 }
-inline std::string Name(scenarios::TerrainClass c) {
-  return ValidClass(c) ? std::string(scenarios::ClassName(c)) : "class " + std::to_string(Idx(c));
+inline std::string Name(triallog::TerrainClass c) {
+  return ValidClass(c) ? std::string(triallog::ClassName(c)) : "class " + std::to_string(Idx(c));
 }
 
 inline double SqDist(const double* a, const double* b, int k) {

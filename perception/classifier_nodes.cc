@@ -17,7 +17,7 @@ using classifier_detail::Idx;
 using classifier_detail::Name;
 using classifier_detail::SqDist;
 using classifier_detail::ValidClass;
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 
 std::string_view NodeKernelName(NodeKernel k) {
   switch (k) {

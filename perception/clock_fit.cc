@@ -9,7 +9,7 @@
 
 #include "core/format.h"
 #include "perception/clock_sync_steps.h"
-#include "scenarios/config_io.h"
+#include "core/config_io.h"
 
 namespace lagr::perception::clock_sync_detail {
 
@@ -158,7 +158,7 @@ void Core::CheckOffsets() const {
       throw TrialLogError(BoardPosition(clocks_path, b) + ": error: board '" + pl.boards[b].name +
                           "': its onsets fit the other boards' only at a " + "clock offset of " +
                           Fixed(off[b], 3) + " s, beyond " + (exact_ref ? "" : "twice ") +
-                          "max_offset_s = " + scenarios::FormatNumber(o.max_offset_s) + " s");
+                          "max_offset_s = " + core::FormatNumber(o.max_offset_s) + " s");
 }
 
 void Core::Finish() {

@@ -17,7 +17,7 @@
 #include "core/format.h"
 #include "core/parallel.h"
 #include "perception/clock_sync_steps.h"
-#include "scenarios/config_io.h"
+#include "core/config_io.h"
 
 namespace lagr::perception {
 namespace clock_sync_detail {
@@ -27,7 +27,7 @@ using core::Fixed;
 // Position "file:line:col" of boards[i] in proprio/clocks.yaml (the file alone when unknown).
 std::string BoardPosition(const std::string& path, size_t i) {
   try {
-    const YAML::Node root = scenarios::LoadYamlFile(path);
+    const YAML::Node root = core::LoadYamlFile(path);
     const YAML::Node list = root["boards"];
     if (list && list.IsSequence() && i < list.size()) {
       const YAML::Mark m = list[i].Mark();
@@ -210,11 +210,11 @@ void Core::NoBangFound(size_t b) const {
       Fixed(bs.search_end_s, 3) + "] s (robot time [0, " + Fixed(t_end, 3) +
       "] s, up to motion_guard_s before the first moving interval" +
       (exact ? ", on the robot's clock"
-             : ", widened by max_offset_s = " + scenarios::FormatNumber(o.max_offset_s) +
+             : ", widened by max_offset_s = " + core::FormatNumber(o.max_offset_s) +
                    " s for its unknown offset") +
       "; " +
       (best > 0 ? "the strongest candidate had snr " + Fixed(best, 1) + " < min_snr " +
-                      scenarios::FormatNumber(o.min_snr)
+                      core::FormatNumber(o.min_snr)
                 : std::string("no onset triggered")) +
       "; signals: " + (sig.empty() ? "none" : sig) + ")");
 }
@@ -305,7 +305,7 @@ void Core::MatchBoard(size_t b) {
     throw TrialLogError(BoardPosition(clocks_path, b) + ": error: board '" + pl.boards[b].name +
                         "': its onsets at board time " + times +
                         " s match no onset of the other boards within match_tolerance_s = " +
-                        scenarios::FormatNumber(o.match_tolerance_s) + " s");
+                        core::FormatNumber(o.match_tolerance_s) + " s");
   }
   for (const Fit& f : fits) {
     if (f.matches != best.matches || f.sites != best.sites || f.support != best.support) break;

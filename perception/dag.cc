@@ -13,7 +13,7 @@ namespace lagr::perception {
 
 using classifier_detail::Name;
 using classifier_detail::ValidClass;
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 
 DagClassifier::DagClassifier(std::vector<TerrainClass> classes, int dim, TrainOptions options,
                              std::vector<std::unique_ptr<BinaryNode>> nodes)

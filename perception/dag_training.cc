@@ -30,8 +30,8 @@ using classifier_detail::SvmSolution;
 using classifier_detail::ValidClass;
 using classifier_detail::WhitenedPoints;
 using core::Rng;
-using scenarios::kNumClasses;
-using scenarios::TerrainClass;
+using triallog::kNumClasses;
+using triallog::TerrainClass;
 
 // ---- options ----
 

@@ -12,7 +12,7 @@
 
 #include "core/format.h"
 #include "core/parallel.h"
-#include "scenarios/config_io.h"
+#include "core/config_io.h"
 
 namespace lagr::perception {
 namespace {
@@ -35,7 +35,7 @@ std::vector<int> DataRowLines(const std::string& path) {
 // "file:line:col" of moving_intervals[i] in trial.yaml (the file alone when unknown).
 std::string MovePosition(const std::string& path, size_t i) {
   try {
-    const YAML::Node root = scenarios::LoadYamlFile(path);
+    const YAML::Node root = core::LoadYamlFile(path);
     const YAML::Node list = root["moving_intervals"];
     if (list && list.IsSequence() && i < list.size()) {
       const YAML::Mark m = list[i].Mark();
@@ -53,10 +53,10 @@ std::vector<double> WindowStarts(double t_start_s, double t_end_s, double window
                                  double overlap) {
   if (!(window_s > 0) || !std::isfinite(window_s))
     throw std::invalid_argument("dataset: window_s must be > 0, got " +
-                                scenarios::FormatNumber(window_s));
+                                core::FormatNumber(window_s));
   if (!(overlap >= 0 && overlap < 1))
     throw std::invalid_argument("dataset: overlap must be in [0, 1), got " +
-                                scenarios::FormatNumber(overlap));
+                                core::FormatNumber(overlap));
   std::vector<double> t;
   const double hop = window_s * (1 - overlap);
   const double span = t_end_s - t_start_s;
@@ -150,7 +150,7 @@ FeatureCache::FeatureCache(TrialLog log, ProprioLog proprio, std::vector<BoardCl
   opt_.features.ValidateOrThrow();
   if (!(opt_.overlap >= 0 && opt_.overlap < 1))
     throw std::invalid_argument("dataset: overlap must be in [0, 1), got " +
-                                scenarios::FormatNumber(opt_.overlap));
+                                core::FormatNumber(opt_.overlap));
   if (opt_.threads < 0) throw std::invalid_argument("dataset: threads must be >= 0");
   for (const BoardInfo& b : proprio_.boards) Clock(b.name);
   for (const SensorInfo& s : proprio_.sensors) Clock(s.board);
@@ -211,7 +211,7 @@ std::shared_ptr<const SensorFeatures> FeatureCache::Compute(const Signal& sig, d
     }
     if (ok) return std::string();
     return "lies outside the recording of sensor '" + sig.name + "' (board '" + sig.board +
-           "' at " + scenarios::FormatNumber(rate) + " Hz: samples [" + Fmt(k0, 1) + ", " +
+           "' at " + core::FormatNumber(rate) + " Hz: samples [" + Fmt(k0, 1) + ", " +
            Fmt(k1, 1) + ") of its " + std::to_string(n) + ", which cover robot time [" +
            Fmt(clock.RobotTime(0, rate)) + ", " +
            Fmt(clock.RobotTime(static_cast<double>(n), rate)) + "] s)";
@@ -227,7 +227,7 @@ std::shared_ptr<const SensorFeatures> FeatureCache::Compute(const Signal& sig, d
     if (!bad.empty())
       throw TrialLogError(log_.dir + "/labels/intervals.csv:" + std::to_string(seq.line) +
                           ": error: interval [" + Fmt(seq.t_start_s) + ", " + Fmt(seq.t_end_s) +
-                          "] (" + std::string(scenarios::ClassName(seq.cls)) + ") " + bad);
+                          "] (" + std::string(triallog::ClassName(seq.cls)) + ") " + bad);
     for (auto& v : SequenceFeatures(x, rate, ranges, set, opt_.features))
       out->labelled.push_back(std::move(v));
   }

@@ -32,7 +32,7 @@
 #include "perception/clock_sync.h"
 #include "perception/features.h"
 #include "perception/log_types.h"
-#include "scenarios/terrain_class.h"
+#include "triallog/terrain_class.h"
 
 namespace lagr::perception {
 
@@ -40,7 +40,7 @@ namespace lagr::perception {
 struct LabelledSequence {
   int row = 0;   ///< index among the file's rows (0 = first data row)
   int line = 0;  ///< its line in labels/intervals.csv (the header is line 1)
-  scenarios::TerrainClass cls{};
+  triallog::TerrainClass cls{};
   double t_start_s = 0, t_end_s = 0;  ///< robot time, s
   int first_window = 0;               ///< index of its first window in WindowTable::labelled
   int num_windows = 0;
@@ -59,7 +59,7 @@ struct PredictionSequence {
 /// One labelled window (data point before features).
 struct LabelledWindow {
   int sequence = 0;  ///< index in WindowTable::labelled_sequences
-  scenarios::TerrainClass cls{};
+  triallog::TerrainClass cls{};
   double t0_s = 0, t1_s = 0;  ///< robot time, s
 };
 
@@ -123,7 +123,7 @@ struct Dataset {
 struct Points {
   std::vector<std::vector<double>> x;  ///< the points
   std::vector<int> window;  ///< per point: its window (WindowTable::labelled or ::prediction)
-  std::vector<scenarios::TerrainClass> cls;  ///< per point its class (labelled points only)
+  std::vector<triallog::TerrainClass> cls;  ///< per point its class (labelled points only)
 };
 /// The labelled windows as data points; kDoubleData gives each window one point per sensor.
 /// Throws std::invalid_argument as CombineSensors does (e.g. no sensors).

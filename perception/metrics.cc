@@ -8,10 +8,10 @@
 namespace lagr::perception {
 namespace {
 
-using scenarios::ClassName;
-using scenarios::kAllClasses;
-using scenarios::kNumClasses;
-using scenarios::TerrainClass;
+using triallog::ClassName;
+using triallog::kAllClasses;
+using triallog::kNumClasses;
+using triallog::TerrainClass;
 
 int Idx(TerrainClass c) {
   const int i = static_cast<int>(c);

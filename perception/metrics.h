@@ -34,17 +34,17 @@
 #include <vector>
 
 #include "core/format.h"
-#include "scenarios/terrain_class.h"
+#include "triallog/terrain_class.h"
 
 namespace lagr::perception {
 
 /// Counts of data points by predicted class (row) and actual class (column), over the seven
-/// classes of scenarios/terrain_class.h in their enum order (the thesis's table order: grass,
+/// classes of triallog/terrain_class.h in their enum order (the thesis's table order: grass,
 /// grass-leaves, pavement, vegSoft, bramble, bush, treeBig).
 class ConfusionMatrix {
  public:
   /// counts[predicted][actual], indexed by static_cast<int>(TerrainClass).
-  using Counts = std::array<std::array<int64_t, scenarios::kNumClasses>, scenarios::kNumClasses>;
+  using Counts = std::array<std::array<int64_t, triallog::kNumClasses>, triallog::kNumClasses>;
 
   /// All zero.
   ConfusionMatrix() = default;
@@ -54,25 +54,25 @@ class ConfusionMatrix {
 
   /// Adds n >= 0 data points of class `actual` predicted as `predicted`. Throws
   /// std::invalid_argument for n < 0.
-  void Add(scenarios::TerrainClass actual, scenarios::TerrainClass predicted, int64_t n = 1);
+  void Add(triallog::TerrainClass actual, triallog::TerrainClass predicted, int64_t n = 1);
   /// The count of points of class `actual` predicted as `predicted`.
-  int64_t At(scenarios::TerrainClass predicted, scenarios::TerrainClass actual) const;
+  int64_t At(triallog::TerrainClass predicted, triallog::TerrainClass actual) const;
   /// Column sum: the number of points whose actual class is `actual`.
-  int64_t ActualCount(scenarios::TerrainClass actual) const;
+  int64_t ActualCount(triallog::TerrainClass actual) const;
   /// Row sum: the number of points predicted as `predicted`.
-  int64_t PredictedCount(scenarios::TerrainClass predicted) const;
+  int64_t PredictedCount(triallog::TerrainClass predicted) const;
   /// The number of points.
   int64_t Total() const;
   /// True when some point's actual class is `actual` (a non-zero column).
-  bool Present(scenarios::TerrainClass actual) const { return ActualCount(actual) > 0; }
+  bool Present(triallog::TerrainClass actual) const { return ActualCount(actual) > 0; }
   /// The present classes in enum order.
-  std::vector<scenarios::TerrainClass> PresentClasses() const;
+  std::vector<triallog::TerrainClass> PresentClasses() const;
   /// A copy with the column of `actual` zeroed, i.e. its points ignored (Table 7.16 "without
   /// tree").
-  ConfusionMatrix WithoutActual(scenarios::TerrainClass actual) const;
+  ConfusionMatrix WithoutActual(triallog::TerrainClass actual) const;
   /// The column-normalised matrix [predicted][actual]: each present column divided by its sum
   /// (sums to 1); absent columns are zero.
-  std::array<std::array<double, scenarios::kNumClasses>, scenarios::kNumClasses> ColumnNormalised()
+  std::array<std::array<double, triallog::kNumClasses>, triallog::kNumClasses> ColumnNormalised()
       const;
   /// The counts [predicted][actual].
   const Counts& counts() const { return counts_; }
@@ -84,12 +84,12 @@ class ConfusionMatrix {
 };
 
 /// Tallies paired labels. Throws std::invalid_argument when the sizes differ.
-ConfusionMatrix MakeConfusionMatrix(std::span<const scenarios::TerrainClass> actual,
-                                    std::span<const scenarios::TerrainClass> predicted);
+ConfusionMatrix MakeConfusionMatrix(std::span<const triallog::TerrainClass> actual,
+                                    std::span<const triallog::TerrainClass> predicted);
 
 /// The metrics of one evaluated class. Rates are fractions in [0, 1].
 struct ClassMetrics {
-  scenarios::TerrainClass cls{};
+  triallog::TerrainClass cls{};
   int64_t actual_count = 0;                    ///< column sum (> 0: evaluated classes are present)
   int64_t predicted_count = 0;                 ///< row sum
   double recall = 0;                           ///< M[c][c] / column sum
@@ -110,7 +110,7 @@ struct Metrics {
   double min_of_min = 0;
 
   /// The metrics of class c, or nullptr when c was not evaluated.
-  const ClassMetrics* Find(scenarios::TerrainClass c) const;
+  const ClassMetrics* Find(triallog::TerrainClass c) const;
 };
 
 /// Metrics over the classes present in `m` (SPEC.md §10). Throws std::invalid_argument when
@@ -120,7 +120,7 @@ Metrics ComputeMetrics(const ConfusionMatrix& m);
 /// classes of Tables 7.14–7.16. The normalisation still uses every present column. Throws
 /// std::invalid_argument when the list is empty or names a class absent from `m`.
 Metrics ComputeMetrics(const ConfusionMatrix& m,
-                       std::span<const scenarios::TerrainClass> evaluated);
+                       std::span<const triallog::TerrainClass> evaluated);
 
 /// v rounded half away from zero to `decimals` decimal places (the tables' rounding): core's, so
 /// a binary value just below a printed half (0.885 stored as 0.88499999...) rounds up.

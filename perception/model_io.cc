@@ -23,8 +23,8 @@ namespace lagr::perception {
 
 using classifier_detail::Name;
 using core::Full;
-using scenarios::ClassName;
-using scenarios::TerrainClass;
+using triallog::ClassName;
+using triallog::TerrainClass;
 
 namespace {
 
@@ -136,10 +136,10 @@ class Reader {
   }
   TerrainClass Class(const YAML::Node& n, const std::string& key) const {
     const std::string s = Scalar(n, key);
-    const auto c = scenarios::ParseClass(s);
+    const auto c = triallog::ParseClass(s);
     if (!c)
       Fail(n, key,
-           "unknown class '" + s + "' (expected one of " + scenarios::AllClassNames() + ")");
+           "unknown class '" + s + "' (expected one of " + triallog::AllClassNames() + ")");
     return *c;
   }
   void Seq(const YAML::Node& n, const std::string& key) const {

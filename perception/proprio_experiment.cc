@@ -13,17 +13,17 @@
 
 namespace lagr::perception {
 
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 
 namespace {
 
-FeatureSet SetOf(const scenarios::ProprioPipelineSpec& p) {
+FeatureSet SetOf(const ProprioPipelineSpec& p) {
   const auto s = ParseFeatureSet(p.features);
   if (!s) throw std::invalid_argument("unknown feature set '" + p.features + "'; known: " + AllFeatureSetNames());
   return *s;
 }
 
-SensorCombination CombinationOf(const scenarios::ProprioPipelineSpec& p) {
+SensorCombination CombinationOf(const ProprioPipelineSpec& p) {
   const auto c = ParseSensorCombination(p.combination);
   if (!c) throw std::invalid_argument("unknown sensor combination '" + p.combination + "'");
   return *c;
@@ -32,7 +32,7 @@ SensorCombination CombinationOf(const scenarios::ProprioPipelineSpec& p) {
 }  // namespace
 
 LocaleData LoadLocale(const std::string& name, const std::string& role, const std::string& dir,
-                      const scenarios::ProprioPipelineSpec& pipeline, int threads) {
+                      const ProprioPipelineSpec& pipeline, int threads) {
   LocaleData d;
   d.name = name;
   d.role = role;
@@ -50,7 +50,7 @@ LocaleData LoadLocale(const std::string& name, const std::string& role, const st
   return d;
 }
 
-TrainOptions MakeTrainOptions(const scenarios::ClassifierSpec& c, uint64_t seed, double holdout_fraction,
+TrainOptions MakeTrainOptions(const ClassifierSpec& c, uint64_t seed, double holdout_fraction,
                               int threads) {
   TrainOptions o;
   const auto k = ParseNodeKernel(c.kernel);
@@ -162,7 +162,7 @@ std::vector<std::string> CommonSensors(const std::vector<const LocaleData*>& loc
   return out;
 }
 
-std::vector<RunSpec> SelectionRuns(const std::vector<std::string>& sensors, const scenarios::SelectionSpec& sel) {
+std::vector<RunSpec> SelectionRuns(const std::vector<std::string>& sensors, const SelectionSpec& sel) {
   std::vector<RunSpec> runs;
   for (double w : sel.window_s) {
     for (const auto& s : sensors) runs.push_back({{s}, w});
@@ -174,7 +174,7 @@ std::vector<RunSpec> SelectionRuns(const std::vector<std::string>& sensors, cons
 }
 
 SelectionResult RunSelection(const std::vector<const LocaleData*>& train, const LocaleData& validation,
-                             const scenarios::ExperimentSuite& suite, const RunProgress& progress, int threads) {
+                             const ExperimentSuite& suite, const RunProgress& progress, int threads) {
   if (train.empty()) throw std::invalid_argument("sensor selection: no train locale");
   std::vector<const LocaleData*> all = train;
   all.push_back(&validation);
@@ -259,7 +259,7 @@ std::string SelectionTableCsv(const SelectionResult& r) {
 }
 
 ProprioResult RunProprio(const std::vector<const LocaleData*>& train, const LocaleData& test, const RunSpec& spec,
-                         const scenarios::ExperimentSuite& suite) {
+                         const ExperimentSuite& suite) {
   ProprioResult r;
   const FeatureSet set = SetOf(suite.pipeline);
   const SensorCombination comb = CombinationOf(suite.pipeline);
@@ -296,14 +296,14 @@ std::string DataPointTableMarkdown(const std::vector<const LocaleData*>& locales
   o << "\n|---|";
   for (size_t i = 0; i < locales.size(); ++i) o << "---|";
   o << "\n";
-  std::vector<std::array<int64_t, scenarios::kNumClasses>> counts;
+  std::vector<std::array<int64_t, triallog::kNumClasses>> counts;
   for (const auto* l : locales) {
-    std::array<int64_t, scenarios::kNumClasses> c{};
+    std::array<int64_t, triallog::kNumClasses> c{};
     for (const auto& w : l->cache->Windows(window_s)->labelled) ++c[static_cast<int>(w.cls)];
     counts.push_back(c);
   }
-  for (int k = 0; k < scenarios::kNumClasses; ++k) {
-    o << "| " << scenarios::ClassName(static_cast<TerrainClass>(k)) << " |";
+  for (int k = 0; k < triallog::kNumClasses; ++k) {
+    o << "| " << triallog::ClassName(static_cast<TerrainClass>(k)) << " |";
     for (const auto& c : counts) o << " " << (c[k] ? std::to_string(c[k]) : std::string("NA")) << " |";
     o << "\n";
   }

@@ -29,14 +29,14 @@
 #include "perception/clock_sync.h"
 #include "perception/dataset.h"
 #include "perception/metrics.h"
-#include "scenarios/experiment_spec.h"
+#include "perception/experiment_suite.h"
 
 namespace lagr::perception {
 
 /// One locale's log, clocks and feature cache.
 struct LocaleData {
   std::string name;
-  std::string role;  ///< train, validation, test (scenarios/experiment_spec.h)
+  std::string role;  ///< train, validation, test (perception/experiment_suite.h)
   std::string dir;
   ClockEstimate clocks;
   std::shared_ptr<FeatureCache> cache;
@@ -45,11 +45,11 @@ struct LocaleData {
 /// Reads the TrialLog in `dir`, estimates its clocks from the mallet bangs and prepares its
 /// feature cache with the suite's pipeline settings. Throws TrialLogError for a bad log.
 LocaleData LoadLocale(const std::string& name, const std::string& role, const std::string& dir,
-                      const scenarios::ProprioPipelineSpec& pipeline, int threads = 0);
+                      const ProprioPipelineSpec& pipeline, int threads = 0);
 
 /// The classifier options of a suite: `holdout_fraction` > 0 overrides the folds (sensor
 /// selection). Throws std::invalid_argument for an unknown kernel.
-TrainOptions MakeTrainOptions(const scenarios::ClassifierSpec& c, uint64_t seed,
+TrainOptions MakeTrainOptions(const ClassifierSpec& c, uint64_t seed,
                               double holdout_fraction = 0, int threads = 1);
 
 /// One run: a sensor set and a window length.
@@ -65,7 +65,7 @@ struct RunResult {
   ConfusionMatrix confusion;  ///< evaluated locale's labelled windows (smoothed if asked)
   Metrics metrics;
   /// Training points per class after balancing, indexed by TerrainClass.
-  std::array<int64_t, scenarios::kNumClasses> train_counts{};
+  std::array<int64_t, triallog::kNumClasses> train_counts{};
   int64_t test_points = 0;
 };
 
@@ -92,7 +92,7 @@ std::vector<std::string> CommonSensors(const std::vector<const LocaleData*>& loc
 /// Every run of the selection: for each window length of `sel`, each single sensor, then each
 /// pair (i < j in sensor order) when max_sensors is 2. 19 sensors, 2 windows: 380 runs.
 std::vector<RunSpec> SelectionRuns(const std::vector<std::string>& sensors,
-                                   const scenarios::SelectionSpec& sel);
+                                   const SelectionSpec& sel);
 
 struct SelectionResult {
   std::vector<RunResult> runs;  ///< ranked: min of min descending, then the run order
@@ -108,7 +108,7 @@ struct SelectionResult {
 /// (the reference of the benchmark: its time x the number of runs is what a serial selection
 /// would take). Throws what the runs throw.
 SelectionResult RunSelection(const std::vector<const LocaleData*>& train, const LocaleData& validation,
-                             const scenarios::ExperimentSuite& suite, const RunProgress& progress = nullptr,
+                             const ExperimentSuite& suite, const RunProgress& progress = nullptr,
                              int threads = 0);
 
 /// The ranked table like Table 5.9: "| sensor signal | window length | min of min |", the
@@ -130,7 +130,7 @@ struct ProprioResult {
     int move_index = 0;
     bool constant_velocity = false;
     double t0_s = 0, t1_s = 0;
-    scenarios::TerrainClass raw{}, filtered{};
+    triallog::TerrainClass raw{}, filtered{};
   };
   std::vector<Prediction> path_predictions;
 };
@@ -138,7 +138,7 @@ struct ProprioResult {
 /// Trains on `train` with `spec`, tests on `test` (labelled windows, mode-filtered with the
 /// suite's width) and predicts every moving interval of the test trial.
 ProprioResult RunProprio(const std::vector<const LocaleData*>& train, const LocaleData& test,
-                         const RunSpec& spec, const scenarios::ExperimentSuite& suite);
+                         const RunSpec& spec, const ExperimentSuite& suite);
 
 /// Labelled-window counts per class and locale as Markdown (like Tables 5.6, 5.13).
 std::string DataPointTableMarkdown(const std::vector<const LocaleData*>& locales, double window_s);

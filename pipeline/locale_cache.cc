@@ -52,7 +52,7 @@ Loaded Load(const std::string& file) {
 
 std::string CacheKey(const std::string& scenario_file) { return Load(scenario_file).key; }
 
-ResolvedLocale ResolveLocale(const scenarios::SuiteLocale& loc, const std::string& cache_dir,
+ResolvedLocale ResolveLocale(const perception::SuiteLocale& loc, const std::string& cache_dir,
                              bool verbose, int threads) {
   ResolvedLocale r{loc.name, loc.role, "", false};
   if (!loc.log.empty()) {

@@ -1,5 +1,5 @@
 #pragma once
-// Resolves the locales of an experiment suite (scenarios/experiment_spec.h) to TrialLog
+// Resolves the locales of an experiment suite (perception/experiment_suite.h) to TrialLog
 // directories: a locale given by `log` is used as it is; one given by `scenario` is simulated on
 // demand into a cache folder and reused while the scenario, its sensor suite and the simulator
 // are unchanged.
@@ -10,7 +10,7 @@
 #include <functional>
 #include <string>
 
-#include "scenarios/experiment_spec.h"
+#include "perception/experiment_suite.h"
 
 namespace lagr::pipeline {
 
@@ -24,7 +24,7 @@ struct ResolvedLocale {
 /// The TrialLog of `loc`. Simulates into `cache_dir`/<key>/ when needed (atomically, so a killed
 /// run leaves no partial log). Throws std::runtime_error naming the locale for a missing log
 /// directory or a scenario that fails to load or simulate.
-ResolvedLocale ResolveLocale(const scenarios::SuiteLocale& loc, const std::string& cache_dir,
+ResolvedLocale ResolveLocale(const perception::SuiteLocale& loc, const std::string& cache_dir,
                              bool verbose = true, int threads = 0);
 
 /// The cache folder name of a scenario file (see above); throws like ResolveLocale.

@@ -6,8 +6,8 @@
 #include "core/atomic_file.h"
 #include "core/format.h"
 #include "report/confusion_figure.h"
-#include "scenarios/config_io.h"
-#include "scenarios/experiment_spec.h"
+#include "core/config_io.h"
+#include "perception/experiment_suite.h"
 
 namespace lagr::report {
 
@@ -57,7 +57,7 @@ void WriteRun(const fs::path& dir, const std::string& stem, const std::string& t
 }
 
 void WriteSelection(const fs::path& dir, const perception::SelectionResult& r,
-                    const scenarios::ExperimentSuite& suite,
+                    const perception::ExperimentSuite& suite,
                     const std::vector<const LocaleData*>& train, const LocaleData& val) {
   core::WriteFileAtomic(dir / "selection.csv", perception::SelectionTableCsv(r));
   std::ostringstream md;
@@ -96,7 +96,7 @@ perception::RunSpec ReadWinner(const std::string& selection_dir) {
   const fs::path p = fs::path(selection_dir) / "winner.yaml";
   if (!fs::exists(p))
     throw std::runtime_error(p.string() + ": not found (run lagrsim select-sensors first)");
-  const YAML::Node n = scenarios::LoadYamlFile(p.string());
+  const YAML::Node n = core::LoadYamlFile(p.string());
   perception::RunSpec s;
   try {
     for (const auto& x : n["sensors"]) s.sensors.push_back(x.as<std::string>());
@@ -110,7 +110,7 @@ perception::RunSpec ReadWinner(const std::string& selection_dir) {
 }
 
 std::string WriteProprio(const fs::path& dir, const perception::ProprioResult& r,
-                         const perception::RunSpec& spec, const scenarios::ExperimentSuite& suite,
+                         const perception::RunSpec& spec, const perception::ExperimentSuite& suite,
                          const std::vector<const LocaleData*>& train, const LocaleData& test) {
   std::string what = "(";
   what += spec.SensorLabel();

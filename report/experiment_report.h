@@ -19,7 +19,7 @@ void WriteRun(const std::filesystem::path& dir, const std::string& stem, const s
 /// selection.csv, selection.md, winner.* and baseline.* (WriteRun), winner.yaml (read by
 /// ReadWinner).
 void WriteSelection(const std::filesystem::path& dir, const perception::SelectionResult& r,
-                    const scenarios::ExperimentSuite& suite,
+                    const perception::ExperimentSuite& suite,
                     const std::vector<const perception::LocaleData*>& train,
                     const perception::LocaleData& validation);
 
@@ -30,7 +30,7 @@ perception::RunSpec ReadWinner(const std::string& selection_dir);
 /// The proprio experiment with `spec`: proprio.* and proprio_unfiltered.* (WriteRun), model.yaml,
 /// path_predictions.csv and report.md. Returns report.md's text.
 std::string WriteProprio(const std::filesystem::path& dir, const perception::ProprioResult& r,
-                         const perception::RunSpec& spec, const scenarios::ExperimentSuite& suite,
+                         const perception::RunSpec& spec, const perception::ExperimentSuite& suite,
                          const std::vector<const perception::LocaleData*>& train,
                          const perception::LocaleData& test);
 

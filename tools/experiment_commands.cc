@@ -9,7 +9,7 @@
 #include "core/progress.h"
 #include "perception/proprio_experiment.h"
 #include "report/experiment_report.h"
-#include "scenarios/experiment_spec.h"
+#include "perception/experiment_suite.h"
 #include "pipeline/locale_cache.h"
 
 namespace lagr::tools {
@@ -20,7 +20,7 @@ using perception::LocaleData;
 namespace {
 
 struct Loaded {
-  scenarios::ExperimentSuite suite;
+  perception::ExperimentSuite suite;
   std::vector<LocaleData> locales;  // the suite's train, validation and test locales
   std::vector<const LocaleData*> With(const std::string& role) const {
     std::vector<const LocaleData*> r;
@@ -30,7 +30,7 @@ struct Loaded {
   }
 };
 
-std::string CacheDir(const ExperimentArgs& a, const scenarios::ExperimentSuite& s) {
+std::string CacheDir(const ExperimentArgs& a, const perception::ExperimentSuite& s) {
   if (!a.cache_dir.empty()) return a.cache_dir;
   if (!s.cache_dir.empty()) return s.cache_dir;
   return (fs::absolute(a.out_dir).lexically_normal().parent_path() / "cache").string();
@@ -38,7 +38,7 @@ std::string CacheDir(const ExperimentArgs& a, const scenarios::ExperimentSuite& 
 
 Loaded LoadSuiteLocales(const ExperimentArgs& a, const std::vector<std::string>& roles) {
   Loaded l;
-  l.suite = scenarios::LoadExperimentSuite(a.suite_file);
+  l.suite = perception::LoadExperimentSuite(a.suite_file);
   const std::string cache = CacheDir(a, l.suite);
   for (const auto& loc : l.suite.locales) {
     if (std::find(roles.begin(), roles.end(), loc.role) == roles.end()) continue;

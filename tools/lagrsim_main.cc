@@ -22,7 +22,7 @@
 #include "core/atomic_file.h"
 #include "core/progress.h"
 
-#include "scenarios/experiment_spec.h"
+#include "perception/experiment_suite.h"
 #include "scenarios/scenario.h"
 #include "scenes/scene.h"
 #include "scenes/top_view.h"
@@ -36,10 +36,10 @@
 
 namespace {
 
-using lagr::scenarios::ConfigError;
+using lagr::core::ConfigError;
 
 // The one error boundary of the commands: runs `command` and maps an escaping exception
-// (scenarios::ConfigError, core::IoError, any std::exception) to its message on stderr and exit
+// (core::ConfigError, core::IoError, any std::exception) to its message on stderr and exit
 // code 1. With a `context` (the input file) the message reads "CONTEXT: error: MESSAGE".
 int Guarded(const std::function<int()>& command, const std::string& context = "") {
   try {
@@ -66,7 +66,7 @@ int Validate(const std::vector<std::string>& files, bool experiment) {
   for (const auto& f : files) {
     try {
       if (experiment)
-        lagr::scenarios::LoadExperimentSuite(f);
+        lagr::perception::LoadExperimentSuite(f);
       else
         lagr::scenarios::LoadScenario(f);
       std::cout << f << ": ok\n";
@@ -326,7 +326,7 @@ int main(int argc, char** argv) {
   if (*scene) return Scene(scene_file, scene_png, scene_seed);
   if (*validate) return Validate(validate_files, validate_experiment);
   if (*schema) {
-    std::cout << (schema_experiment ? lagr::scenarios::ExperimentSuiteReferenceMarkdown()
+    std::cout << (schema_experiment ? lagr::perception::ExperimentSuiteReferenceMarkdown()
                                     : lagr::scenarios::ScenarioReferenceMarkdown());
     return 0;
   }

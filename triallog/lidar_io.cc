@@ -237,7 +237,7 @@ void ReadLidarTruthPly(const std::string& path, std::vector<LidarPoint>* points)
   for (size_t i = 0; i < L.count; ++i) {
     LidarPoint& p = (*points)[i];
     const uint8_t c = Get<uint8_t>(L, i, "class");
-    if (c >= scenarios::kNumClasses)
+    if (c >= kNumClasses)
       Fail(path, 0,
            "vertex " + std::to_string(i) + ": class " + std::to_string(c) +
                " is not a terrain class (0-6)");

@@ -18,9 +18,9 @@ namespace lagr::triallog {
 namespace {
 
 namespace fs = std::filesystem;
-using scenarios::ConfigError;
-using scenarios::Diagnostic;
-using scenarios::FormatNumber;
+using core::ConfigError;
+using core::Diagnostic;
+using core::FormatNumber;
 
 std::string Join(const std::vector<std::string>& lines) {
   std::string s;
@@ -33,7 +33,7 @@ struct SensorsSection {
   std::vector<SensorInfo> sensors;
   template <class V>
   void Visit(V& v) {
-    v.Field("sensors", sensors, scenarios::Meta{"proprioceptive sensors", "", {}, true});
+    v.Field("sensors", sensors, core::Meta{"proprioceptive sensors", "", {}, true});
   }
 };
 struct ClocksFile {
@@ -41,9 +41,9 @@ struct ClocksFile {
   std::string robot_clock_board;
   template <class V>
   void Visit(V& v) {
-    v.Field("boards", boards, scenarios::Meta{"acquisition boards", "", {}, true});
+    v.Field("boards", boards, core::Meta{"acquisition boards", "", {}, true});
     v.Field("robot_clock_board", robot_clock_board,
-            scenarios::Meta{"the board that runs on the robot's clock (optional)", "", {}, false});
+            core::Meta{"the board that runs on the robot's clock (optional)", "", {}, false});
     std::string names;
     bool listed = false;
     for (const BoardInfo& b : boards) {
@@ -63,7 +63,7 @@ bool ReadYaml(const std::string& path, T& obj, std::vector<std::string>& errors,
               const char* only_key = nullptr) {
   YAML::Node root;
   try {
-    root = scenarios::LoadYamlFile(path);
+    root = core::LoadYamlFile(path);
   } catch (const ConfigError& e) {
     errors.push_back(e.what());
     return false;
@@ -84,9 +84,9 @@ bool ReadYaml(const std::string& path, T& obj, std::vector<std::string>& errors,
     if (!found) return false;
     root = sub;
   }
-  scenarios::YamlReader reader(path);
+  core::YamlReader reader(path);
   reader.ReadRoot(root, obj);
-  for (const Diagnostic& d : scenarios::SortedByPosition(reader.diagnostics()))
+  for (const Diagnostic& d : core::SortedByPosition(reader.diagnostics()))
     errors.push_back(d.ToString());
   return reader.diagnostics().empty();
 }
@@ -94,7 +94,7 @@ bool ReadYaml(const std::string& path, T& obj, std::vector<std::string>& errors,
 // Line:col of the n-th entry of a top-level list `key` in a YAML file, for messages about it.
 std::string EntryPosition(const std::string& path, const char* key, size_t n) {
   try {
-    const YAML::Node root = scenarios::LoadYamlFile(path);
+    const YAML::Node root = core::LoadYamlFile(path);
     const YAML::Node list = root[key];
     if (list && list.IsSequence() && n < list.size()) {
       const YAML::Mark m = list[n].Mark();

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "triallog/trial_log.h"
-#include "scenarios/config_io.h"
+#include "core/config_io.h"
 
 namespace lagr::triallog {
 
@@ -38,9 +38,9 @@ struct SensorInfo {
 
   template <class V>
   void Visit(V& v) {
-    using scenarios::Meta;
-    using scenarios::Positive;
-    const scenarios::Range any{};
+    using core::Meta;
+    using core::Positive;
+    const core::Range any{};
     v.Field("name", name, Meta{"signal name", "", any, true});
     v.Field("type", type, Meta{"sensor model", "", any, true});
     v.Field("medium", medium, Meta{"air or solid", "", any, true});
@@ -71,11 +71,11 @@ struct BoardInfo {
 
   template <class V>
   void Visit(V& v) {
-    using scenarios::Meta;
+    using core::Meta;
     v.Field("name", name, Meta{"board name", "", {}, true});
-    v.Field("rate_hz", rate_hz, Meta{"nominal sample rate", "Hz", scenarios::Positive(), true});
+    v.Field("rate_hz", rate_hz, Meta{"nominal sample rate", "Hz", core::Positive(), true});
     v.Field("signals", signals, Meta{"signals it digitises", "", {}, true});
-    v.Field("bits", bits, Meta{"ADC resolution (optional)", "", scenarios::Between(0, 64), false});
+    v.Field("bits", bits, Meta{"ADC resolution (optional)", "", core::Between(0, 64), false});
   }
 };
 
@@ -96,11 +96,11 @@ struct BoardClock {
 
   template <class V>
   void Visit(V& v) {
-    using scenarios::Meta;
+    using core::Meta;
     v.Field("name", name, Meta{"board name", "", {}, true});
     v.Field("clock_offset_s", clock_offset_s, Meta{"board time at robot time 0", "s", {}, true});
     v.Field("clock_drift_ppm", clock_drift_ppm,
-            Meta{"clock rate error", "ppm", scenarios::Between(-1e5, 1e5), true});
+            Meta{"clock rate error", "ppm", core::Between(-1e5, 1e5), true});
   }
 };
 
@@ -156,7 +156,7 @@ struct TrueClocks {
 
   template <class V>
   void Visit(V& v) {
-    v.Field("boards", boards, scenarios::Meta{"board clocks", "", {}, true});
+    v.Field("boards", boards, core::Meta{"board clocks", "", {}, true});
   }
 };
 

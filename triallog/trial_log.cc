@@ -171,8 +171,8 @@ TrialLog ReadTrialLog(const std::string& dir) {
   const std::string lp = dir + "/labels/intervals.csv";
   ReadCsv(lp, "t_start,t_end,class", [&](const std::vector<std::string>& f, int n) {
     const double t0 = Num(lp, n, "t_start", f[0]), t1 = Num(lp, n, "t_end", f[1]);
-    const auto cls = scenarios::ParseClass(f[2]);
-    if (!cls) Fail(lp, n, "unknown class '" + f[2] + "' (expected one of: " + scenarios::AllClassNames() + ")");
+    const auto cls = ParseClass(f[2]);
+    if (!cls) Fail(lp, n, "unknown class '" + f[2] + "' (expected one of: " + AllClassNames() + ")");
     if (!(t0 < t1)) Fail(lp, n, "t_start must be < t_end");
     if (t0 < log.pose.front().t - 1e-9 || t1 > log.duration_s + 1e-9)
       Fail(lp, n, "interval [" + f[0] + ", " + f[1] + "] lies outside the recording [" +

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "scenarios/terrain_class.h"
+#include "triallog/terrain_class.h"
 
 namespace lagr::triallog {
 
@@ -38,7 +38,7 @@ struct MovingInterval {
 };
 struct TimeLabel {
   double t_start, t_end;
-  scenarios::TerrainClass cls;
+  TerrainClass cls;
 };
 
 /// One stop's exteroceptive products (trial.yaml `extero:`, version 2). Files are relative to

@@ -8,14 +8,13 @@
 #include <stdexcept>
 
 #include "core/format.h"
-#include "scenarios/config_io.h"
 #include "triallog/lidar_ply.h"
 
 namespace lagr::triallog {
 namespace fs = std::filesystem;
 namespace {
 
-using scenarios::FormatNumber;
+using core::FormatNumber;
 
 std::string F9(double v) { return core::Fixed(v, 9); }
 
@@ -210,7 +209,7 @@ void TrialLogWriter::WriteLabels(const std::vector<TimeLabel>& labels) {
   std::string o = "t_start,t_end,class\n";
   for (const TimeLabel& l : labels)
     o += core::Fixed(l.t_start, 3) + "," + core::Fixed(l.t_end, 3) + "," +
-         std::string(scenarios::ClassName(l.cls)) + "\n";
+         std::string(ClassName(l.cls)) + "\n";
   WriteFile("labels/intervals.csv", o);
 }
 

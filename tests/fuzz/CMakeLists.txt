@@ -27,6 +27,9 @@ if(LAGR_FUZZ)
   set(lagr_fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
   file(GLOB lagr_scenarios_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.cc)
+  # The strict reader (core/) and the terrain classes (triallog/) it reads are instrumented too.
+  list(APPEND lagr_scenarios_sources ${PROJECT_SOURCE_DIR}/core/config_io.cc
+       ${PROJECT_SOURCE_DIR}/core/format.cc ${PROJECT_SOURCE_DIR}/triallog/terrain_class.cc)
   add_library(lagr_scenarios_fuzz STATIC ${lagr_scenarios_sources})
   lagr_target_defaults(lagr_scenarios_fuzz)
   target_compile_options(lagr_scenarios_fuzz PRIVATE ${lagr_fuzz_flags})

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The folder boundaries of DESIGN.md that a grep can check. Usage: check_boundary.sh SOURCE_DIR
 # PERCEPTION_BINARY. Fails (exit 1), listing every violation, when
-#  1. a perception/ source includes a header of ours outside core/, triallog/ and perception/,
-#     or a MuJoCo, Embree or OSMesa header, or the perception binary links those libraries.
-#     Allowed until they move (DESIGN.md): scenarios/terrain_class.h and scenarios/config_io.h
-#     (the class names and the strict config reader, bound for core/) and
-#     scenarios/experiment_spec.h (the experiment-suite language, bound for perception/);
+#  1. a perception/ source includes a header of ours outside core/, triallog/ and perception/
+#     (the simulator's configuration language in scenarios/ included: the strict config reader
+#     is core/config_io.h, the terrain classes triallog/terrain_class.h, the experiment-suite
+#     language perception/experiment_suite.h), or a MuJoCo, Embree or OSMesa header, or the
+#     perception binary links those libraries;
 #  2. a source outside triallog/ handles TrialLog files itself: libsndfile (the WAVs), a PLY
 #     header (the lidar clouds), or a YAML load of trial.yaml (the reader is triallog/);
 #  3. core/ depends on another folder of ours (tests/core/check_core_deps.sh).
@@ -19,7 +19,7 @@ violation() { echo "boundary: $1"; echo "$2" | sed 's/^/  /'; fail=1; }
 
 mapfile -t perception < <(find "$src/perception" -name '*.h' -o -name '*.cc' | LC_ALL=C sort)
 [ "${#perception[@]}" -gt 0 ] || { echo "boundary: no perception/ sources under $src"; exit 1; }
-allowed='core/|triallog/|perception/|scenarios/(terrain_class|config_io|experiment_spec)\.h"'
+allowed='core/|triallog/|perception/'
 bad=$(grep -HnE '#include *"' "${perception[@]}" | grep -vE "#include *\"($allowed)" || true)
 [ -z "$bad" ] || violation "perception/ includes a folder other than core/, triallog/, perception/:" "$bad"
 bad=$(grep -HnE '#include *[<"](mujoco/|embree3/|GL/)' "${perception[@]}" || true)

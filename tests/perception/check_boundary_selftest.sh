@@ -33,6 +33,12 @@ fresh
 echo '#include "scenarios/scenario.h"' >> "$work/t/perception/dataset.h"
 expect_fail "the simulator's scenario in perception/" "includes a folder other than"
 fresh
+echo '#include "scenarios/config_io.h"' >> "$work/t/perception/clock_sync.cc"
+expect_fail "the simulator's config header in perception/" "includes a folder other than"
+fresh
+echo '#include "scenarios/terrain_class.h"' >> "$work/t/perception/metrics.h"
+expect_fail "the simulator's class aliases in perception/" "includes a folder other than"
+fresh
 echo '#include <sndfile.h>' >> "$work/t/tools/signal_table.cc"
 expect_fail "libsndfile in tools/" "libsndfile outside triallog/"
 fresh

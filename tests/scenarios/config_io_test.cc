@@ -1,5 +1,5 @@
 // Tests of the Visit() reflection: YAML reading with diagnostics, writing, and the schema table.
-#include "scenarios/config_io.h"
+#include "core/config_io.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -4,13 +4,17 @@
 // A locale is named either by a scenario file (simulated on demand by the command line and cached
 // by scenario and seed) or by an existing TrialLog directory, real or simulated.
 //
-// Paths in a suite file are relative to the file's folder.
+// Paths in a suite file are relative to the file's folder. The language of perception's
+// experiments (DESIGN.md perception/), read through the strict reader of core/config_io.h; the
+// feature-set, combination and kernel names are checked by perception's own parsers.
 #include <string>
 #include <vector>
 
-#include "scenarios/config_io.h"
+#include "core/config_io.h"
+#include "perception/classifier.h"
+#include "perception/features.h"
 
-namespace lagr::scenarios {
+namespace lagr::perception {
 
 /// `p` relative to `base` unless absolute, normalised.
 std::string ResolveRelative(const std::string& base, const std::string& p);
@@ -56,13 +60,15 @@ struct ClassifierSpec {
   void Visit(V& v) {
     v.Field("kernel", kernel, {"binary classifier of each DAG node: rbf, linear or knn"});
     v.Field("folds", folds,
-            {"cross-validation folds of each node's grid search; 0 = holdout", "", Between(0, 20)});
+            {"cross-validation folds of each node's grid search; 0 = holdout", "",
+             core::Between(0, 20)});
     v.Field("holdout_fraction", holdout_fraction,
-            {"fraction held out to score the grid when folds = 0", "", Between(0.05, 0.95)});
-    v.Field("log2_c", log2_c, {"grid of log2(C)", "", Between(-20, 20)});
-    v.Field("log2_gamma", log2_gamma, {"grid of log2(gamma) on whitened data", "", Between(-20, 20)});
-    v.Field("knn_k", knn_k, {"neighbours of the k-NN baseline", "", Between(1, 1000)});
-    v.Require(kernel == "rbf" || kernel == "linear" || kernel == "knn", "kernel",
+            {"fraction held out to score the grid when folds = 0", "", core::Between(0.05, 0.95)});
+    v.Field("log2_c", log2_c, {"grid of log2(C)", "", core::Between(-20, 20)});
+    v.Field("log2_gamma", log2_gamma,
+            {"grid of log2(gamma) on whitened data", "", core::Between(-20, 20)});
+    v.Field("knn_k", knn_k, {"neighbours of the k-NN baseline", "", core::Between(1, 1000)});
+    v.Require(ParseNodeKernel(kernel).has_value(), "kernel",
               "must be rbf, linear or knn; got '" + kernel + "'");
     v.Require(folds != 1, "folds", "must be 0 (holdout) or at least 2");
     v.Require(!log2_c.empty(), "log2_c", "must list at least one value");
@@ -80,14 +86,14 @@ struct ProprioPipelineSpec {
   template <class V>
   void Visit(V& v) {
     v.Field("features", features, {"feature set: gianna, shape, gianna+shape, raw400 or logbins"});
-    v.Field("combination", combination, {"how two sensors' vectors combine: concatenate, average or double-data"});
-    v.Field("overlap", overlap, {"overlap of consecutive windows", "", Between(0, 0.95)});
+    v.Field("combination", combination,
+            {"how two sensors' vectors combine: concatenate, average or double-data"});
+    v.Field("overlap", overlap, {"overlap of consecutive windows", "", core::Between(0, 0.95)});
     v.Field("subtract_mean", subtract_mean, {"remove each window's mean before scaling"});
-    v.Require(features == "gianna" || features == "shape" || features == "gianna+shape" ||
-                  features == "raw400" || features == "logbins",
-              "features", "must be gianna, shape, gianna+shape, raw400 or logbins; got '" + features + "'");
-    v.Require(combination == "concatenate" || combination == "average" || combination == "double-data",
-              "combination", "must be concatenate, average or double-data; got '" + combination + "'");
+    v.Require(ParseFeatureSet(features).has_value(), "features",
+              "must be gianna, shape, gianna+shape, raw400 or logbins; got '" + features + "'");
+    v.Require(ParseSensorCombination(combination).has_value(), "combination",
+              "must be concatenate, average or double-data; got '" + combination + "'");
   }
 };
 
@@ -104,12 +110,14 @@ struct SelectionSpec {
   double holdout_fraction = 0.5;
   template <class V>
   void Visit(V& v) {
-    v.Field("window_s", window_s, {"window lengths tried", "s", Between(0.01, 10)});
-    v.Field("max_sensors", max_sensors, {"largest sensor set tried (1 or 2)", "", Between(1, 2)});
+    v.Field("window_s", window_s, {"window lengths tried", "s", core::Between(0.01, 10)});
+    v.Field("max_sensors", max_sensors,
+            {"largest sensor set tried (1 or 2)", "", core::Between(1, 2)});
     v.Field("baseline", baseline, {"single sensor reported as the benchmark row (empty: none)"});
-    v.Field("top", top, {"rows of the ranked table", "", Between(1, 10000)});
+    v.Field("top", top, {"rows of the ranked table", "", core::Between(1, 10000)});
     v.Field("holdout_fraction", holdout_fraction,
-            {"fraction of the training data each run's grid search holds out", "", Between(0.05, 0.95)});
+            {"fraction of the training data each run's grid search holds out", "",
+             core::Between(0.05, 0.95)});
     v.Require(!window_s.empty(), "window_s", "must list at least one window length");
   }
 };
@@ -125,8 +133,9 @@ struct ProprioExperimentSpec {
   template <class V>
   void Visit(V& v) {
     v.Field("sensors", sensors, {"sensors of the experiment; empty = a selection's winner"});
-    v.Field("window_s", window_s, {"window length", "s", Between(0.01, 10)});
-    v.Field("mode_filter", mode_filter, {"width of the mode filter (1 = off)", "", Between(1, 99)});
+    v.Field("window_s", window_s, {"window length", "s", core::Between(0.01, 10)});
+    v.Field("mode_filter", mode_filter,
+            {"width of the mode filter (1 = off)", "", core::Between(1, 99)});
     v.Require(mode_filter % 2 == 1, "mode_filter", "must be odd");
   }
 };
@@ -191,4 +200,4 @@ ExperimentSuite LoadExperimentSuite(const std::string& path);
 /// Markdown reference of every experiment-suite key.
 std::string ExperimentSuiteReferenceMarkdown();
 
-}  // namespace lagr::scenarios
+}  // namespace lagr::perception

@@ -1,4 +1,4 @@
-// Experiment suites (scenarios/experiment_spec.h): the bundled thesis suite, path resolution,
+// Experiment suites (perception/experiment_suite.h): the bundled thesis suite, path resolution,
 // and the bad-suite corpus tests/data/bad_experiments/ (NAME.yaml with its exact diagnostic in
 // NAME.expected, {FILE} standing for the file's path).
 #include <gtest/gtest.h>
@@ -8,13 +8,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "scenarios/experiment_spec.h"
+#include "perception/experiment_suite.h"
 
-namespace lagr::scenarios {
+namespace lagr::perception {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kBadDir = fs::path(LAGR_TEST_DATA_DIR) / "bad_experiments";
+const fs::path kBadDir = fs::path(LAGR_TEST_DATA) / "bad_experiments";
 
 std::string ReadText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -24,7 +24,8 @@ std::string ReadText(const fs::path& p) {
 }
 
 TEST(ExperimentSuite, ThesisSuiteHasTheThesisRoles) {
-  const auto s = LoadExperimentSuite(std::string(LAGR_SOURCE_DIR) + "/scenarios/experiments/thesis.yaml");
+  const auto s =
+      LoadExperimentSuite(std::string(LAGR_SOURCE_DIR) + "/scenarios/experiments/thesis.yaml");
   EXPECT_EQ(s.name, "thesis");
   std::vector<std::string> train;
   for (const auto* l : s.WithRole("train")) train.push_back(l->name);
@@ -44,7 +45,7 @@ TEST(ExperimentSuite, ThesisSuiteHasTheThesisRoles) {
 TEST(ExperimentSuite, DefaultsRoundTripThroughYaml) {
   ExperimentSuite s;
   s.name = "x";
-  const std::string yaml = ToYaml(s);
+  const std::string yaml = core::ToYaml(s);
   EXPECT_NE(yaml.find("holdout_fraction: 0.5"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("mode_filter: 5"), std::string::npos) << yaml;
 }
@@ -70,7 +71,7 @@ TEST_P(BadExperimentTest, ProducesExpectedDiagnostic) {
   std::string got;
   try {
     LoadExperimentSuite(yaml.string());
-  } catch (const ConfigError& e) {
+  } catch (const core::ConfigError& e) {
     got = e.what();
     for (const auto& d : e.diagnostics()) EXPECT_GT(d.line, 0) << d.ToString();
   }
@@ -81,4 +82,4 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadExperimentTest, ::testing::ValuesIn(BadCases
                          [](const auto& info) { return info.param; });
 
 }  // namespace
-}  // namespace lagr::scenarios
+}  // namespace lagr::perception

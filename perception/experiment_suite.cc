@@ -1,8 +1,8 @@
-#include "scenarios/experiment_spec.h"
+#include "perception/experiment_suite.h"
 
 #include <filesystem>
 
-namespace lagr::scenarios {
+namespace lagr::perception {
 
 std::string ResolveRelative(const std::string& base, const std::string& p) {
   if (p.empty()) return p;
@@ -20,7 +20,7 @@ ExperimentSuite LoadExperimentSuite(const std::string& path) {
   ExperimentSuite s;
   s.base_dir = std::filesystem::path(path).parent_path().string();
   if (s.base_dir.empty()) s.base_dir = ".";
-  LoadConfigFile(path, s);
+  core::LoadConfigFile(path, s);
   for (auto& l : s.locales) {
     l.scenario = ResolveRelative(s.base_dir, l.scenario);
     l.log = ResolveRelative(s.base_dir, l.log);
@@ -31,8 +31,8 @@ ExperimentSuite LoadExperimentSuite(const std::string& path) {
 
 std::string ExperimentSuiteReferenceMarkdown() {
   ExperimentSuite s;
-  SchemaWriter w;
+  core::SchemaWriter w;
   return w.Document(s);
 }
 
-}  // namespace lagr::scenarios
+}  // namespace lagr::perception

@@ -1,4 +1,4 @@
-#include "scenarios/config_io.h"
+#include "core/config_io.h"
 
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace lagr::scenarios {
+namespace lagr::core {
 namespace {
 
 std::string JoinDiagnostics(const std::vector<Diagnostic>& d) {
@@ -73,13 +73,6 @@ std::string Diagnostic::ToString() const {
 
 ConfigError::ConfigError(std::vector<Diagnostic> diagnostics)
     : std::runtime_error(JoinDiagnostics(diagnostics)), diagnostics_(std::move(diagnostics)) {}
-
-std::string FormatNumber(double v) {
-  std::ostringstream s;
-  s.precision(15);
-  s << v;
-  return s.str();
-}
 
 bool Range::Contains(double x) const {
   if (lo_open ? !(x > lo) : !(x >= lo)) return false;
@@ -301,21 +294,6 @@ void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, std::st
   v = n.Scalar();
 }
 
-void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, TerrainClass& v,
-                           const Meta&) {
-  if (!n.IsScalar()) {
-    Fail(n, path, "expected a terrain class name, got " + Describe(n));
-    return;
-  }
-  auto c = ParseClass(n.Scalar());
-  if (!c) {
-    Fail(n, path,
-          "unknown terrain class '" + n.Scalar() + "' (expected one of: " + AllClassNames() + ")");
-    return;
-  }
-  v = *c;
-}
-
 void YamlWriter::Write(double v) {
   std::ostringstream s;
   s.precision(17);
@@ -338,7 +316,9 @@ void SchemaWriter::Add(const std::string& path, const char* type, const std::str
   rows_.push_back("| `" + path + "` | " + type + " | " + (m.required ? "(required)" : def) +
                   " | " + m.unit + " | " + m.range.Describe() + " | " + doc + " |");
 }
-void SchemaWriter::Row(const std::string& p, double& v, const Meta& m) { Add(p, "number", Num(v), m); }
+void SchemaWriter::Row(const std::string& p, double& v, const Meta& m) {
+  Add(p, "number", Num(v), m);
+}
 void SchemaWriter::Row(const std::string& p, int& v, const Meta& m) {
   Add(p, "integer", std::to_string(v), m);
 }
@@ -351,10 +331,6 @@ void SchemaWriter::Row(const std::string& p, bool& v, const Meta& m) {
 void SchemaWriter::Row(const std::string& p, std::string& v, const Meta& m) {
   Add(p, "string", "\"" + v + "\"", m);
 }
-void SchemaWriter::Row(const std::string& p, TerrainClass& v, const Meta& m) {
-  Add(p, "class", std::string(ClassName(v)), m);
-}
-
 std::vector<Diagnostic> SortedByPosition(std::vector<Diagnostic> d) {
   std::stable_sort(d.begin(), d.end(), [](const Diagnostic& a, const Diagnostic& b) {
     const int la = a.line > 0 ? a.line : 1 << 30, lb = b.line > 0 ? b.line : 1 << 30;
@@ -428,4 +404,4 @@ YAML::Node LoadYamlFile(const std::string& path) {
   return root;
 }
 
-}  // namespace lagr::scenarios
+}  // namespace lagr::core

@@ -1,6 +1,6 @@
-#include "scenarios/terrain_class.h"
+#include "triallog/terrain_class.h"
 
-namespace lagr::scenarios {
+namespace lagr::triallog {
 namespace {
 constexpr std::array<std::string_view, kNumClasses> kNames = {
     "grass", "grass-leaves", "pavement", "vegSoft", "bramble", "bush", "treeBig"};
@@ -47,4 +47,4 @@ std::optional<TerrainClass> ClassOfColorBgr(const std::array<uint8_t, 3>& bgr) {
   return std::nullopt;
 }
 
-}  // namespace lagr::scenarios
+}  // namespace lagr::triallog
