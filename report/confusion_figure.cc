@@ -13,9 +13,9 @@ namespace lagr::report {
 namespace {
 
 using perception::ConfusionMatrix;
-using scenarios::kAllClasses;
-using scenarios::kNumClasses;
-using scenarios::TerrainClass;
+using triallog::kAllClasses;
+using triallog::kNumClasses;
+using triallog::TerrainClass;
 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 const cv::Scalar kPaper(255, 255, 255), kInk(30, 30, 30), kMuted(110, 110, 110),
@@ -65,7 +65,7 @@ cv::Mat RenderConfusion(const ConfusionMatrix& m, const std::string& title, cv::
   std::vector<std::string> names;
   int name_w = 0;
   for (TerrainClass c : kAllClasses) {
-    names.emplace_back(scenarios::ClassName(c));
+    names.emplace_back(triallog::ClassName(c));
     name_w = std::max(name_w, TextSize(names.back(), kNameScale).width);
   }
   const int cw = std::max(96, name_w + 16);  // cell width

@@ -20,10 +20,10 @@ namespace {
 
 std::string TrainCounts(const perception::RunResult& r) {
   std::string s;
-  for (int k = 0; k < scenarios::kNumClasses; ++k)
+  for (int k = 0; k < triallog::kNumClasses; ++k)
     if (r.train_counts[k]) {
       if (!s.empty()) s += ", ";
-      s += scenarios::ClassName(static_cast<scenarios::TerrainClass>(k));
+      s += triallog::ClassName(static_cast<triallog::TerrainClass>(k));
       s += " ";
       s += std::to_string(r.train_counts[k]);
     }
@@ -128,8 +128,8 @@ std::string WriteProprio(const fs::path& dir, const perception::ProprioResult& r
   pc << "move,constant_velocity,t0,t1,predicted,filtered\n";
   for (const auto& p : r.path_predictions)
     pc << p.move_index << "," << (p.constant_velocity ? 1 : 0) << "," << Fixed(p.t0_s, 4) << ","
-       << Fixed(p.t1_s, 4) << "," << scenarios::ClassName(p.raw) << ","
-       << scenarios::ClassName(p.filtered) << "\n";
+       << Fixed(p.t1_s, 4) << "," << triallog::ClassName(p.raw) << ","
+       << triallog::ClassName(p.filtered) << "\n";
   core::WriteFileAtomic(dir / "path_predictions.csv", pc.str());
   std::ostringstream md;
   md << "# Proprio experiment (" << suite.name << ")\n\nTrained on " << LocaleNames(train)

@@ -18,7 +18,7 @@ namespace lagr::report {
 
 namespace {
 
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 
 struct StopFiles {
   std::string image, mask;
@@ -53,18 +53,18 @@ cv::Mat ReadPng(const std::string& path) {
 
 // Painted class of each mask pixel: class index, kNumClasses for "no class".
 cv::Mat MaskClasses(const cv::Mat& mask, const std::string& path) {
-  cv::Mat idx(mask.size(), CV_8U, cv::Scalar(scenarios::kNumClasses));
-  std::array<cv::Vec3b, scenarios::kNumClasses> col;
-  for (int k = 0; k < scenarios::kNumClasses; ++k) {
-    const auto c = scenarios::ClassColorBgr(static_cast<TerrainClass>(k));
+  cv::Mat idx(mask.size(), CV_8U, cv::Scalar(triallog::kNumClasses));
+  std::array<cv::Vec3b, triallog::kNumClasses> col;
+  for (int k = 0; k < triallog::kNumClasses; ++k) {
+    const auto c = triallog::ClassColorBgr(static_cast<TerrainClass>(k));
     col[k] = cv::Vec3b(c[0], c[1], c[2]);
   }
   for (int y = 0; y < mask.rows; ++y)
     for (int x = 0; x < mask.cols; ++x) {
       const cv::Vec3b p = mask.at<cv::Vec3b>(y, x);
       int k = 0;
-      while (k < scenarios::kNumClasses && col[k] != p) ++k;
-      if (k == scenarios::kNumClasses && p != cv::Vec3b(0, 0, 0))
+      while (k < triallog::kNumClasses && col[k] != p) ++k;
+      if (k == triallog::kNumClasses && p != cv::Vec3b(0, 0, 0))
         throw std::runtime_error(path + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) +
                                  ") has a colour that is no class colour");
       idx.at<uint8_t>(y, x) = static_cast<uint8_t>(k);
@@ -117,7 +117,7 @@ cv::Mat DrawProjection(const std::string& dir, int stop, const ProjectionOptions
     if (q.x < 0 || q.y < 0 || q.x >= img.cols || q.y >= img.rows) continue;
     cv::Scalar c;
     if (opt.colour == PointColour::kClass) {
-      const auto k = scenarios::ClassColorBgr(static_cast<TerrainClass>(truth[i].cls));
+      const auto k = triallog::ClassColorBgr(static_cast<TerrainClass>(truth[i].cls));
       c = opt.on_mask ? cv::Scalar(255 - k[0], 255 - k[1], 255 - k[2]) : cv::Scalar(k[0], k[1], k[2]);
     } else {
       const int b = std::clamp(static_cast<int>(255 * p.pts[i].range / opt.max_range_m), 0, 255);
@@ -168,7 +168,7 @@ ProjectionCheck CheckProjection(const std::string& dir, int stop, const std::str
     const int actual = static_cast<int>(truth[i].cls);
     ++r.confusion[actual][painted];
     if (painted == actual) ++r.agree;
-    if (painted == scenarios::kNumClasses) ++r.on_no_class;
+    if (painted == triallog::kNumClasses) ++r.on_no_class;
   }
   return r;
 }

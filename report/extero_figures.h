@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "scenarios/terrain_class.h"
+#include "triallog/terrain_class.h"
 
 namespace lagr::report {
 
@@ -40,7 +40,7 @@ struct ProjectionCheck {
   int64_t agree = 0;          ///< checked points whose pixel shows their true class
   int64_t on_no_class = 0;    ///< checked points on a pixel of no class (sky colour)
   /// confusion[true class][painted class], painted index kNumClasses = no class.
-  std::array<std::array<int64_t, scenarios::kNumClasses + 1>, scenarios::kNumClasses> confusion{};
+  std::array<std::array<int64_t, triallog::kNumClasses + 1>, triallog::kNumClasses> confusion{};
   double Fraction() const { return checked ? static_cast<double>(agree) / checked : 0.0; }
 };
 

@@ -26,7 +26,7 @@ namespace lagr::report {
 namespace {
 
 namespace fs = std::filesystem;
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 
 [[noreturn]] void Fail(const std::string& msg) { throw std::runtime_error(msg); }
 
@@ -112,9 +112,9 @@ ClassSpectrogram ComputeClassSpectrogram(const std::vector<std::string>& log_dir
   ClassSpectrogram out;
   out.signal = signal;
   out.num_logs = static_cast<int>(log_dirs.size());
-  std::array<std::vector<float>, scenarios::kNumClasses> columns;
-  std::array<ClassSegment, scenarios::kNumClasses> seg;
-  std::array<int, scenarios::kNumClasses> labelled{};
+  std::array<std::vector<float>, triallog::kNumClasses> columns;
+  std::array<ClassSegment, triallog::kNumClasses> seg;
+  std::array<int, triallog::kNumClasses> labelled{};
   std::unique_ptr<Stft> stft;
   std::string first_dir;
   int rows = 0;
@@ -169,7 +169,7 @@ ClassSpectrogram ComputeClassSpectrogram(const std::vector<std::string>& log_dir
     }
   }
   int total = 0;
-  for (TerrainClass cls : scenarios::kAllClasses) {
+  for (TerrainClass cls : triallog::kAllClasses) {
     const int c = static_cast<int>(cls);
     if (seg[c].num_cols == 0) {
       if (labelled[c] > 0) out.classes_without_windows.push_back(cls);

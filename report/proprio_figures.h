@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "scenarios/terrain_class.h"
+#include "triallog/terrain_class.h"
 
 namespace lagr::report {
 
@@ -26,7 +26,7 @@ struct SpectrogramOptions {
 
 /// The labelled sequences of one terrain class, concatenated.
 struct ClassSegment {
-  scenarios::TerrainClass cls{};
+  triallog::TerrainClass cls{};
   int first_col = 0;               ///< first column of ClassSpectrogram::percent
   int num_cols = 0;                ///< number of windows
   int num_sequences = 0;           ///< labelled sequences that gave at least one window
@@ -48,8 +48,8 @@ struct ClassSpectrogram {
   /// a column sums to <= 100 (100 when fmax_hz is the Nyquist frequency). Zero for silence.
   cv::Mat percent;
   std::vector<ClassSegment>
-      classes;  ///< in scenarios::kAllClasses order; only classes with windows
-  std::vector<scenarios::TerrainClass> classes_without_windows;  ///< labelled, all too short
+      classes;  ///< in triallog::kAllClasses order; only classes with windows
+  std::vector<triallog::TerrainClass> classes_without_windows;  ///< labelled, all too short
   std::vector<std::string> locales;  ///< locale ids of the logs, first occurrence order
   int logs_with_true_clocks = 0;     ///< logs whose truth/clocks.yaml mapped robot time
   int num_logs = 0;

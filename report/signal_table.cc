@@ -77,7 +77,7 @@ std::string SignalTable(const std::vector<std::string>& logs, const std::string&
   for (const auto& [key, a] : acc) {
     std::snprintf(
         buf, sizeof(buf), "| %s | %s | %zu | %.2f | %.2f | %.0f | %.0f |\n",
-        std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(key.first))).c_str(),
+        std::string(triallog::ClassName(static_cast<triallog::TerrainClass>(key.first))).c_str(),
         key.second.c_str(), a.logrms.size(), MeanOf(a.logrms), StdOf(a.logrms), MeanOf(a.centroid),
         StdOf(a.centroid));
     s += buf;
@@ -95,8 +95,8 @@ std::string SignalTable(const std::vector<std::string>& logs, const std::string&
       };
       std::snprintf(
           buf, sizeof(buf), "| %s | %s | %.2f | %.2f |\n",
-          std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(a->first))).c_str(),
-          std::string(scenarios::ClassName(static_cast<scenarios::TerrainClass>(b->first))).c_str(),
+          std::string(triallog::ClassName(static_cast<triallog::TerrainClass>(a->first))).c_str(),
+          std::string(triallog::ClassName(static_cast<triallog::TerrainClass>(b->first))).c_str(),
           dprime(a->second.logrms, b->second.logrms),
           dprime(a->second.centroid, b->second.centroid));
       s += buf;

@@ -159,7 +159,7 @@ Segments LayOutSegments(const ClassSpectrogram& sp, const cv::Rect& plot, int W,
   std::vector<double> weight;
   std::vector<int> min_w;
   for (const ClassSegment& s : sp.classes) {
-    seg.names.emplace_back(scenarios::ClassName(s.cls));
+    seg.names.emplace_back(triallog::ClassName(s.cls));
     seg.stats.push_back(std::to_string(s.num_sequences) + " seq, " + core::Fixed(s.duration_s, 1) +
                         " s");
     weight.push_back(s.duration_s);
@@ -390,7 +390,7 @@ void DrawTitle(cv::Mat& img, const ClassSpectrogram& sp, const cv::Rect& plot, i
   if (!sp.classes_without_windows.empty()) {
     sub += "  |  too short for a window: ";
     for (size_t i = 0; i < sp.classes_without_windows.size(); ++i)
-      sub += (i ? ", " : "") + std::string(scenarios::ClassName(sp.classes_without_windows[i]));
+      sub += (i ? ", " : "") + std::string(triallog::ClassName(sp.classes_without_windows[i]));
   }
   const int max_sub = W - plot.x - 10;
   while (sub.size() > 4 && TextSize(sub, kSmall).width > max_sub)

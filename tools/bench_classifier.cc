@@ -27,7 +27,7 @@ using lagr::perception::DagClassifier;
 using lagr::perception::LabelledPoints;
 using lagr::perception::TrainOptions;
 using lagr::core::Rng;
-using lagr::scenarios::TerrainClass;
+using lagr::triallog::TerrainClass;
 
 constexpr int kDim = 18;
 // Spread of the sub-cluster centres against the within-cluster noise 0.5: classes overlap.

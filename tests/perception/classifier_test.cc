@@ -15,7 +15,7 @@ namespace lagr::perception {
 namespace {
 
 using core::Rng;
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 constexpr TerrainClass kGrass = TerrainClass::kGrass, kLeaves = TerrainClass::kGrassLeaves,
                        kPavement = TerrainClass::kPavement, kVegSoft = TerrainClass::kVegSoft,
                        kBramble = TerrainClass::kBramble, kBush = TerrainClass::kBush,
@@ -335,7 +335,7 @@ TEST(SvmNodeTest, DecisionFunctionsOfBothKernels) {
 // ---- the DAG ----
 
 TEST(DagTest, EqualsExhaustiveVotingOnSeparableBlobs) {
-  const std::vector<TerrainClass> all(scenarios::kAllClasses.begin(), scenarios::kAllClasses.end());
+  const std::vector<TerrainClass> all(triallog::kAllClasses.begin(), triallog::kAllClasses.end());
   for (int num : {5, 7}) {
     const std::vector<TerrainClass> cls(all.begin(), all.begin() + num);
     const LabelledPoints train = Blobs(cls, 30, 4, 8, 10 + num);

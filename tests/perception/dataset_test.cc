@@ -20,7 +20,7 @@ namespace lagr::perception {
 namespace {
 
 namespace fs = std::filesystem;
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 constexpr double kPi = 3.14159265358979323846;
 const fs::path kBadDir = fs::path(LAGR_TEST_DATA) / "bad_logs";
 

@@ -9,7 +9,7 @@
 namespace lagr::perception {
 namespace {
 
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 constexpr TerrainClass kGrass = TerrainClass::kGrass, kLeaves = TerrainClass::kGrassLeaves,
                        kPavement = TerrainClass::kPavement, kVegSoft = TerrainClass::kVegSoft,
                        kBramble = TerrainClass::kBramble, kBush = TerrainClass::kBush,
@@ -314,7 +314,7 @@ TEST(MetricsTest, FromLabels) {
 TEST(MetricsTest, ColumnNormalised) {
   const auto n = kTable5_7.ColumnNormalised();
   double grass = 0, bramble = 0;
-  for (int r = 0; r < scenarios::kNumClasses; ++r) {
+  for (int r = 0; r < triallog::kNumClasses; ++r) {
     grass += n[r][0];
     bramble += n[r][4];
     EXPECT_EQ(n[r][1], 0.0);  // absent column

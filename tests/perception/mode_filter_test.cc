@@ -5,7 +5,7 @@
 namespace lagr::perception {
 namespace {
 
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 constexpr TerrainClass G = TerrainClass::kGrass, L = TerrainClass::kGrassLeaves, B = TerrainClass::kBramble;
 
 TEST(ModeFilterTest, IsolatedErrorsAreRelabelledByTheirNeighbours) {

@@ -21,7 +21,7 @@ std::vector<std::string> Signals(int n) {
 
 TEST(SelectionRunsTest, EverySetOfOneOrTwoAtEveryWindowExactlyOnce) {
   const std::vector<std::string> sensors = Signals(19);
-  const scenarios::SelectionSpec sel;  // the documented defaults: the thesis's selection
+  const perception::SelectionSpec sel;  // the documented defaults: the thesis's selection
   ASSERT_EQ(sel.window_s, (std::vector<double>{0.2, 0.4}));
   ASSERT_EQ(sel.max_sensors, 2);
   const std::vector<RunSpec> runs = SelectionRuns(sensors, sel);
@@ -57,7 +57,7 @@ TEST(SelectionRunsTest, EverySetOfOneOrTwoAtEveryWindowExactlyOnce) {
 }
 
 TEST(SelectionRunsTest, SinglesOnlyWhenMaxSensorsIsOne) {
-  scenarios::SelectionSpec sel;
+  perception::SelectionSpec sel;
   sel.max_sensors = 1;
   sel.window_s = {0.2};
   const std::vector<RunSpec> runs = SelectionRuns(Signals(19), sel);

@@ -21,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using triallog::BoardClock;
-using scenarios::TerrainClass;
+using triallog::TerrainClass;
 constexpr double kPi = std::numbers::pi;
 
 void WriteText(const fs::path& p, const std::string& text) {

@@ -23,7 +23,7 @@ TEST(TrialLogTest, ReadsAHandWrittenLog) {
   EXPECT_EQ(log.moves.size(), 2u);
   EXPECT_EQ(log.moves[1].to_waypoint, -1);
   ASSERT_EQ(log.labels.size(), 2u);
-  EXPECT_EQ(log.labels[1].cls, scenarios::TerrainClass::kBramble);
+  EXPECT_EQ(log.labels[1].cls, triallog::TerrainClass::kBramble);
   EXPECT_EQ(log.pose.size(), 6u);
 }
 

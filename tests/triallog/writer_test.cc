@@ -90,8 +90,8 @@ struct HandLog {
     e.left_label = "labels/left/stop_001.png", e.right_label = "labels/right/stop_001.png";
     l.extero = {e};
     for (int i = 0; i < 7; ++i) pose.push_back({0.5 * i, 0.1 * i, 0, 0.01 * i, 0.5});
-    labels = {{0.5, 1.5, scenarios::TerrainClass::kGrass},
-              {2.0, 3.0, scenarios::TerrainClass::kBramble}};
+    labels = {{0.5, 1.5, triallog::TerrainClass::kGrass},
+              {2.0, 3.0, triallog::TerrainClass::kBramble}};
     SensorInfo s;
     s.name = "mic", s.type = "Electret", s.medium = "air", s.unit = "Pa", s.range = 20;
     s.gain = 2, s.mount = "bumper", s.mount_pos_m = {0.4, 0, 0.3}, s.axis = {1, 0, 0};
@@ -155,7 +155,7 @@ TEST(TrialLogWriterTest, HandWrittenLogRoundTripsThroughTheReaders) {
   ASSERT_EQ(l.pose.size(), h.pose.size());
   EXPECT_DOUBLE_EQ(l.pose[6].x, 0.6);
   ASSERT_EQ(l.labels.size(), 2u);
-  EXPECT_EQ(l.labels[1].cls, scenarios::TerrainClass::kBramble);
+  EXPECT_EQ(l.labels[1].cls, triallog::TerrainClass::kBramble);
   ASSERT_EQ(l.extero.size(), 1u);
   EXPECT_EQ(l.extero[0].stop, 1);
   EXPECT_EQ(l.extero[0].lidar_points, 2u);
