@@ -7,10 +7,10 @@
 
 #include "core/atomic_file.h"
 #include "core/progress.h"
-#include "perception/proprio_experiment.h"
-#include "report/experiment_report.h"
 #include "perception/experiment_suite.h"
+#include "perception/proprio_experiment.h"
 #include "pipeline/locale_cache.h"
+#include "report/experiment_report.h"
 
 namespace lagr::tools {
 
