@@ -5,9 +5,9 @@
 add_library(lagr_sensors odometry.cc proprio_synth.cc)
 lagr_target_defaults(lagr_sensors)
 target_link_libraries(lagr_sensors PUBLIC lagr_sim lagr_triallog lagr_core Threads::Threads)
-# Cameras: headless OpenGL through OSMesa (llvmpipe), used only by camera.cc and gl_context.cc.
+# Cameras: headless OpenGL through OSMesa (llvmpipe), used only by camera*.cc and gl_context.cc.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)
-target_sources(lagr_sensors PRIVATE camera.cc gl_context.cc)
+target_sources(lagr_sensors PRIVATE camera.cc camera_gl.cc camera_post.cc camera_scene.cc gl_context.cc)
 target_link_libraries(lagr_sensors PRIVATE PkgConfig::OSMESA)
 # Lidar: ray casting through Embree 3, used only by embree_caster.cc.
 find_package(embree 3 REQUIRED)

@@ -8,6 +8,8 @@
 #include <string>
 #include <thread>
 
+#include "core/parallel.h"
+
 namespace lagr::sensors {
 
 BruteCaster::BruteCaster(const scenes::Mesh& mesh, double cell_m) : mesh_(mesh) {
@@ -155,10 +157,9 @@ void BruteCaster::Cast(std::span<const Ray> rays, std::span<Hit> hits) const {
     uint32_t id = 0;
     for (size_t i = w; i < n; i += workers) hits[i] = CastOne(rays[i], stamp, ++id);
   };
-  if (workers == 1) return run(0);
-  std::vector<std::thread> pool;
-  for (size_t w = 0; w < workers; ++w) pool.emplace_back(run, w);
-  for (auto& t : pool) t.join();
+  // One task per stride of rays, each with its own triangle stamps.
+  core::ParallelFor(static_cast<int64_t>(workers), static_cast<int>(workers),
+                    [&](int64_t w, int) { run(static_cast<size_t>(w)); });
 }
 
 }  // namespace lagr::sensors

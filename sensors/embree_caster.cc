@@ -3,12 +3,11 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <mutex>
-#include <thread>
 #include <vector>
+
+#include "core/parallel.h"
 
 namespace lagr::sensors {
 namespace {
@@ -77,8 +76,7 @@ EmbreeCaster::EmbreeCaster(const scenes::Mesh& mesh, const EmbreeCasterOptions& 
     : mesh_(mesh), impl_(std::make_unique<Impl>()) {
   api_ = opt.api;
   if (mesh.TriangleCount() >= kPairBit) throw EmbreeError("EmbreeCaster: too many triangles");
-  threads_ = opt.threads > 0 ? opt.threads
-                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  threads_ = core::ResolveThreads(opt.threads);
   // Refuse what Embree would silently drop or misread.
   if (mesh.TriangleCount() == 0) throw EmbreeError("EmbreeCaster: the mesh has no triangles");
   if (mesh.VertexCount() >= 0xffffffffu) throw EmbreeError("EmbreeCaster: too many vertices");
@@ -300,27 +298,10 @@ void EmbreeCaster::Cast(std::span<const Ray> rays, std::span<Hit> hits) const {
     I.Check("rtcIntersect");
   };
 
-  const size_t workers = std::min<size_t>(static_cast<size_t>(threads_), blocks);
-  if (workers <= 1) {
-    for (size_t b = 0; b < blocks; ++b) run_block(b);
-    return;
-  }
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mu;
-  auto worker = [&] {
-    try {
-      for (size_t b = next++; b < blocks; b = next++) run_block(b);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mu);
-      if (!error) error = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(workers);
-  for (size_t w = 0; w < workers; ++w) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  // Blocks are independent (each writes only its own hits): the result does not depend on the
+  // thread count; a failing block's error is rethrown as a sequential run would.
+  core::ParallelFor(static_cast<int64_t>(blocks), threads_,
+                    [&](int64_t b, int) { run_block(static_cast<size_t>(b)); });
 }
 
 }  // namespace lagr::sensors
