@@ -2,18 +2,34 @@
 
 #include <algorithm>
 #include <array>
-#include <barrier>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 
 #include "core/rng.h"
 #include "core/dsp.h"
+#include "core/parallel.h"
+#include "sensors/proprio_transducer.h"
+#include "sensors/proprio_transfer.h"
 
 namespace lagr::sensors {
 namespace {
+
+// Layers 2 and 3.
+using proprio::BlockTimeline;
+using proprio::DelayStream;
+using proprio::FinishTransducer;
+using proprio::InitMountPaths;
+using proprio::MakeTransducers;
+using proprio::MountState;
+using proprio::SensorState;
+using proprio::TransduceBlock;
+using proprio::TransferBlock;
+using proprio::TransferInputs;
+using proprio::TransferParams;
+using proprio::kAirBumper, proprio::kAirMalletAxle, proprio::kAirMalletBumper, proprio::kAirMotorL,
+    proprio::kAirMotorR, proprio::kAirWheelL, proprio::kAirWheelR, proprio::kNumAirSources;
 namespace dsp = core::dsp;
 
 using core::Rng;
@@ -138,78 +154,7 @@ struct TimelineView {
   }
 };
 
-/// One air path: a source position seen from a microphone, direct and ground-reflected.
-struct AirPath {
-  double gain_direct, delay_direct;  // delay in master samples
-  double gain_image, delay_image;
-};
 
-/// Streams of the source signals kept with a history so that air paths can read them delayed.
-class DelayStream {
- public:
-  explicit DelayStream(size_t history) : hist_(history) {}
-  void Begin(size_t n) {
-    // Keep the last `hist_` samples in front of the new block.
-    if (buf_.size() > hist_) buf_.erase(buf_.begin(), buf_.end() - hist_);
-    if (buf_.size() < hist_) buf_.insert(buf_.begin(), hist_ - buf_.size(), 0.0);
-    buf_.resize(hist_ + n, 0.0);
-    std::fill(buf_.begin() + hist_, buf_.end(), 0.0);
-  }
-  double* block() { return buf_.data() + hist_; }
-  /// Value `delay` samples (fractional) before block sample i.
-  double Delayed(size_t i, double delay) const {
-    const double p = static_cast<double>(hist_ + i) - delay;
-    const size_t a = static_cast<size_t>(p);
-    const double f = p - a;
-    return (1 - f) * buf_[a] + f * buf_[std::min(a + 1, buf_.size() - 1)];
-  }
-
- private:
-  size_t hist_;
-  std::vector<double> buf_;
-};
-
-enum AirSource { kAirWheelL, kAirWheelR, kAirBumper, kAirMotorL, kAirMotorR, kAirMalletBumper,
-                 kAirMalletAxle, kNumAirSources };
-
-struct MountState {
-  std::string name;
-  std::string structure;
-  bool axle = false;
-  int side = 0;  // for axle mounts: 0 left, 1 right
-  scenarios::Vec3 pos;
-  std::vector<AirPath> air;  // per AirSource
-  dsp::ModalBank panel, mast;
-  dsp::Chain rigid_lp2[3];   // smooths the 500 Hz rigid-body signal
-  Rng wind_rng{0, "unused"};
-  dsp::Chain wind_lp;
-  double wind_height_gain = 1;  // log wind profile at the mount's height, squared (noise ~ V^2)
-  std::vector<double> a[3];  // block: fwd, lat, up (g) — solid
-  std::vector<double> p;     // block: pressure (Pa) — air
-  std::vector<double> grav[3];  // block: static gravity part of the specific force (g)
-  bool any_air = false, any_solid = false;  // which media its sensors measure
-};
-
-struct SensorState {
-  const scenarios::SensorSpec* spec;
-  const scenarios::SensorTypeSpec* type;
-  const scenarios::BoardSpec* board;
-  int mount;
-  bool air;
-  double axis[3];
-  double bandwidth, range, gain, noise_rms;
-  dsp::Chain chain;
-  Rng noise{0, "unused"};
-  Rng dither{0, "unused"};
-  std::shared_ptr<const dsp::SincInterpolator> interp;  // shared by the sensors of a board
-  std::vector<float> hist;  // master-rate conditioned signal, from master index hist_start
-  int64_t hist_start = 0;
-  int64_t next_k = 0, total_k = 0;
-  double lsb;
-  std::unique_ptr<SignalSink> out;
-  SignalStats stats;
-  double sum_sq = 0;
-};
 
 }  // namespace
 
@@ -256,78 +201,13 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
   };
 
   // ---- Sensors ----
-  std::vector<SensorState> sensors(suite.sensors.size());
-  std::map<std::string, std::shared_ptr<const dsp::SincInterpolator>> board_interp;
-  for (size_t i = 0; i < suite.sensors.size(); ++i) {
-    auto& s = sensors[i];
-    s.spec = &suite.sensors[i];
-    s.type = &suite.Type(s.spec->type);
-    s.board = &suite.Board(s.spec->board);
-    s.mount = mount_index(s.spec->mount);
-    s.air = s.type->medium == "air";
-    const double n = std::sqrt(s.spec->axis[0] * s.spec->axis[0] + s.spec->axis[1] * s.spec->axis[1] +
-                               s.spec->axis[2] * s.spec->axis[2]);
-    for (int k = 0; k < 3; ++k) s.axis[k] = s.spec->axis[k] / n;
-    s.bandwidth = s.spec->bandwidth_hz > 0 ? s.spec->bandwidth_hz : s.type->bandwidth_hz;
-    s.range = s.spec->range > 0 ? s.spec->range : s.type->range;
-    s.gain = s.spec->gain > 0 ? s.spec->gain : s.type->gain;
-    s.noise_rms = s.type->noise_density * std::sqrt(fm / 2);
-    if (s.type->highpass_hz > 0) s.chain.AddButterworthHighPass(fm, s.type->highpass_hz, 2);
-    if (s.type->resonance_hz > 0) s.chain.Add(dsp::Biquad::Peak(fm, s.type->resonance_hz, s.type->resonance_q, 12.0));
-    s.chain.AddButterworthLowPass(fm, s.bandwidth, s.type->lowpass_order);
-    s.noise = Rng(seed, "proprio.sensor_noise." + s.spec->name);
-    s.dither = Rng(seed, "proprio.quantisation." + s.spec->name);
-    const double rate = s.board->rate_hz;
-    auto& shared = board_interp[s.board->name];
-    if (!shared) shared = std::make_shared<dsp::SincInterpolator>(std::min(0.45 * rate, 0.45 * fm) / fm, 12);
-    s.interp = shared;
-    const double d = 1 + s.board->clock_drift_ppm * 1e-6;
-    s.total_k = static_cast<int64_t>(std::floor((s.board->clock_offset_s + d * t_end) * rate));
-    s.lsb = 2 * s.range / std::pow(2.0, s.board->bits);
-    s.out = make_sink(s.spec->name, static_cast<int>(std::lround(rate)));
-    s.stats.name = s.spec->name;
-    s.stats.rate_hz = rate;
-  }
+  std::vector<SensorState> sensors =
+      MakeTransducers(suite, fm, t_end, seed, mount_index, make_sink);
 
   for (const auto& s : sensors) (s.air ? mounts[s.mount].any_air : mounts[s.mount].any_solid) = true;
 
   // Air paths and structural filters per mount.
-  const double hb = 0.5 * (veh.bumper_z_m[0] + veh.bumper_z_m[1]);
-  const scenarios::Vec3 src_pos[kNumAirSources] = {
-      {0, veh.wheel_track_m / 2, 0.01},
-      {0, -veh.wheel_track_m / 2, 0.01},
-      {veh.bumper_front_x_m, 0, hb},
-      {-0.05, 0.22, 0.22},
-      {-0.05, -0.22, 0.22},
-      {0.36, 0, 0.26},
-      {0.0, 0.24, 0.195}};
-  for (size_t i = 0; i < veh.mounts.size(); ++i) {
-    for (auto& m : mounts) {
-      if (m.name != veh.mounts[i].name) continue;
-      for (int s = 0; s < kNumAirSources; ++s) {
-        const auto& q = src_pos[s];
-        const double dx = m.pos[0] - q[0], dy = m.pos[1] - q[1];
-        const double r = std::max(0.05, std::sqrt(dx * dx + dy * dy + (m.pos[2] - q[2]) * (m.pos[2] - q[2])));
-        const double ri = std::sqrt(dx * dx + dy * dy + (m.pos[2] + q[2]) * (m.pos[2] + q[2]));
-        m.air.push_back({1.0 / r, r / pm.air.speed_of_sound_mps * fm, 1.0 / ri,
-                         ri / pm.air.speed_of_sound_mps * fm});
-      }
-      const auto& st = pm.structure;
-      m.panel = dsp::ModalBank(fm, st.bumper_mode_hz, st.mode_spacing_hz, st.modes, st.loss_factor, 1.0);
-      m.mast = dsp::ModalBank(fm, st.mast_mode_hz, st.mast_mode_hz * 2.7, 2, st.mast_loss_factor, 1.0);
-      for (auto& c : m.rigid_lp2) c.AddButterworthLowPass(fm, 150.0, 2);
-      m.wind_rng = Rng(seed, "proprio.wind." + m.name);
-      m.wind_lp.AddButterworthLowPass(fm, pm.air.wind_corner_hz, 2);
-      {
-        const double z0 = pm.air.roughness_length_m;
-        const double prof = std::log(std::max(m.pos[2], 2 * z0) / z0) / std::log(std::max(pm.air.wind_ref_height_m, 2 * z0) / z0);
-        m.wind_height_gain = prof * prof;
-      }
-      for (auto& a : m.a) a.assign(B, 0.0);
-      for (auto& g : m.grav) g.assign(B, 0.0);
-      m.p.assign(B, 0.0);
-    }
-  }
+  InitMountPaths(veh, pm, fm, seed, B, &mounts);
 
   // ---- Sources ----
   const auto& st = pm.structure;
@@ -391,6 +271,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
   const double amb_gain = pm.air.ambient_pa / std::sqrt(400.0 * kPi / 2 / (fm / 2));
   const double wind_rms = 20e-6 * Db(40 * std::log10(std::max(0.1, pm.air.wind_mps)) + 15 + pm.air.wind_screen_db);
   const double wind_gain = wind_rms / std::sqrt(std::min(pm.air.wind_corner_hz, 0.45 * fm) / (fm / 2));
+  const TransferParams tp{&pm, iso, cross, wind_gain};
   // Gusts: the wind-noise level wanders in time, the same gust at every microphone.
   Rng gust_rng(seed, "proprio.wind_gusts");
   double gust_z = gust_rng.Normal();
@@ -431,116 +312,24 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
                                          DelayStream(1024), DelayStream(1024), DelayStream(1024)};
   std::vector<double> bump_fwd(B), bump_up(B), bump_hf(B), bump_up_hf(B), axle_mallet(B);
 
-  const int nthreads = std::max(1, std::min<int>(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
-                                                 static_cast<int>(sensors.size())));
+  const int nthreads =
+      std::max(1, std::min<int>(core::ResolveThreads(threads), static_cast<int>(sensors.size())));
   std::vector<double> t_block(B);
   std::vector<std::array<double, 3>> gravity(B);
   std::vector<size_t> tl_lo(B), tl_near(B);
   std::vector<double> tl_frac(B);
-  const size_t tl_last = tl.samples.size() - 1;
-  auto NearAt = [&](size_t i) -> const sim::StateSample& { return tl.samples[tl_near[i]]; };
-  auto LerpAt = [&](size_t i, auto&& get) {
-    const size_t a = tl_lo[i], b = std::min(a + 1, tl_last);
-    return (1 - tl_frac[i]) * get(tl.samples[a]) + tl_frac[i] * get(tl.samples[b]);
-  };
+  const BlockTimeline bt{tl, tl_lo, tl_near, tl_frac};
+  auto NearAt = [&](size_t i) -> const sim::StateSample& { return bt.Near(i); };
+  auto LerpAt = [&](size_t i, auto&& get) { return bt.Lerp(i, get); };
 
-  // Per-sensor processing of one block (independent of the other sensors).
-  auto process_sensor = [&](SensorState& s, int64_t j0, size_t n, bool last) {
-    const MountState& m = mounts[s.mount];
-    // Conditioned signal at the master rate.
-    const size_t old = s.hist.size();
-    s.hist.resize(old + n);
-    for (size_t i = 0; i < n; ++i) {
-      double x;
-      if (s.air) {
-        x = m.p[i];
-      } else {
-        x = 0;
-        for (int k = 0; k < 3; ++k) {
-          x += s.axis[k] * m.a[k][i];
-          if (s.type->remove_gravity) x -= s.axis[k] * m.grav[k][i];
-        }
-      }
-      // Uniform white noise of the same rms: Gaussian after the sensor's own filtering.
-      x += s.noise_rms * kSqrt12 * (s.noise.Uniform() - 0.5);
-      s.hist[old + i] = static_cast<float>(s.gain * s.chain.Step(x));
-    }
-    // Output samples whose kernel lies within the conditioned history.
-    const double rate = s.board->rate_hz, d = 1 + s.board->clock_drift_ppm * 1e-6;
-    const int64_t have_end = j0 + static_cast<int64_t>(n);
-    std::vector<float> out;
-    while (s.next_k < s.total_k) {
-      const double t = (s.next_k / rate - s.board->clock_offset_s) / d;
-      const double pos = (t - t0) * fm;
-      if (!last && pos + s.interp->reach() + 1 >= static_cast<double>(have_end)) break;
-      double y = s.interp->At(s.hist.data(), static_cast<long>(s.hist.size()), pos - s.hist_start);
-      if (std::abs(y) >= s.range) {
-        ++s.stats.clipped;
-        y = y > 0 ? s.range : -s.range;
-      }
-      // Quantise with a triangular dither of one LSB.
-      y = s.lsb * std::round(y / s.lsb + (s.dither.Uniform() - s.dither.Uniform()));
-      y = std::clamp(y, -s.range, s.range) / s.range;
-      s.sum_sq += y * y;
-      out.push_back(static_cast<float>(y));
-      ++s.next_k;
-    }
-    s.out->Write(out);
-    s.stats.samples += static_cast<int64_t>(out.size());
-    // Drop history no output will need again.
-    const double t_next = (s.next_k / rate - s.board->clock_offset_s) / d;
-    const int64_t need = static_cast<int64_t>(std::floor((t_next - t0) * fm)) - s.interp->reach() - 2;
-    if (need > s.hist_start) {
-      const size_t drop = static_cast<size_t>(std::min<int64_t>(need - s.hist_start, static_cast<int64_t>(s.hist.size())));
-      s.hist.erase(s.hist.begin(), s.hist.begin() + static_cast<long>(drop));
-      s.hist_start += static_cast<int64_t>(drop);
-    }
-  };
 
-  // Worker threads take a fixed share of the items (mounts, then sensors) of each block; results
-  // are thread-count independent because every mount and sensor owns its state and random streams.
-  std::function<void(size_t)> cur_task;
-  size_t cur_count = 0;
-  bool stop = false;
-  std::barrier sync(nthreads);
-  std::vector<std::exception_ptr> errors(nthreads);
-  auto share = [&](int w) {
-    try {
-      for (size_t i = w; i < cur_count; i += nthreads) cur_task(i);
-    } catch (...) {
-      errors[w] = std::current_exception();
-    }
+  // Mounts, then sensors, of each block in parallel on core::ParallelFor: results are
+  // thread-count independent because every mount and sensor owns its state and random streams
+  // (and a sink is written by the one task of its sensor); the lowest failing item's error wins.
+  auto run_parallel = [&](size_t count, const std::function<void(size_t)>& task) {
+    core::ParallelFor(static_cast<int64_t>(count), nthreads,
+                      [&](int64_t i, int) { task(static_cast<size_t>(i)); });
   };
-  auto work = [&](int w) {
-    while (true) {
-      sync.arrive_and_wait();  // task ready
-      if (stop) return;
-      share(w);
-      sync.arrive_and_wait();  // task done
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < nthreads; ++w) pool.emplace_back(work, w);
-  auto run_parallel = [&](size_t count, std::function<void(size_t)> task) {
-    cur_task = std::move(task);
-    cur_count = count;
-    sync.arrive_and_wait();
-    share(0);
-    sync.arrive_and_wait();
-    for (auto& e : errors)
-      if (e) std::rethrow_exception(e);
-  };
-  struct Joiner {
-    std::vector<std::thread>& pool;
-    bool& stop;
-    std::barrier<>& sync;
-    ~Joiner() {
-      if (pool.empty()) return;
-      stop = true;
-      sync.arrive_and_wait();
-      for (auto& t : pool) t.join();
-    }
-  } joiner{pool, stop, sync};
 
   const double r = veh.wheel_radius_m;
   for (int64_t j0 = 0; j0 < n_master; j0 += static_cast<int64_t>(B)) {
@@ -789,70 +578,9 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     }
 
     // ---- Mount signals (in parallel: each mount owns its filters) ----
-    run_parallel(mounts.size(), [&](size_t mi) {
-      MountState& m = mounts[mi];
-      const bool any_air = m.any_air, any_solid = m.any_solid;
-      for (size_t i = 0; i < n; ++i) {
-        if (any_solid) {
-          // Rigid-body specific force from MuJoCo (V frame, g), smoothed above 150 Hz.
-          double rigid[3];
-          for (int k = 0; k < 3; ++k)
-            rigid[k] = LerpAt(i, [&](const sim::StateSample& x) {
-              return m.axle ? x.acc_axle[m.side][k] : x.acc_v[k];
-            }) / kG;
-          // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
-          const double* grav = gravity[i].data();
-          const int w = m.side;
-          const double tex = wheel[w].tex[i], tex_other = wheel[1 - w].tex[i];
-          const double mesh = wheel[w].mesh[i];
-          double a[3] = {0, 0, 0};
-          // Direct response of the unsprung axle to the tyre and drivetrain forces.
-          const double axle_up = (tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
-          const double axle_fwd = (0.25 * tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
-          const double axle_lat = 0.15 * (tex_other + 0.3 * mesh) / (st.unsprung_mass_kg * kG);
-          // Chassis: both axles behind the suspension's isolation, plus the bumper's forces.
-          const double ch_up = iso * (wheel[0].tex[i] + wheel[1].tex[i] + 0.5 * (wheel[0].mesh[i] + wheel[1].mesh[i])) /
-                               (st.unsprung_mass_kg * kG);
-          const double bumper_direct = bump_hf[i] / (st.bumper_mass_kg * kG);
-          if (m.structure == "axle") {
-            a[0] = axle_fwd + cross * bumper_direct * 0.6;
-            a[1] = axle_lat;
-            a[2] = axle_up + cross * bumper_direct * 0.3 + axle_mallet[i] / (st.unsprung_mass_kg * kG);
-          } else if (m.structure == "bumper") {
-            // The bumper's panel modes ring under its own contact forces and the chassis vibration.
-            const double ring = m.panel.Step(bumper_direct + 0.5 * ch_up);
-            a[0] = bumper_direct + 3.0 * ring;
-            a[1] = 0.2 * ring + 0.1 * ch_up;
-            a[2] = 0.5 * bump_up_hf[i] / (st.bumper_mass_kg * kG) + ch_up + 1.5 * ring;
-          } else if (m.structure == "mast") {
-            const double sway = m.mast.Step(ch_up + 0.2 * bumper_direct * cross);
-            a[0] = 0.3 * ch_up + 2.0 * sway;
-            a[1] = 1.2 * sway;
-            a[2] = ch_up;
-          } else {
-            a[0] = 0.3 * ch_up + 0.5 * cross * bumper_direct;
-            a[1] = 0.2 * ch_up;
-            a[2] = ch_up;
-          }
-          for (int k = 0; k < 3; ++k) {
-            m.a[k][i] = m.rigid_lp2[k].Step(rigid[k]) + grav[k] + a[k];
-            m.grav[k][i] = grav[k];
-          }
-        }
-        if (any_air) {
-          double p = 0;
-          const sim::StateSample& s = NearAt(i);
-          const bool hard = s.contact[0].cls == static_cast<uint8_t>(TerrainClass::kPavement);
-          const double refl = hard ? pm.air.ground_reflection_pavement : pm.air.ground_reflection_grass;
-          for (int src = 0; src < kNumAirSources; ++src) {
-            const AirPath& ap = m.air[src];
-            p += ap.gain_direct * air_src[src].Delayed(i, ap.delay_direct) +
-                 refl * ap.gain_image * air_src[src].Delayed(i, ap.delay_image);
-          }
-          m.p[i] = p + wind_gain * m.wind_height_gain * gust[i] * m.wind_lp.Step(kSqrt12 * (m.wind_rng.Uniform() - 0.5));
-        }
-      }
-    });
+    const TransferInputs inputs{bt, {&wheel[0].tex, &wheel[1].tex}, {&wheel[0].mesh, &wheel[1].mesh},
+                                bump_hf, bump_up_hf, axle_mallet, gust, gravity, air_src};
+    run_parallel(mounts.size(), [&](size_t mi) { TransferBlock(inputs, tp, n, &mounts[mi]); });
     // Diffuse ambient sound, the same field at every microphone.
     for (size_t i = 0; i < n; ++i) {
       const double amb = amb_gain * amb_shape.Step(kSqrt12 * (amb_rng.Uniform() - 0.5));
@@ -860,17 +588,16 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     }
 
     const bool last = j0 + static_cast<int64_t>(n) >= n_master;
-    run_parallel(sensors.size(), [&](size_t si) { process_sensor(sensors[si], j0, n, last); });
+    run_parallel(sensors.size(), [&](size_t si) {
+      const MountState& m = mounts[sensors[si].mount];
+      TransduceBlock(sensors[si], m.a, m.grav, m.p, j0, n, last, t0, fm);
+    });
     if (progress) progress(std::min(t_end, t_block[n - 1]) - t0, t_end - t0);
   }
 
   ProprioResult res;
   res.master_samples = static_cast<double>(n_master);
-  for (auto& s : sensors) {
-    s.out->Close();
-    s.stats.rms = s.stats.samples ? std::sqrt(s.sum_sq / s.stats.samples) : 0.0;
-    res.signals.push_back(s.stats);
-  }
+  for (auto& s : sensors) res.signals.push_back(FinishTransducer(s));
   return res;
 }
 

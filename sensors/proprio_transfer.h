@@ -1,0 +1,115 @@
+#pragma once
+// Layer 2 of the proprioceptive synthesis (sensors/proprio_synth.h): the transfer paths from the
+// sources to each mount. Solid mounts get 3-axis acceleration (V frame, g): the rigid-body motion
+// from MuJoCo plus the axle's direct response to tyre forces, the chassis behind the
+// suspension's isolation, the bumper's panel modes and the mast's sway mode. Air mounts get sound
+// pressure (Pa) from each source position with 1/r spreading, r/c delay and a ground-reflected
+// image, plus wind noise.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/dsp.h"
+#include "core/rng.h"
+#include "scenarios/scenario.h"
+#include "sim/timeline.h"
+
+namespace lagr::sensors::proprio {
+
+/// One air path: a source position seen from a microphone, direct and ground-reflected.
+struct AirPath {
+  double gain_direct, delay_direct;  // delay in master samples
+  double gain_image, delay_image;
+};
+
+/// Streams of the source signals kept with a history so that air paths can read them delayed.
+class DelayStream {
+ public:
+  explicit DelayStream(size_t history) : hist_(history) {}
+  void Begin(size_t n) {
+    // Keep the last `hist_` samples in front of the new block.
+    if (buf_.size() > hist_) buf_.erase(buf_.begin(), buf_.end() - hist_);
+    if (buf_.size() < hist_) buf_.insert(buf_.begin(), hist_ - buf_.size(), 0.0);
+    buf_.resize(hist_ + n, 0.0);
+    std::fill(buf_.begin() + hist_, buf_.end(), 0.0);
+  }
+  double* block() { return buf_.data() + hist_; }
+  /// Value `delay` samples (fractional) before block sample i.
+  double Delayed(size_t i, double delay) const {
+    const double p = static_cast<double>(hist_ + i) - delay;
+    const size_t a = static_cast<size_t>(p);
+    const double f = p - a;
+    return (1 - f) * buf_[a] + f * buf_[std::min(a + 1, buf_.size() - 1)];
+  }
+
+ private:
+  size_t hist_;
+  std::vector<double> buf_;
+};
+
+enum AirSource { kAirWheelL, kAirWheelR, kAirBumper, kAirMotorL, kAirMotorR, kAirMalletBumper,
+                 kAirMalletAxle, kNumAirSources };
+
+/// One mount's transfer state and its block of signals.
+struct MountState {
+  std::string name;
+  std::string structure;
+  bool axle = false;
+  int side = 0;  // for axle mounts: 0 left, 1 right
+  scenarios::Vec3 pos;
+  std::vector<AirPath> air;  // per AirSource
+  core::dsp::ModalBank panel, mast;
+  core::dsp::Chain rigid_lp2[3];   // smooths the 500 Hz rigid-body signal
+  core::Rng wind_rng{0, "unused"};
+  core::dsp::Chain wind_lp;
+  double wind_height_gain = 1;  // log wind profile at the mount's height, squared (noise ~ V^2)
+  std::vector<double> a[3];  // block: fwd, lat, up (g) — solid
+  std::vector<double> p;     // block: pressure (Pa) — air
+  std::vector<double> grav[3];  // block: static gravity part of the specific force (g)
+  bool any_air = false, any_solid = false;  // which media its sensors measure
+};
+
+/// The timeline at the master samples of one block: where each falls, computed once per block.
+struct BlockTimeline {
+  const sim::Timeline& tl;
+  const std::vector<size_t>& lo;
+  const std::vector<size_t>& near;
+  const std::vector<double>& frac;
+  const sim::StateSample& Near(size_t i) const { return tl.samples[near[i]]; }
+  template <class F>
+  double Lerp(size_t i, F&& get) const {
+    const size_t a = lo[i], b = std::min(a + 1, tl.samples.size() - 1);
+    return (1 - frac[i]) * get(tl.samples[a]) + frac[i] * get(tl.samples[b]);
+  }
+};
+
+/// Layer 1's signals of one block that the paths carry.
+struct TransferInputs {
+  const BlockTimeline& timeline;
+  const std::vector<double>* tex[2];   // rolling-texture force under each wheel, N
+  const std::vector<double>* mesh[2];  // drivetrain gear-mesh force of each wheel, N
+  const std::vector<double>& bump_hf;      // bumper contact force above the rigid band, fwd, N
+  const std::vector<double>& bump_up_hf;   // the same, up
+  const std::vector<double>& axle_mallet;  // mallet force on the axle, N
+  const std::vector<double>& gust;         // wind-noise level
+  const std::vector<std::array<double, 3>>& gravity;  // gravity in V, g
+  const DelayStream* air_src;                         // kNumAirSources source sound streams
+};
+
+/// Constants of the paths.
+struct TransferParams {
+  const scenarios::ProprioSpec* pm;
+  double iso, cross;  // suspension isolation, bumper-to-chassis cross-coupling (linear)
+  double wind_gain;   // wind noise, Pa per unit of the filtered noise
+};
+
+/// The air paths, structural modes, wind and block buffers (B samples) of every mount.
+void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm,
+                    double fm, uint64_t seed, size_t B, std::vector<MountState>* mounts);
+
+/// Mount m's signals of the block's n samples (m->a, m->grav for solid, m->p for air sensors).
+void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n, MountState* mp);
+
+}  // namespace lagr::sensors::proprio
