@@ -2,7 +2,7 @@
 # come from triallog/; pipeline/ writes the products). lagr_sim is still linked for sim/trial.h's
 # OnboardEstimator (odometry.h) and sim/timeline.h; sensors would need only those headers once
 # lagr_sim is split into its timeline and its MuJoCo parts.
-add_library(lagr_sensors odometry.cc proprio_synth.cc proprio_transducer.cc proprio_transfer.cc)
+add_library(lagr_sensors odometry.cc proprio_synth.cc proprio_excitation.cc proprio_transducer.cc proprio_transfer.cc)
 lagr_target_defaults(lagr_sensors)
 target_link_libraries(lagr_sensors PUBLIC lagr_sim lagr_triallog lagr_core Threads::Threads)
 # Cameras: headless OpenGL through OSMesa (llvmpipe), used only by camera*.cc and gl_context.cc.

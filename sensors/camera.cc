@@ -28,7 +28,6 @@ using scenarios::CameraUnitSpec;
 
 }  // namespace
 
-
 // ---------------------------------------------------------------------------------------------
 // Calibration.
 
@@ -70,7 +69,7 @@ std::vector<CameraCalibration> MakeCalibration(const scenarios::Scenario& sc) {
 }
 
 // ---------------------------------------------------------------------------------------------
-
+// The render passes.
 
 void CameraRig::Impl::EnsureFramebuffer(int w, int h) {
   if (fbo && w <= fbo_w && h <= fbo_h) return;
@@ -321,7 +320,6 @@ void CameraRig::Impl::DrawGeometry(const CamSetup& cs, const View& view, const D
   near_loc = glGetUniformLocation(G, "u_near");
   draw(ground);
   CheckGl("ground pass");
-
 }
 
 // Sky and backdrop where nothing was drawn.
@@ -366,7 +364,6 @@ void CameraRig::Impl::DrawSky(const CamSetup& cs, const View& view) {
   glBindVertexArray(0);
   glDepthMask(GL_TRUE);
   CheckGl("sky pass");
-
 }
 
 // Reads the render back into color_buf and class_buf.
@@ -384,7 +381,6 @@ void CameraRig::Impl::ReadBack(const CamSetup& cs) {
   for (size_t i = 0; i < np; i += 97)
     if (color_buf[4 * i + 3] != 1.0f)
       throw GlError("the camera render left pixels undrawn (neither sky nor geometry)");
-
 }
 
 CameraFrame CameraRig::Impl::Render(int c, const VehiclePose& pose, uint64_t noise_index) {
@@ -426,11 +422,11 @@ CameraFrame CameraRig::Impl::Render(int c, const VehiclePose& pose, uint64_t noi
   const int nthreads = std::min(core::ResolveThreads(0), 4);
   const int h = k.height;
   core::ParallelFor(nthreads, nthreads, [&](int64_t t, int) {
-    Post(cs, key, out, static_cast<int>(h * t / nthreads), static_cast<int>(h * (t + 1) / nthreads));
+    Post(cs, key, out, static_cast<int>(h * t / nthreads),
+         static_cast<int>(h * (t + 1) / nthreads));
   });
   return out;
 }
-
 
 CameraRig::CameraRig(const scenarios::Scenario& sc, const scenes::Scene& scene,
                      const scenes::Mesh& mesh, const GlContextOptions& gl)
@@ -496,4 +492,3 @@ std::string CameraRig::renderer() const {
 }
 
 }  // namespace lagr::sensors
-

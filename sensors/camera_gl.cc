@@ -333,5 +333,4 @@ std::array<float, 16> Mat4(const core::Mat3& R, const core::Vec3& t) {
           static_cast<float>(t[0]), static_cast<float>(t[1]), static_cast<float>(t[2]), 1.f};
 }
 
-
 }  // namespace lagr::sensors::camera_gl

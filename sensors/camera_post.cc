@@ -37,7 +37,6 @@ const std::vector<float>& NormalTable() {
   return table;
 }
 
-
 // Stage 1, lens distortion: the render resampled at the output pixel's undistorted position,
 // summed over the taps (bilinear each).
 inline void Resample(const CamSetup& cs, const float* color_buf, ptrdiff_t row, size_t i,

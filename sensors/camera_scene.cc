@@ -54,6 +54,15 @@ double CoarseLevel(const std::vector<int>& xs, const std::vector<int>& ys,
   return err;
 }
 
+// The height-field grid point (i, j) a mesh vertex lies on; false if it is on none.
+bool GridPoint(const scenes::HeightField& g, const std::array<float, 3>& p, int* i, int* j) {
+  const int nx = g.nx, ny = g.ny;
+  *i = static_cast<int>(std::lround((p[0] - g.x0) / g.cell));
+  *j = static_cast<int>(std::lround((p[1] - g.y0) / g.cell));
+  return *i >= 0 && *i < nx && *j >= 0 && *j < ny && std::abs(p[0] - (g.x0 + *i * g.cell)) < 1e-3 &&
+         std::abs(p[1] - (g.y0 + *j * g.cell)) < 1e-3;
+}
+
 }  // namespace
 
 void CameraRig::Impl::BuildGround(const scenes::Scene& scene, const scenes::Mesh& mesh) {
@@ -66,16 +75,8 @@ void CameraRig::Impl::BuildGround(const scenes::Scene& scene, const scenes::Mesh
   std::vector<int32_t> grid(static_cast<size_t>(nx) * ny, -1);
   std::vector<int32_t> remap(mesh.VertexCount(), -1);
   std::vector<float> verts;
-  std::vector<int32_t> vi_of;  // grid point of each new vertex
   bool lattice = true;
-  auto gridpoint = [&](uint32_t v, int* i, int* j) {
-    const auto& p = mesh.vertices[v];
-    *i = static_cast<int>(std::lround((p[0] - g.x0) / g.cell));
-    *j = static_cast<int>(std::lround((p[1] - g.y0) / g.cell));
-    return *i >= 0 && *i < nx && *j >= 0 && *j < ny &&
-           std::abs(p[0] - (g.x0 + *i * g.cell)) < 1e-3 &&
-           std::abs(p[1] - (g.y0 + *j * g.cell)) < 1e-3;
-  };
+  auto gridpoint = [&](uint32_t v, int* i, int* j) { return GridPoint(g, mesh.vertices[v], i, j); };
   auto add_vertex = [&](const std::array<float, 3>& p, const std::array<float, 3>& nrm) {
     for (int k = 0; k < 3; ++k) verts.push_back(p[k]);
     for (int k = 0; k < 3; ++k) verts.push_back(nrm[k]);
@@ -109,7 +110,6 @@ void CameraRig::Impl::BuildGround(const scenes::Scene& scene, const scenes::Mesh
     for (int j = jmin; j < jmax; ++j)
       for (int i = imin; i < imax; ++i) cls[static_cast<size_t>(j) * nx + i] = mesh.tri_class[t];
   }
-  (void)vi_of;
   // Chunks of C x C cells.
   const int C = std::max(8, static_cast<int>(std::lround(kChunkM / g.cell / 8)) * 8);
   const int cx_n = (nx - 1 + C - 1) / C, cy_n = (ny - 1 + C - 1) / C;
@@ -210,8 +210,7 @@ void CameraRig::Impl::BuildGround(const scenes::Scene& scene, const scenes::Mesh
   UploadGround(verts, cls, idx, g);
 }
 
-void CameraRig::Impl::UploadGround(const std::vector<float>& verts,
-                                   const std::vector<uint8_t>& cls,
+void CameraRig::Impl::UploadGround(const std::vector<float>& verts, const std::vector<uint8_t>& cls,
                                    const std::vector<uint32_t>& idx, const scenes::HeightField& g) {
   glGenVertexArrays(1, &ground_vao);
   glBindVertexArray(ground_vao);

@@ -11,8 +11,8 @@ using core::Rng;
 const double kSqrt12 = std::sqrt(12.0);
 }  // namespace
 
-std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, double fm,
-                                         double t_end, uint64_t seed,
+std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, double fm, double t_end,
+                                         uint64_t seed,
                                          const std::function<int(const std::string&)>& mount_index,
                                          const SignalSinkFactory& make_sink) {
   std::vector<SensorState> sensors(suite.sensors.size());
@@ -24,21 +24,24 @@ std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, doub
     s.board = &suite.Board(s.spec->board);
     s.mount = mount_index(s.spec->mount);
     s.air = s.type->medium == "air";
-    const double n = std::sqrt(s.spec->axis[0] * s.spec->axis[0] + s.spec->axis[1] * s.spec->axis[1] +
-                               s.spec->axis[2] * s.spec->axis[2]);
+    const double n =
+        std::sqrt(s.spec->axis[0] * s.spec->axis[0] + s.spec->axis[1] * s.spec->axis[1] +
+                  s.spec->axis[2] * s.spec->axis[2]);
     for (int k = 0; k < 3; ++k) s.axis[k] = s.spec->axis[k] / n;
     s.bandwidth = s.spec->bandwidth_hz > 0 ? s.spec->bandwidth_hz : s.type->bandwidth_hz;
     s.range = s.spec->range > 0 ? s.spec->range : s.type->range;
     s.gain = s.spec->gain > 0 ? s.spec->gain : s.type->gain;
     s.noise_rms = s.type->noise_density * std::sqrt(fm / 2);
     if (s.type->highpass_hz > 0) s.chain.AddButterworthHighPass(fm, s.type->highpass_hz, 2);
-    if (s.type->resonance_hz > 0) s.chain.Add(dsp::Biquad::Peak(fm, s.type->resonance_hz, s.type->resonance_q, 12.0));
+    if (s.type->resonance_hz > 0)
+      s.chain.Add(dsp::Biquad::Peak(fm, s.type->resonance_hz, s.type->resonance_q, 12.0));
     s.chain.AddButterworthLowPass(fm, s.bandwidth, s.type->lowpass_order);
     s.noise = Rng(seed, "proprio.sensor_noise." + s.spec->name);
     s.dither = Rng(seed, "proprio.quantisation." + s.spec->name);
     const double rate = s.board->rate_hz;
     auto& shared = board_interp[s.board->name];
-    if (!shared) shared = std::make_shared<dsp::SincInterpolator>(std::min(0.45 * rate, 0.45 * fm) / fm, 12);
+    if (!shared)
+      shared = std::make_shared<dsp::SincInterpolator>(std::min(0.45 * rate, 0.45 * fm) / fm, 12);
     s.interp = shared;
     const double d = 1 + s.board->clock_drift_ppm * 1e-6;
     s.total_k = static_cast<int64_t>(std::floor((s.board->clock_offset_s + d * t_end) * rate));
@@ -98,7 +101,8 @@ void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
   const double t_next = (s.next_k / rate - s.board->clock_offset_s) / d;
   const int64_t need = static_cast<int64_t>(std::floor((t_next - t0) * fm)) - s.interp->reach() - 2;
   if (need > s.hist_start) {
-    const size_t drop = static_cast<size_t>(std::min<int64_t>(need - s.hist_start, static_cast<int64_t>(s.hist.size())));
+    const size_t drop = static_cast<size_t>(
+        std::min<int64_t>(need - s.hist_start, static_cast<int64_t>(s.hist.size())));
     s.hist.erase(s.hist.begin(), s.hist.begin() + static_cast<long>(drop));
     s.hist_start += static_cast<int64_t>(drop);
   }

@@ -42,8 +42,8 @@ struct SensorState {
 /// The transducers of `suite`'s sensors, in suite order, for a trial ending at robot time t_end
 /// at master rate fm; `mount_index` gives a sensor's mount (and may register it), `make_sink` its
 /// sink (called in suite order).
-std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, double fm,
-                                         double t_end, uint64_t seed,
+std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, double fm, double t_end,
+                                         uint64_t seed,
                                          const std::function<int(const std::string&)>& mount_index,
                                          const SignalSinkFactory& make_sink);
 

@@ -11,38 +11,41 @@ constexpr double kG = 9.81;
 const double kSqrt12 = std::sqrt(12.0);
 }  // namespace
 
-void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm,
-                    double fm, uint64_t seed, size_t B, std::vector<MountState>* mounts) {
+void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm, double fm,
+                    uint64_t seed, size_t B, std::vector<MountState>* mounts) {
   // Air paths and structural filters per mount.
   const double hb = 0.5 * (veh.bumper_z_m[0] + veh.bumper_z_m[1]);
-  const scenarios::Vec3 src_pos[kNumAirSources] = {
-      {0, veh.wheel_track_m / 2, 0.01},
-      {0, -veh.wheel_track_m / 2, 0.01},
-      {veh.bumper_front_x_m, 0, hb},
-      {-0.05, 0.22, 0.22},
-      {-0.05, -0.22, 0.22},
-      {0.36, 0, 0.26},
-      {0.0, 0.24, 0.195}};
+  const scenarios::Vec3 src_pos[kNumAirSources] = {{0, veh.wheel_track_m / 2, 0.01},
+                                                   {0, -veh.wheel_track_m / 2, 0.01},
+                                                   {veh.bumper_front_x_m, 0, hb},
+                                                   {-0.05, 0.22, 0.22},
+                                                   {-0.05, -0.22, 0.22},
+                                                   {0.36, 0, 0.26},
+                                                   {0.0, 0.24, 0.195}};
   for (size_t i = 0; i < veh.mounts.size(); ++i) {
     for (auto& m : *mounts) {
       if (m.name != veh.mounts[i].name) continue;
       for (int s = 0; s < kNumAirSources; ++s) {
         const auto& q = src_pos[s];
         const double dx = m.pos[0] - q[0], dy = m.pos[1] - q[1];
-        const double r = std::max(0.05, std::sqrt(dx * dx + dy * dy + (m.pos[2] - q[2]) * (m.pos[2] - q[2])));
+        const double r =
+            std::max(0.05, std::sqrt(dx * dx + dy * dy + (m.pos[2] - q[2]) * (m.pos[2] - q[2])));
         const double ri = std::sqrt(dx * dx + dy * dy + (m.pos[2] + q[2]) * (m.pos[2] + q[2]));
         m.air.push_back({1.0 / r, r / pm.air.speed_of_sound_mps * fm, 1.0 / ri,
                          ri / pm.air.speed_of_sound_mps * fm});
       }
       const auto& st = pm.structure;
-      m.panel = dsp::ModalBank(fm, st.bumper_mode_hz, st.mode_spacing_hz, st.modes, st.loss_factor, 1.0);
-      m.mast = dsp::ModalBank(fm, st.mast_mode_hz, st.mast_mode_hz * 2.7, 2, st.mast_loss_factor, 1.0);
+      m.panel =
+          dsp::ModalBank(fm, st.bumper_mode_hz, st.mode_spacing_hz, st.modes, st.loss_factor, 1.0);
+      m.mast =
+          dsp::ModalBank(fm, st.mast_mode_hz, st.mast_mode_hz * 2.7, 2, st.mast_loss_factor, 1.0);
       for (auto& c : m.rigid_lp2) c.AddButterworthLowPass(fm, 150.0, 2);
       m.wind_rng = Rng(seed, "proprio.wind." + m.name);
       m.wind_lp.AddButterworthLowPass(fm, pm.air.wind_corner_hz, 2);
       {
         const double z0 = pm.air.roughness_length_m;
-        const double prof = std::log(std::max(m.pos[2], 2 * z0) / z0) / std::log(std::max(pm.air.wind_ref_height_m, 2 * z0) / z0);
+        const double prof = std::log(std::max(m.pos[2], 2 * z0) / z0) /
+                            std::log(std::max(pm.air.wind_ref_height_m, 2 * z0) / z0);
         m.wind_height_gain = prof * prof;
       }
       for (auto& a : m.a) a.assign(B, 0.0);
@@ -75,9 +78,11 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
       // Rigid-body specific force from MuJoCo (V frame, g), smoothed above 150 Hz.
       double rigid[3];
       for (int k = 0; k < 3; ++k)
-        rigid[k] = LerpAt(i, [&](const sim::StateSample& x) {
-          return m.axle ? x.acc_axle[m.side][k] : x.acc_v[k];
-        }) / kG;
+        rigid[k] = LerpAt(i,
+                          [&](const sim::StateSample& x) {
+                            return m.axle ? x.acc_axle[m.side][k] : x.acc_v[k];
+                          }) /
+                   kG;
       // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
       const double* grav = gravity[i].data();
       const int w = m.side;
@@ -89,8 +94,9 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
       const double axle_fwd = (0.25 * tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
       const double axle_lat = 0.15 * (tex_other + 0.3 * mesh) / (st.unsprung_mass_kg * kG);
       // Chassis: both axles behind the suspension's isolation, plus the bumper's forces.
-      const double ch_up = iso * (wheel[0].tex[i] + wheel[1].tex[i] + 0.5 * (wheel[0].mesh[i] + wheel[1].mesh[i])) /
-                           (st.unsprung_mass_kg * kG);
+      const double ch_up =
+          iso * (wheel[0].tex[i] + wheel[1].tex[i] + 0.5 * (wheel[0].mesh[i] + wheel[1].mesh[i])) /
+          (st.unsprung_mass_kg * kG);
       const double bumper_direct = bump_hf[i] / (st.bumper_mass_kg * kG);
       if (m.structure == "axle") {
         a[0] = axle_fwd + cross * bumper_direct * 0.6;
@@ -127,7 +133,8 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
         p += ap.gain_direct * air_src[src].Delayed(i, ap.delay_direct) +
              refl * ap.gain_image * air_src[src].Delayed(i, ap.delay_image);
       }
-      m.p[i] = p + wind_gain * m.wind_height_gain * gust[i] * m.wind_lp.Step(kSqrt12 * (m.wind_rng.Uniform() - 0.5));
+      m.p[i] = p + wind_gain * m.wind_height_gain * gust[i] *
+                       m.wind_lp.Step(kSqrt12 * (m.wind_rng.Uniform() - 0.5));
     }
   }
 }

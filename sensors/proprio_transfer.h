@@ -49,8 +49,16 @@ class DelayStream {
   std::vector<double> buf_;
 };
 
-enum AirSource { kAirWheelL, kAirWheelR, kAirBumper, kAirMotorL, kAirMotorR, kAirMalletBumper,
-                 kAirMalletAxle, kNumAirSources };
+enum AirSource {
+  kAirWheelL,
+  kAirWheelR,
+  kAirBumper,
+  kAirMotorL,
+  kAirMotorR,
+  kAirMalletBumper,
+  kAirMalletAxle,
+  kNumAirSources
+};
 
 /// One mount's transfer state and its block of signals.
 struct MountState {
@@ -61,12 +69,12 @@ struct MountState {
   scenarios::Vec3 pos;
   std::vector<AirPath> air;  // per AirSource
   core::dsp::ModalBank panel, mast;
-  core::dsp::Chain rigid_lp2[3];   // smooths the 500 Hz rigid-body signal
+  core::dsp::Chain rigid_lp2[3];  // smooths the 500 Hz rigid-body signal
   core::Rng wind_rng{0, "unused"};
   core::dsp::Chain wind_lp;
   double wind_height_gain = 1;  // log wind profile at the mount's height, squared (noise ~ V^2)
-  std::vector<double> a[3];  // block: fwd, lat, up (g) — solid
-  std::vector<double> p;     // block: pressure (Pa) — air
+  std::vector<double> a[3];     // block: fwd, lat, up (g) — solid
+  std::vector<double> p;        // block: pressure (Pa) — air
   std::vector<double> grav[3];  // block: static gravity part of the specific force (g)
   bool any_air = false, any_solid = false;  // which media its sensors measure
 };
@@ -88,8 +96,8 @@ struct BlockTimeline {
 /// Layer 1's signals of one block that the paths carry.
 struct TransferInputs {
   const BlockTimeline& timeline;
-  const std::vector<double>* tex[2];   // rolling-texture force under each wheel, N
-  const std::vector<double>* mesh[2];  // drivetrain gear-mesh force of each wheel, N
+  const std::vector<double>* tex[2];       // rolling-texture force under each wheel, N
+  const std::vector<double>* mesh[2];      // drivetrain gear-mesh force of each wheel, N
   const std::vector<double>& bump_hf;      // bumper contact force above the rigid band, fwd, N
   const std::vector<double>& bump_up_hf;   // the same, up
   const std::vector<double>& axle_mallet;  // mallet force on the axle, N
@@ -106,8 +114,8 @@ struct TransferParams {
 };
 
 /// The air paths, structural modes, wind and block buffers (B samples) of every mount.
-void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm,
-                    double fm, uint64_t seed, size_t B, std::vector<MountState>* mounts);
+void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm, double fm,
+                    uint64_t seed, size_t B, std::vector<MountState>* mounts);
 
 /// Mount m's signals of the block's n samples (m->a, m->grav for solid, m->p for air sensors).
 void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n, MountState* mp);

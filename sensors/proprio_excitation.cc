@@ -1,0 +1,579 @@
+#include "sensors/proprio_excitation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "core/dsp.h"
+#include "core/rng.h"
+
+namespace lagr::sensors::proprio {
+namespace {
+namespace dsp = core::dsp;
+
+using core::Rng;
+using scenarios::TerrainClass;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kG = 9.81;
+const double kSqrt12 = std::sqrt(12.0);
+
+double Db(double db) { return std::pow(10.0, db / 20.0); }
+
+/// z with P(N(0,1) > z) = q (bisection on erfc; setup only).
+double UpperQuantile(double q) {
+  double lo = -8, hi = 8;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(mid / std::sqrt(2.0)) > q ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// Soft 0..1 gate of a unit-normal patch process that is open over `fraction` of the track.
+struct PatchGate {
+  double z_open = 9;  // never open
+  explicit PatchGate(double fraction = 0) {
+    if (fraction > 0) z_open = UpperQuantile(fraction);
+  }
+  double operator()(double z) const { return std::clamp((z - z_open) / 0.4 + 0.5, 0.0, 1.0); }
+};
+
+/// A unit-normal first-order process in distance rolled, one step per centimetre.
+struct DistanceProcess {
+  Rng rng{0, "unused"};
+  double z = 0, s = 0;
+  void Init(Rng r) {
+    rng = r;
+    z = rng.Normal();
+  }
+  double Advance(double rolled, double length_m) {
+    if (rolled - s >= 0.01) {
+      const double rho = std::exp(-0.01 / length_m), q = std::sqrt(1 - rho * rho);
+      while (rolled - s >= 0.01) {
+        z = rho * z + q * rng.Normal();
+        s += 0.01;
+      }
+    }
+    return z;
+  }
+};
+
+/// A decaying sinusoid: one texture, contact or snap event.
+struct Ring {
+  double re, im, cr, ci, decay;  // phasor, its per-sample rotation and decay
+  double amp;
+  int64_t start;
+};
+
+/// Active decaying events, rendered into a block.
+class RingBank {
+ public:
+  void Add(int64_t at, double amp, double freq, double decay_s, double fs) {
+    const double w = 2 * kPi * freq / fs;
+    rings_.push_back(
+        {1.0, 0.0, std::cos(w), std::sin(w), std::exp(-1.0 / (decay_s * fs)), amp, at});
+  }
+  /// Adds the events' output over master samples [j0, j0 + n) to out.
+  void Render(int64_t j0, size_t n, double* out) {
+    size_t keep = 0;
+    for (auto& r : rings_) {
+      for (size_t i = 0; i < n; ++i) {
+        if (j0 + static_cast<int64_t>(i) < r.start) continue;
+        out[i] += r.amp * r.im;
+        const double re = r.re * r.cr - r.im * r.ci, im = r.re * r.ci + r.im * r.cr;
+        r.re = re * r.decay, r.im = im * r.decay;
+      }
+      if (std::abs(r.re) + std::abs(r.im) > 1e-4) rings_[keep++] = r;
+    }
+    rings_.resize(keep);
+  }
+
+ private:
+  std::vector<Ring> rings_;
+};
+
+/// A half-sine force pulse (mallet bang).
+double HalfSine(double t, double width) {
+  return (t >= 0 && t < width) ? std::sin(kPi * t / width) : 0.0;
+}
+
+/// Band-limited noise source with a per-sample gain.
+class BandNoise {
+ public:
+  BandNoise(double fs, double lo, double hi, Rng rng) : rng_(rng) {
+    hp_.AddButterworthHighPass(fs, lo, 2);
+    lp_.AddButterworthLowPass(fs, std::min(hi, 0.45 * fs), 2);
+    // Normalise to unit rms for white input: bandwidth over Nyquist.
+    norm_ = 1.0 / std::sqrt(std::max(1e-6, (std::min(hi, 0.45 * fs) - lo) / (fs / 2)));
+  }
+  double Step() { return norm_ * lp_.Step(hp_.Step(std::sqrt(12.0) * (rng_.Uniform() - 0.5))); }
+
+ private:
+  Rng rng_;
+  dsp::Chain hp_, lp_;
+  double norm_;
+};
+
+}  // namespace
+
+// Every source's state, carried from block to block. Members are initialised in declaration
+// order from the scenario; Init() does what is not an initialiser.
+struct Excitation::State {
+  State(const scenarios::Scenario& sc_in, const sim::Timeline& tl_in, double fm_in, double t0_in,
+        size_t B_in)
+      : sc(sc_in), tl(tl_in), fm(fm_in), t0(t0_in), B(B_in) {
+    Init();
+  }
+  void Init();
+  const sim::StateSample& NearAt(size_t i) const { return bt->Near(i); }
+  template <class F>
+  double LerpAt(size_t i, F&& get) const {
+    return bt->Lerp(i, get);
+  }
+  void Events(int64_t j0, size_t n);
+  void Wheels(int64_t j0, size_t n);
+  void Bumper(int64_t j0, size_t n, const std::vector<double>& t_block);
+  void Finish(int64_t j0, size_t n);
+
+  const scenarios::Scenario& sc;
+  const sim::Timeline& tl;
+  const double fm, t0;
+  const size_t B;
+  const scenarios::ProprioSpec& pm = sc.proprio;
+  const uint64_t seed = sc.seed;
+  const double r = sc.vehicle.wheel_radius_m;
+  const BlockTimeline* bt = nullptr;  // this block's
+  const scenarios::StructureSpec& st = pm.structure;
+  const double iso = Db(st.isolation_db), cross = Db(st.cross_db);
+  const double rough = sc.locale.terrain.roughness_scale, moist = sc.locale.terrain.moisture;
+  struct WheelSrc {
+    Rng noise{0, "unused"}, events{0, "unused"};
+    dsp::Chain cushion[3];
+    double state[3] = {0, 0, 0};
+    double weight[3] = {1, 0, 0};
+    double cached_v[3] = {-1, -1, -1}, cached_a[3] = {0, 0, 0}, cached_norm[3] = {1, 1, 1};
+    double patch = 0, patch_s = 0;  // slowly varying texture level along the track (unit normal)
+    Rng patch_rng{0, "unused"};
+    double next_joint_s = 0;
+    DistanceProcess incl;  // patches of an included surface
+    RingBank rings;
+    std::vector<double> tex, mesh, motor;
+  } wheel[2];
+  RingBank bumper_rings, bumper_air_rings, mallet_air_bumper, mallet_air_axle;
+  std::vector<std::pair<double, bool>> mallets;  // time, at the bumper suite
+  dsp::Chain bump_hp_fwd, bump_hp_up;            // contact forces above the rigid-body band
+  Rng veg_rng{seed, "proprio.vegetation_events"};
+  BandNoise scrape_noise[3] = {
+      BandNoise(fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
+                Rng(seed, "proprio.scrape", 0)),
+      BandNoise(fm, pm.bramble.scrape_hz[0], pm.bramble.scrape_hz[1],
+                Rng(seed, "proprio.scrape", 1)),
+      BandNoise(fm, pm.bush.scrape_hz[0], pm.bush.scrape_hz[1], Rng(seed, "proprio.scrape", 2))};
+  BandNoise rustle_air[3] = {
+      BandNoise(fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
+                Rng(seed, "proprio.rustle", 0)),
+      BandNoise(fm, pm.bramble.scrape_hz[0], pm.bramble.scrape_hz[1],
+                Rng(seed, "proprio.rustle", 1)),
+      BandNoise(fm, pm.bush.scrape_hz[0], pm.bush.scrape_hz[1], Rng(seed, "proprio.rustle", 2))};
+  const scenarios::VegetationSoundSpec& veg_spec(int cls) const {
+    return cls == static_cast<int>(TerrainClass::kVegSoft) ? pm.veg_soft
+           : cls == static_cast<int>(TerrainClass::kBush)  ? pm.bush
+                                                           : pm.bramble;
+  }
+  static int veg_slot(int cls) {
+    return cls == static_cast<int>(TerrainClass::kVegSoft) ? 0
+           : cls == static_cast<int>(TerrainClass::kBush)  ? 2
+                                                           : 1;
+  }
+  // Ambient: pink noise (Voss-McCartney-like sum of octave-held values, then smoothed).
+  Rng amb_rng{seed, "proprio.ambient"};
+  dsp::Chain amb_shape;
+  const double amb_gain = pm.air.ambient_pa / std::sqrt(400.0 * kPi / 2 / (fm / 2));
+  const double wind_rms =
+      20e-6 * Db(40 * std::log10(std::max(0.1, pm.air.wind_mps)) + 15 + pm.air.wind_screen_db);
+  const double wind_gain =
+      wind_rms / std::sqrt(std::min(pm.air.wind_corner_hz, 0.45 * fm) / (fm / 2));
+  // Gusts: the wind-noise level wanders in time, the same gust at every microphone.
+  Rng gust_rng{seed, "proprio.wind_gusts"};
+  double gust_z = gust_rng.Normal();
+  const double gust_rho = std::exp(-64.0 / (pm.air.gust_s * fm)),
+               gust_q = std::sqrt(1 - gust_rho * gust_rho);
+  std::vector<double> gust = std::vector<double>(B, 1.0);
+  // Motor brush noise, one stream per motor.
+  BandNoise motor_noise[2] = {
+      BandNoise(fm, pm.drivetrain.brush_noise_hz[0], pm.drivetrain.brush_noise_hz[1],
+                Rng(seed, "proprio.motor_noise", 0)),
+      BandNoise(fm, pm.drivetrain.brush_noise_hz[0], pm.drivetrain.brush_noise_hz[1],
+                Rng(seed, "proprio.motor_noise", 1))};
+  // Growth brushing the bumper on the ground classes, and the leafy outer shoots of bramble.
+  BandNoise brush_soft{fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
+                       Rng(seed, "proprio.brush", 0)};
+  BandNoise brush_woody{fm, pm.bramble.scrape_hz[0], pm.bramble.scrape_hz[1],
+                        Rng(seed, "proprio.brush", 1)};
+  BandNoise leafy_force{fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
+                        Rng(seed, "proprio.leafy", 0)};
+  BandNoise leafy_air{fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
+                      Rng(seed, "proprio.leafy", 1)};
+  DistanceProcess brush_patch;
+  double bumper_rolled = 0;
+  PatchGate brush_gate[3], incl_gate[3];
+  int incl_class[3] = {-1, -1, -1};
+  // Timeline events in time order, consumed block by block.
+  size_t ev_next = 0;
+  std::vector<const sim::Event*> events;
+  double prev_bumper = 0;
+  DelayStream air_src[kNumAirSources] = {DelayStream(1024), DelayStream(1024), DelayStream(1024),
+                                         DelayStream(1024), DelayStream(1024), DelayStream(1024),
+                                         DelayStream(1024)};
+  std::vector<double> bump_fwd = std::vector<double>(B), bump_up = std::vector<double>(B),
+                      bump_hf = std::vector<double>(B), bump_up_hf = std::vector<double>(B),
+                      axle_mallet = std::vector<double>(B);
+  std::vector<std::array<double, 3>> gravity = std::vector<std::array<double, 3>>(B);
+  std::vector<double> wheel_air[2];  // this block's wheel sound, Pa
+};
+
+void Excitation::State::Init() {
+  for (int w = 0; w < 2; ++w) {
+    wheel[w].noise = Rng(seed, "proprio.texture", w);
+    wheel[w].patch_rng = Rng(seed, "proprio.texture_patches", w);
+    wheel[w].patch = wheel[w].patch_rng.Normal();
+    wheel[w].events = Rng(seed, "proprio.texture_events", w);
+    for (int c = 0; c < 3; ++c) {
+      const auto& tx = pm.Texture(c);
+      if (tx.cushion_hz > 0) wheel[w].cushion[c].AddButterworthLowPass(fm, tx.cushion_hz, 2);
+    }
+    wheel[w].next_joint_s = pm.pavement.joint_spacing_m * wheel[w].events.Uniform(0.3, 1.0);
+    wheel[w].tex.assign(B, 0.0);
+    wheel[w].mesh.assign(B, 0.0);
+    wheel[w].motor.assign(B, 0.0);
+    wheel[w].incl.Init(Rng(seed, "proprio.texture_inclusions", w));
+  }
+  for (const auto& e : tl.events)
+    if (e.kind == "mallet") mallets.push_back({e.t, e.detail == "bumper-suite"});
+  bump_hp_fwd.AddButterworthHighPass(fm, 30.0, 2);
+  bump_hp_up.AddButterworthHighPass(fm, 30.0, 2);
+  amb_shape.Add(dsp::Biquad::LowPass1(fm, 400.0));
+  amb_shape.AddButterworthHighPass(fm, 30.0, 2);
+  brush_patch.Init(Rng(seed, "proprio.brush_patches"));
+  for (int c = 0; c < 3; ++c) {
+    const auto& tx = pm.Texture(c);
+    brush_gate[c] = PatchGate(tx.brush_fraction);
+    incl_gate[c] = PatchGate(tx.inclusion_fraction);
+    if (!tx.inclusion_class.empty()) {
+      const auto ic = scenarios::ParseClass(tx.inclusion_class);
+      if (!ic || static_cast<int>(*ic) > 2)
+        throw std::runtime_error("proprio inclusion_class '" + tx.inclusion_class +
+                                 "' is not a ground class");
+      if (static_cast<int>(*ic) != c) incl_class[c] = static_cast<int>(*ic);
+    }
+  }
+  for (const auto& e : tl.events) events.push_back(&e);
+}
+
+// Events of this block.
+void Excitation::State::Events(int64_t j0, size_t n) {
+  const double tb1 = t0 + (j0 + static_cast<int64_t>(n)) / fm;
+  while (ev_next < events.size() && events[ev_next]->t < tb1) {
+    const sim::Event& e = *events[ev_next++];
+    const int64_t at = static_cast<int64_t>(std::llround((e.t - t0) * fm));
+    const auto cls = scenarios::ParseClass(e.detail);
+    const int ci = cls ? static_cast<int>(*cls) : -1;
+    if (e.kind == "stem_contact" && ci >= 0) {
+      const auto& vs = veg_spec(ci);
+      bumper_rings.Add(at, vs.contact_force_n * veg_rng.Uniform(0.5, 1.5),
+                       veg_rng.Uniform(1500, 4000), 0.002, fm);
+      bumper_air_rings.Add(at, vs.snap_air_pa * 0.3 * veg_rng.Uniform(0.3, 1.0),
+                           veg_rng.Uniform(2000, 6000), 0.0015, fm);
+    } else if ((e.kind == "stem_snap" || e.kind == "stem_override") && ci >= 0) {
+      const auto& vs = veg_spec(ci);
+      const double k = e.kind == "stem_snap" ? 1.0 : 0.4;
+      bumper_rings.Add(at, k * vs.snap_force_n * std::exp(0.6 * veg_rng.Normal()),
+                       veg_rng.Uniform(1200, 6000), 0.0015, fm);
+      bumper_air_rings.Add(at, k * vs.snap_air_pa * std::exp(0.6 * veg_rng.Normal()),
+                           veg_rng.Uniform(1500, 7000), 0.0012, fm);
+    } else if (e.kind == "stem_entangle" && ci >= 0) {
+      const auto& vs = veg_spec(ci);
+      bumper_rings.Add(at, 0.5 * vs.snap_force_n, veg_rng.Uniform(300, 800), 0.02, fm);
+    } else if (e.kind == "mallet") {
+      // The force pulse is rendered below from its time; its knock in the air as a ring.
+      if (e.detail == "bumper-suite")
+        mallet_air_bumper.Add(at, 2.0, 900.0, 0.01, fm);
+      else
+        mallet_air_axle.Add(at, 2.0, 650.0, 0.01, fm);
+    }
+  }
+}
+
+// Per-sample sources under each wheel: rolling texture, its events, gear mesh and motor noise.
+void Excitation::State::Wheels(int64_t j0, size_t n) {
+  for (auto& wa : wheel_air) wa.assign(n, 0.0);
+  for (int w = 0; w < 2; ++w) {
+    auto& ws = wheel[w];
+    std::vector<double> ev(n, 0.0);
+    for (size_t i = 0; i < n; ++i) {
+      const double omega = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_omega[w]; });
+      const double angle = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_angle[w]; });
+      const double torque = LerpAt(i, [&](const sim::StateSample& s) { return s.torque[w]; });
+      const sim::StateSample& near = NearAt(i);
+      const int cls = near.contact[w].cls <= 2 ? near.contact[w].cls : 0;
+      const double v = std::abs(omega) * r;
+      const double speed_gain = v / 0.5;
+      // Patches of an included surface (bare soil, leaf drifts) inside the class's track.
+      const double rolled_incl = std::abs(angle) * r;
+      const int ic = incl_class[cls];
+      const double g_incl =
+          ic >= 0 ? incl_gate[cls](ws.incl.Advance(rolled_incl, pm.Texture(cls).inclusion_length_m))
+                  : 0.0;
+      // Class weights follow the surface under the wheel within ~20 ms.
+      for (int c = 0; c < 3; ++c) {
+        const double target = (c == cls ? 1 - g_incl : 0.0) + (c == ic ? g_incl : 0.0);
+        ws.weight[c] += (target - ws.weight[c]) * (1.0 / (0.02 * fm));
+      }
+      double tex = 0;
+      const double white = kSqrt12 * (ws.noise.Uniform() - 0.5);
+      // The texture level wanders along the track: a first-order process in distance, one step
+      // per centimetre rolled.
+      const double rolled = std::abs(angle) * r;
+      while (rolled - ws.patch_s >= 0.01) {
+        const double rho = std::exp(-0.01 / pm.Texture(cls).patch_length_m);
+        ws.patch = rho * ws.patch + std::sqrt(1 - rho * rho) * ws.patch_rng.Normal();
+        ws.patch_s += 0.01;
+      }
+      for (int c = 0; c < 3; ++c) {
+        if (ws.weight[c] < 1e-4 && c != cls) continue;
+        const auto& tx = pm.Texture(c);
+        if (std::abs(v - ws.cached_v[c]) > 0.002) {
+          // The spatial corner moves with speed; recompute only when the speed has changed.
+          const double fc = std::max(1.0, v * tx.corner_cycles_per_m);
+          ws.cached_v[c] = v;
+          ws.cached_a[c] = std::exp(-2 * kPi * fc / fm);
+          // Unit rms for white input: one-pole variance (1-a)/(1+a).
+          ws.cached_norm[c] = 1.0 / std::sqrt((1 - ws.cached_a[c]) / (1 + ws.cached_a[c]));
+        }
+        const double a = ws.cached_a[c];
+        ws.state[c] = a * ws.state[c] + (1 - a) * white;
+        double x = ws.state[c] * ws.cached_norm[c];
+        if (!ws.cushion[c].empty()) x = ws.cushion[c].Step(x);
+        tex += ws.weight[c] * tx.force_n * rough * speed_gain * x * Db(tx.patchiness_db * ws.patch);
+      }
+      // Texture events: crackle, grit; pavement joints.
+      const double ds = v / fm;
+      auto ev_rate = [&](int c) {
+        return pm.Texture(c).event_rate_per_m *
+               (c == 1 ? std::clamp(1.4 - 0.8 * moist, 0.2, 1.4) : 1.0);
+      };
+      const double rate_main = ev_rate(cls), rate_incl = ic >= 0 ? ev_rate(ic) : 0.0;
+      const double rate = (1 - g_incl) * rate_main + g_incl * rate_incl;
+      if (rate > 0 && ws.events.Uniform() < rate * ds) {
+        // The event belongs to the included surface in proportion to its share of the rate.
+        const bool from_incl = ic >= 0 && ws.events.Uniform() * rate < g_incl * rate_incl;
+        const auto& tx = pm.Texture(from_incl ? ic : cls);
+        const double f =
+            tx.event_hz[0] * std::pow(tx.event_hz[1] / tx.event_hz[0], ws.events.Uniform());
+        ws.rings.Add(j0 + static_cast<int64_t>(i),
+                     tx.event_force_n * std::exp(0.8 * ws.events.Normal()), f, tx.event_decay_s,
+                     fm);
+      }
+      const double s_rolled = std::abs(angle) * r;
+      if (pm.pavement.joint_spacing_m > 0 && s_rolled >= ws.next_joint_s) {
+        if (cls == 2)
+          ws.rings.Add(j0 + static_cast<int64_t>(i), pm.pavement.joint_force_n, 650.0, 0.006, fm);
+        ws.next_joint_s += pm.pavement.joint_spacing_m * ws.events.Uniform(0.6, 1.4);
+      }
+      ws.tex[i] = tex;
+      ws.motor[i] = 0;
+      // Gear mesh lines: the mesh phase follows the wheel angle through the gearbox.
+      const double phi = pm.drivetrain.gear_teeth * pm.drivetrain.gear_ratio * angle;
+      const double on = std::clamp(std::abs(omega) / 0.3, 0.0, 1.0);
+      const double amp =
+          on * (pm.drivetrain.mesh_force_n + pm.drivetrain.mesh_force_per_nm * std::abs(torque));
+      if (amp > 0) {
+        // Mesh fundamental with its 2nd and 3rd harmonics, modulated at the motor shaft rate.
+        const double s1 = std::sin(phi), c1 = std::cos(phi);
+        const double s2 = 2 * s1 * c1, s3 = s1 * (3 - 4 * s1 * s1);
+        ws.mesh[i] = amp * (s1 + 0.6 * s2 + 0.3 * s3) *
+                     (1 + 0.25 * std::sin(pm.drivetrain.gear_ratio * angle));
+        if (pm.drivetrain.brush_noise_pa > 0)
+          ws.motor[i] = pm.drivetrain.brush_noise_pa * std::min(1.5, speed_gain) * amp /
+                        std::max(1e-3, pm.drivetrain.mesh_force_n) * motor_noise[w].Step();
+      } else {
+        ws.mesh[i] = 0;
+      }
+    }
+    ws.rings.Render(j0, n, ev.data());
+    for (size_t i = 0; i < n; ++i) {
+      ws.tex[i] += ev[i];
+      const int cls = std::min<int>(NearAt(i).contact[w].cls, 2);
+      wheel_air[w][i] = pm.Texture(cls).air_pa * ws.tex[i];
+    }
+  }
+}
+
+void Excitation::State::Bumper(int64_t j0, size_t n, const std::vector<double>& t_block) {
+  // Bumper: contact forces, scrape noise, events, mallet.
+  for (size_t i = 0; i < n; ++i) {
+    const double t = t_block[i];
+    const sim::StateSample& s = NearAt(i);
+    const double fb = LerpAt(i, [](const sim::StateSample& x) { return x.bumper_force_n; });
+    const double v = std::abs(LerpAt(i, [](const sim::StateSample& x) { return x.v_forward; }));
+    double scrape = 0, rustle = 0;
+    if (s.veg_class != sim::kNoClass &&
+        s.veg_class != static_cast<uint8_t>(TerrainClass::kTreeBig)) {
+      const int slot = veg_slot(s.veg_class);
+      const auto& vs = veg_spec(s.veg_class);
+      const double stems = s.veg_class == static_cast<uint8_t>(TerrainClass::kBush)
+                               ? fb / 40.0
+                               : s.stems_bent + s.stems_scraping + 0.5 * s.stems_entangled;
+      const double level = std::sqrt(std::max(0.0, stems)) * std::min(1.5, v / 0.5);
+      if (vs.leafy_stems > 0 && stems > 0) {
+        // Sparse first contact: the outer leafy shoots rustle like soft vegetation; the woody
+        // canes take over as more stems load the bumper.
+        const double wdy = stems / (stems + vs.leafy_stems);
+        const double a = std::sqrt(1 - wdy), b = std::sqrt(wdy);
+        scrape = level * (a * pm.veg_soft.scrape_force_n * leafy_force.Step() +
+                          b * vs.scrape_force_n * scrape_noise[slot].Step());
+        rustle = level * (a * pm.veg_soft.scrape_air_pa * leafy_air.Step() +
+                          b * vs.scrape_air_pa * rustle_air[slot].Step());
+      } else {
+        scrape = vs.scrape_force_n * level * scrape_noise[slot].Step();
+        rustle = vs.scrape_air_pa * level * rustle_air[slot].Step();
+      }
+      // Bushes: twigs crack as the compression force rises.
+      const double rise = std::max(0.0, (fb - prev_bumper) * fm);
+      if (vs.twig_rate_per_n_s > 0 && veg_rng.Uniform() < vs.twig_rate_per_n_s * rise / fm) {
+        bumper_rings.Add(j0 + static_cast<int64_t>(i),
+                         vs.snap_force_n * 0.5 * std::exp(0.5 * veg_rng.Normal()),
+                         veg_rng.Uniform(1000, 5000), 0.002, fm);
+        bumper_air_rings.Add(j0 + static_cast<int64_t>(i), vs.snap_air_pa * 0.5,
+                             veg_rng.Uniform(1500, 6000), 0.0015, fm);
+      }
+    }
+    prev_bumper = fb;
+    bumper_rolled += v / fm;
+    if (s.veg_class == sim::kNoClass) {
+      // Tall growth on the ground classes brushing the bumper, in patches along the track.
+      const int gc = s.contact[0].cls <= 2 ? s.contact[0].cls : 0;
+      const auto& tx = pm.Texture(gc);
+      const double zb = brush_patch.Advance(bumper_rolled, 3 * tx.patch_length_m);
+      if (tx.brush_fraction > 0 && (tx.brush_force_n > 0 || tx.brush_air_pa > 0)) {
+        const double gb = brush_gate[gc](zb);
+        if (gb > 0) {
+          const double lv = gb * std::min(1.5, v / 0.5);
+          const double x = std::sqrt(1 - tx.brush_woody) * brush_soft.Step() +
+                           std::sqrt(tx.brush_woody) * brush_woody.Step();
+          scrape += tx.brush_force_n * lv * x;
+          rustle += tx.brush_air_pa * lv * x;
+          if (tx.brush_snap_per_m > 0 && veg_rng.Uniform() < tx.brush_snap_per_m * gb * v / fm) {
+            const double k = std::max(0.1, tx.brush_woody);
+            bumper_rings.Add(j0 + static_cast<int64_t>(i),
+                             k * pm.bramble.snap_force_n * 0.5 * std::exp(0.6 * veg_rng.Normal()),
+                             veg_rng.Uniform(1200, 6000), 0.0015, fm);
+            bumper_air_rings.Add(
+                j0 + static_cast<int64_t>(i),
+                k * pm.bramble.snap_air_pa * 0.5 * std::exp(0.6 * veg_rng.Normal()),
+                veg_rng.Uniform(1500, 7000), 0.0012, fm);
+          }
+        }
+      }
+    }
+    // Mallet pulses (1 ms half-sine) at their suites.
+    double mallet_b = 0, mallet_a = 0;
+    for (const auto& [tm, at_bumper] : mallets)
+      (at_bumper ? mallet_b : mallet_a) += pm.mallet_force_n * HalfSine(t - tm, 0.001);
+    bump_fwd[i] = fb + scrape + mallet_b * 0.7;
+    bump_up[i] = 0.35 * scrape + mallet_b * 0.7;
+    axle_mallet[i] = mallet_a;
+    air_src[kAirBumper].block()[i] = rustle;
+  }
+}
+
+// The rendered rings, the sound sources' streams, gravity in V and the wind gusts.
+void Excitation::State::Finish(int64_t j0, size_t n) {
+  {
+    std::vector<double> rings(n, 0.0), air(n, 0.0);
+    bumper_rings.Render(j0, n, rings.data());
+    bumper_air_rings.Render(j0, n, air.data());
+    mallet_air_bumper.Render(j0, n, air_src[kAirMalletBumper].block());
+    mallet_air_axle.Render(j0, n, air_src[kAirMalletAxle].block());
+    for (size_t i = 0; i < n; ++i) {
+      bump_fwd[i] += rings[i];
+      bump_up[i] += 0.4 * rings[i];
+      air_src[kAirBumper].block()[i] += air[i];
+      // The rigid-body part of the contact forces is in MuJoCo's motion already.
+      bump_hf[i] = bump_hp_fwd.Step(bump_fwd[i]);
+      bump_up_hf[i] = bump_hp_up.Step(bump_up[i]);
+    }
+  }
+  for (int w = 0; w < 2; ++w)
+    for (size_t i = 0; i < n; ++i) {
+      air_src[w == 0 ? kAirWheelL : kAirWheelR].block()[i] = wheel_air[w][i];
+      air_src[w == 0 ? kAirMotorL : kAirMotorR].block()[i] =
+          pm.drivetrain.motor_air_pa * wheel[w].mesh[i] + wheel[w].motor[i];
+    }
+
+  // Gravity in V per sample (from the attitude of the nearest timeline step).
+  {
+    const sim::StateSample* last = nullptr;
+    std::array<double, 3> g{0, 0, 1};
+    for (size_t i = 0; i < n; ++i) {
+      const sim::StateSample& s = NearAt(i);
+      if (&s != last) {
+        last = &s;
+        const double cr = std::cos(s.roll), sr = std::sin(s.roll), cp = std::cos(s.pitch),
+                     sp = std::sin(s.pitch);
+        g = {-sp, sr * cp, cr * cp};
+      }
+      gravity[i] = g;
+    }
+  }
+
+  for (size_t i = 0; i < n; i += 64) {
+    gust_z = gust_rho * gust_z + gust_q * gust_rng.Normal();
+    const double gv = Db(pm.air.gust_db * gust_z);
+    for (size_t k = i; k < std::min(n, i + 64); ++k) gust[k] = gv;
+  }
+}
+
+Excitation::Excitation(const scenarios::Scenario& sc, const sim::Timeline& tl, double fm, double t0,
+                       size_t B)
+    : s_(std::make_unique<State>(sc, tl, fm, t0, B)) {}
+
+Excitation::~Excitation() = default;
+
+void Excitation::Block(const BlockTimeline& bt, const std::vector<double>& t_block, int64_t j0,
+                       size_t n) {
+  State& s = *s_;
+  s.bt = &bt;
+  for (auto& a : s.air_src) a.Begin(n);
+  std::fill(s.bump_fwd.begin(), s.bump_fwd.end(), 0.0);
+  std::fill(s.bump_up.begin(), s.bump_up.end(), 0.0);
+  std::fill(s.bump_hf.begin(), s.bump_hf.end(), 0.0);
+  std::fill(s.axle_mallet.begin(), s.axle_mallet.end(), 0.0);
+  s.Events(j0, n);
+  s.Wheels(j0, n);
+  s.Bumper(j0, n, t_block);
+  s.Finish(j0, n);
+}
+
+TransferInputs Excitation::Inputs(const BlockTimeline& bt) const {
+  const State& s = *s_;
+  return TransferInputs{bt,
+                        {&s.wheel[0].tex, &s.wheel[1].tex},
+                        {&s.wheel[0].mesh, &s.wheel[1].mesh},
+                        s.bump_hf,
+                        s.bump_up_hf,
+                        s.axle_mallet,
+                        s.gust,
+                        s.gravity,
+                        s.air_src};
+}
+
+TransferParams Excitation::Params() const { return {&s_->pm, s_->iso, s_->cross, s_->wind_gain}; }
+
+double Excitation::AmbientStep() {
+  State& s = *s_;
+  return s.amb_gain * s.amb_shape.Step(kSqrt12 * (s.amb_rng.Uniform() - 0.5));
+}
+
+}  // namespace lagr::sensors::proprio
