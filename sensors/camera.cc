@@ -207,19 +207,18 @@ void CameraRig::Impl::BuildRibbons(const std::vector<Draw>& ribbon_chunks, const
       Vec3 a = {static_cast<double>(st.tip[0]) - st.base[0],
                 static_cast<double>(st.tip[1]) - st.base[1],
                 static_cast<double>(st.tip[2]) - st.base[2]};
-      const double len = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+      const double len = core::Norm(a);
       if (!(len > 0)) continue;
       for (auto& x : a) x /= len;
       Vec3 v = {cam_w[0] - (st.base[0] + st.tip[0]) / 2.0,
                 cam_w[1] - (st.base[1] + st.tip[1]) / 2.0,
                 cam_w[2] - (st.base[2] + st.tip[2]) / 2.0};
-      Vec3 side = {a[1] * v[2] - a[2] * v[1], a[2] * v[0] - a[0] * v[2], a[0] * v[1] - a[1] * v[0]};
-      const double sn = std::sqrt(side[0] * side[0] + side[1] * side[1] + side[2] * side[2]);
+      Vec3 side = core::Cross(a, v);
+      const double sn = core::Norm(side);
       if (!(sn > 1e-12)) continue;  // seen along its axis: a dot, skip
       for (auto& x : side) x /= sn;
       // Facing direction: the part of v perpendicular to the axis.
-      Vec3 face = {side[1] * a[2] - side[2] * a[1], side[2] * a[0] - side[0] * a[2],
-                   side[0] * a[1] - side[1] * a[0]};
+      const Vec3 face = core::Cross(side, a);
       auto vert = [&](const float* c, double ext, double sgn) {
         ObjectVertex o;
         for (int k = 0; k < 3; ++k) {

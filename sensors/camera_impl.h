@@ -18,8 +18,8 @@ using core::Mat3;
 using scenarios::CameraSpec;
 using scenarios::TerrainClass;
 
-inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kDeg = kPi / 180.0;
+using core::kDeg;
+using core::kPi;
 inline constexpr double kChunkM = 2.0;  // side of the culling and level-of-detail chunks, m
 inline constexpr int kLevels = 6;  // ground levels of detail: every 1, 2, 4, ..., 32 grid points
 inline constexpr double kNearM = 8.0;  // ground chunks nearer than this blend two texture lookups

@@ -475,10 +475,10 @@ void CameraRig::Impl::BuildShadowMap(const scenes::Mesh& mesh) {
   // Light frame: f looks along the light (-L); r, u span the map.
   const Vec3 f = {-L[0], -L[1], -L[2]};
   const Vec3 up = std::abs(f[2]) > 0.99 ? Vec3{1, 0, 0} : Vec3{0, 0, 1};
-  Vec3 r = {f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]};
-  const double rn = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+  Vec3 r = core::Cross(f, up);
+  const double rn = core::Norm(r);
   for (auto& x : r) x /= rn;
-  const Vec3 u = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]};
+  const Vec3 u = core::Cross(r, f);
   double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
   for (const auto& p : mesh.vertices) {
     const double q[3] = {r[0] * p[0] + r[1] * p[1] + r[2] * p[2],
