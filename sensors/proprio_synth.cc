@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <barrier>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <memory>
-#include <barrier>
-#include <exception>
 #include <stdexcept>
 #include <thread>
 
@@ -154,7 +154,6 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
       for (auto& t : pool) t.join();
     }
   } joiner{pool, stop, sync};
-
 
   for (int64_t j0 = 0; j0 < n_master; j0 += static_cast<int64_t>(B)) {
     const size_t n = static_cast<size_t>(std::min<int64_t>(B, n_master - j0));
