@@ -385,25 +385,34 @@ void CameraRig::Impl::BuildObjects(const scenes::Scene& scene, const scenes::Mes
   CheckGl("ribbon buffer");
 }
 
-void CameraRig::Impl::UploadTextures(const scenes::Scene& scene) {
-  tex = scenes::GenerateTextures(spec.appearance, seed);
-  const int n = tex.ground[0].cols;
-  glGenTextures(1, &ground_tex);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, ground_tex);
+namespace {
+// Uploads three equal continuous RGBA squares as one mipmapped, repeating texture array.
+GLuint UploadLayers(const std::array<cv::Mat, 3>& layers, GLint min_filter, const char* what) {
+  const int n = layers[0].cols;
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, t);
   glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, n, n, 3, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   for (int l = 0; l < 3; ++l) {
-    const cv::Mat& m = tex.ground[l];
+    const cv::Mat& m = layers[l];
     if (m.cols != n || m.rows != n || m.type() != CV_8UC4 || !m.isContinuous())
-      throw std::invalid_argument(
-          "CameraRig: ground textures must be equal continuous RGBA squares");
+      throw std::invalid_argument(std::string("CameraRig: ") + what +
+                                  " textures must be equal continuous RGBA squares");
     glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, l, n, n, 1, GL_RGBA, GL_UNSIGNED_BYTE, m.data);
-    ground_scale[l] = 1.0f / tex.ground_tile_m[l];
   }
   glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, min_filter);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
   glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  return t;
+}
+}  // namespace
+
+void CameraRig::Impl::UploadTextures(const scenes::Scene& scene) {
+  tex = scenes::GenerateTextures(spec.appearance, seed);
+  ground_tex = UploadLayers(tex.ground, GL_LINEAR_MIPMAP_LINEAR, "ground");
+  for (int l = 0; l < 3; ++l) ground_scale[l] = 1.0f / tex.ground_tile_m[l];
   if (spec.anisotropy > 1) {
     GLfloat max_aniso = 1;
     glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &max_aniso);
@@ -419,23 +428,8 @@ void CameraRig::Impl::UploadTextures(const scenes::Scene& scene) {
       dry_tint[3 * l + k] = std::clamp(0.6f + 0.4f * tex.looks[l].alt[k] / base, 0.5f, 1.6f);
     }
 
-  const int no = tex.objects[0].cols;
-  glGenTextures(1, &object_tex);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, object_tex);
-  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, no, no, 3, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  for (int l = 0; l < 3; ++l) {
-    const cv::Mat& m = tex.objects[l];
-    if (m.cols != no || m.rows != no || m.type() != CV_8UC4 || !m.isContinuous())
-      throw std::invalid_argument(
-          "CameraRig: object textures must be equal continuous RGBA squares");
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, l, no, no, 1, GL_RGBA, GL_UNSIGNED_BYTE, m.data);
-    object_scale[l] = 1.0f / tex.object_tile_m[l];
-  }
-  glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  object_tex = UploadLayers(tex.objects, GL_LINEAR_MIPMAP_NEAREST, "object");
+  for (int l = 0; l < 3; ++l) object_scale[l] = 1.0f / tex.object_tile_m[l];
   CheckGl("object texture upload");
 
   const int nn = tex.noise_px;
