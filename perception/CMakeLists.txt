@@ -22,6 +22,8 @@ target_sources(lagr_perception PRIVATE clock_sync.cc onset_detection.cc clock_fi
                proprio_experiment.cc)
 # The experiment-suite language (SPEC.md §7, §9), read through core/config_io.h.
 target_sources(lagr_perception PRIVATE experiment_suite.cc)
+# Image-patch features (thesis §6.1).
+target_sources(lagr_perception PRIVATE patch_features.cc)
 
 get_target_property(_lagr_perception_libs lagr_perception LINK_LIBRARIES)
 foreach(_lib IN LISTS _lagr_perception_libs)

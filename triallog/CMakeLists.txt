@@ -2,7 +2,7 @@
 # (CSV, PLY, WAV through libsndfile, PNG through OpenCV), calibration. No simulator dependency:
 # checked at configure time below and by tests/triallog/check_boundary.sh.
 add_library(lagr_triallog trial_log.cc proprio_io.cc lidar_io.cc lidar_ply.cc calibration.cc
-                          wav.cc writer.cc terrain_class.cc)
+                          wav.cc writer.cc terrain_class.cc camera_io.cc)
 lagr_target_defaults(lagr_triallog)
 # The strict YAML reader is core/config_io.h; the terrain classes are part of the format.
 target_link_libraries(lagr_triallog PUBLIC lagr_core yaml-cpp opencv_core

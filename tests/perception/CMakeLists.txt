@@ -1,7 +1,8 @@
 add_executable(perception_test features_test.cc metrics_test.cc mode_filter_test.cc classifier_test.cc)
 lagr_target_defaults(perception_test)
 target_sources(perception_test PRIVATE clock_sync_test.cc dataset_test.cc selection_runs_test.cc
-                                       seams_test.cc experiment_suite_test.cc)
+                                       seams_test.cc experiment_suite_test.cc
+                                       patch_features_test.cc)
 target_link_libraries(perception_test PRIVATE lagr_perception GTest::gtest_main)
 target_compile_definitions(perception_test
                            PRIVATE LAGR_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
