@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -13,8 +14,8 @@
 namespace lagr::scenes {
 namespace {
 
-using scenarios::IsGround;
 using core::Rng;
+using scenarios::IsGround;
 using scenarios::Scenario;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -77,7 +78,6 @@ double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, 
 
 }  // namespace
 
-
 bool HeightField::Contains(double x, double y) const {
   return x >= x0 && x <= x1() && y >= y0 && y <= y1();
 }
@@ -118,14 +118,71 @@ bool HeightField::RegionAt(double x, double y, TerrainClass* cls) const {
   return true;
 }
 
-Scene BuildScene(const Scenario& sc) {
-  const auto& loc = sc.locale;
-  const auto& ter = loc.terrain;
-  const auto& veh = sc.vehicle;
-  const auto& ag = loc.above_ground;
-  const uint64_t seed = sc.seed;
+namespace {
 
-  Scene s;
+/// Builds a Scene in steps, one method each. The steps run in the order of the original
+/// construction, and so does every random draw in them, so the same scenario and seed give the
+/// same scene.
+class SceneBuilder {
+ public:
+  explicit SceneBuilder(const Scenario& sc) : sc_(sc) {}
+  Scene Build();
+
+ private:
+  void LayOutGrid();            // path, waypoints, grid extent
+  void PlaceStripBoundaries();  // wavy strip boundaries, each strip holding a moving interval
+  void PaintStrips();           // ground class of every cell from the boundaries
+  void PaintPatches();          // ground patches beside the path
+  void ShapeHeights();          // undulation plus class roughness; start at height 0
+  void OutlineRegion();         // wavy outline of the above-ground region
+  void PlaceAboveGround();      // stems, bushes or trees in the region
+  void PlaceOffPath();          // off-path objects clear of the path and of each other
+
+  void MarkDisc(double xc, double yc, double rad, TerrainClass cls);
+  // Stems in a region given by a predicate and a depth function (vegSoft, bramble).
+  void PlaceStems(TerrainClass cls, double bx0, double bx1, double by0, double by1,
+                  const std::function<bool(double, double)>& inside,
+                  const std::function<double(double, double)>& depth_of, uint64_t stream);
+  void PlaceBush(Rng& r, double xc, double yc, double rad);
+  void PlaceTree(Rng& r, double xc, double yc, double trunk_r);
+
+  double cx(int i) const { return s_.ground.x0 + i * s_.ground.cell; }
+  double cy(int j) const { return s_.ground.y0 + j * s_.ground.cell; }
+  double front_x(double y) const { return f0_ + front_w_[0](y) - front_w_[0](0); }
+  bool in_region(double x, double y) const {
+    const auto& ag = sc_.locale.above_ground;
+    return x >= front_x(y) && x <= front_x(y) + ag.depth_m + back_w_[0](y) &&
+           std::abs(y) <= ag.width_m / 2 + side_w_[0](x);
+  }
+
+  const Scenario& sc_;
+  Scene s_;
+  double x_end_ = 0, half_track_ = 0, f0_ = 0;
+  std::vector<Wobble> wob_;  // one per strip boundary
+  std::vector<double> bx_;   // position of each boundary on the centre line, before its wobble
+  std::vector<Wobble> front_w_, back_w_, side_w_;  // one each (Wobble has no default): the outline
+};
+
+Scene SceneBuilder::Build() {
+  LayOutGrid();
+  PlaceStripBoundaries();
+  PaintStrips();
+  PaintPatches();
+  ShapeHeights();
+  OutlineRegion();
+  PlaceAboveGround();
+  PlaceOffPath();
+  return std::move(s_);
+}
+
+void SceneBuilder::LayOutGrid() {
+  const Scenario& sc = sc_;
+  const auto& loc = sc_.locale;
+  const auto& ter = loc.terrain;
+  const auto& veh = sc_.vehicle;
+  Scene& s = s_;
+  HeightField& g = s_.ground;
+  const auto& ag = loc.above_ground;
   s.locale_id = loc.id;
   s.above_ground = ag.cls;
   const double L = loc.path_length_m;
@@ -135,20 +192,25 @@ Scene BuildScene(const Scenario& sc) {
   std::reverse(s.path.waypoints_x.begin(), s.path.waypoints_x.end());
 
   // Grid.
-  HeightField& g = s.ground;
   g.cell = ter.cell_m;
   g.x0 = -ter.behind_m;
   g.y0 = -ter.half_width_m;
-  const double x_end = s.path.region_front_x + ag.depth_m + ter.ahead_m;
-  g.nx = static_cast<int>(std::ceil((x_end - g.x0) / g.cell)) + 1;
+  x_end_ = s.path.region_front_x + ag.depth_m + ter.ahead_m;
+  g.nx = static_cast<int>(std::ceil((x_end_ - g.x0) / g.cell)) + 1;
   g.ny = static_cast<int>(std::ceil(2 * ter.half_width_m / g.cell)) + 1;
   const size_t ncell = static_cast<size_t>(g.nx) * g.ny;
   g.z.assign(ncell, 0.f);
   g.ground_class.assign(ncell, 0);
   g.region_class.assign(ncell, HeightField::kNoRegion);
-  auto cx = [&](int i) { return g.x0 + i * g.cell; };
-  auto cy = [&](int j) { return g.y0 + j * g.cell; };
+}
 
+void SceneBuilder::PlaceStripBoundaries() {
+  const Scenario& sc = sc_;
+  const auto& loc = sc_.locale;
+  const auto& ter = loc.terrain;
+  const auto& veh = sc_.vehicle;
+  const uint64_t seed = sc_.seed;
+  Scene& s = s_;
   // Strip boundaries crossing the path, each with its own waviness. A strip must hold at least
   // one whole moving interval with the whole vehicle (casters to front wheels) on it.
   const size_t nstrips = loc.ground.size();
@@ -157,11 +219,13 @@ Scene BuildScene(const Scenario& sc) {
     double acc = 0;
     for (size_t i = 0; i + 1 < nstrips; ++i) nominal[i] = acc += loc.ground[i].length_m;
   }
-  std::vector<Wobble> wob;
-  std::vector<double> bx(nominal.size());
+  std::vector<Wobble>& wob = wob_;
+  std::vector<double>& bx = bx_;
+  bx.assign(nominal.size(), 0.0);
   std::vector<double> stops = {0.0};
   for (double w : s.path.waypoints_x) stops.push_back(w);
-  const double half_track = veh.wheel_track_m / 2 + veh.wheel_width_m;
+  half_track_ = veh.wheel_track_m / 2 + veh.wheel_width_m;
+  const double half_track = half_track_;
   const double rear = veh.caster_x_m - veh.caster_radius_m, front = veh.wheel_radius_m;
   auto crossing = [&](size_t i, double b, bool want_max) {
     double v = want_max ? -1e9 : 1e9;
@@ -212,7 +276,13 @@ Scene BuildScene(const Scenario& sc) {
     }
   }
   for (size_t i = 0; i < nominal.size(); ++i) s.path.boundaries_x.push_back(bx[i] + wob[i](0));
+}
 
+void SceneBuilder::PaintStrips() {
+  const auto& loc = sc_.locale;
+  HeightField& g = s_.ground;
+  const std::vector<Wobble>& wob = wob_;
+  const std::vector<double>& bx = bx_;
   for (int j = 0; j < g.ny; ++j) {
     for (int i = 0; i < g.nx; ++i) {
       size_t strip = 0;
@@ -221,7 +291,13 @@ Scene BuildScene(const Scenario& sc) {
           static_cast<uint8_t>(loc.ground[strip].cls);
     }
   }
+}
 
+void SceneBuilder::PaintPatches() {
+  const auto& loc = sc_.locale;
+  const uint64_t seed = sc_.seed;
+  HeightField& g = s_.ground;
+  const double half_track = half_track_, x_end = x_end_;
   // Ground patches beside the path (clutter), with wavy outlines.
   for (size_t p = 0; p < loc.patches.size(); ++p) {
     const auto& ps = loc.patches[p];
@@ -249,7 +325,14 @@ Scene BuildScene(const Scenario& sc) {
         }
     }
   }
+}
 
+void SceneBuilder::ShapeHeights() {
+  const Scenario& sc = sc_;
+  const auto& loc = sc_.locale;
+  const auto& ter = loc.terrain;
+  const uint64_t seed = sc_.seed;
+  HeightField& g = s_.ground;
   // Heights: smooth undulation plus class roughness blended across boundaries.
   {
     Rng r(seed, "scenes.undulation");
@@ -277,7 +360,8 @@ Scene BuildScene(const Scenario& sc) {
     bool any = false;
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
-        const bool in = g.ground_class[static_cast<size_t>(j) * g.nx + i] == static_cast<uint8_t>(cls);
+        const bool in =
+            g.ground_class[static_cast<size_t>(j) * g.nx + i] == static_cast<uint8_t>(cls);
         mask.at<double>(j, i) = in ? 1.0 : 0.0;
         any |= in;
       }
@@ -287,9 +371,10 @@ Scene BuildScene(const Scenario& sc) {
     const double n_lo = 0.5, n_hi = 0.5 / g.cell;
     // Variance of an ISO 8608 profile between n_lo and n_hi: integral of Gd(n0) (n/n0)^-w dn.
     const double w = gp.roughness_w;
-    const double var = std::abs(w - 1) < 1e-9
-                           ? gd * n0 * std::log(n_hi / n_lo)
-                           : gd * std::pow(n0, w) * (std::pow(n_lo, 1 - w) - std::pow(n_hi, 1 - w)) / (w - 1);
+    const double var =
+        std::abs(w - 1) < 1e-9
+            ? gd * n0 * std::log(n_hi / n_lo)
+            : gd * std::pow(n0, w) * (std::pow(n_lo, 1 - w) - std::pow(n_hi, 1 - w)) / (w - 1);
     Rng r(seed, "scenes.roughness", static_cast<uint64_t>(cls));
     cv::Mat field = RoughnessField(r, g.nx, g.ny, g.cell, w, n_lo, n_hi, std::sqrt(var));
     cv::blur(mask, mask, cv::Size(blur, blur), cv::Point(-1, -1), cv::BORDER_REPLICATE);
@@ -304,98 +389,122 @@ Scene BuildScene(const Scenario& sc) {
     const double z00 = g.Height(0, 0);
     for (auto& z : g.z) z = static_cast<float>(z - z00);
   }
+}
 
-  // The above-ground region at the end of the path.
-  Rng wr(seed, "scenes.region_outline");
-  const Wobble front_w(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
-  const Wobble back_w(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
-  const Wobble side_w(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
-  const double f0 = s.path.region_front_x;
-  auto front_x = [&](double y) { return f0 + front_w(y) - front_w(0); };
-  auto in_region = [&](double x, double y) {
-    return x >= front_x(y) && x <= front_x(y) + ag.depth_m + back_w(y) &&
-           std::abs(y) <= ag.width_m / 2 + side_w(x);
-  };
-  auto mark_disc = [&](double xc, double yc, double rad, TerrainClass cls) {
-    for (int j = std::max(0, static_cast<int>((yc - rad - g.y0) / g.cell));
-         j <= std::min(g.ny - 1, static_cast<int>((yc + rad - g.y0) / g.cell) + 1); ++j)
-      for (int i = std::max(0, static_cast<int>((xc - rad - g.x0) / g.cell));
-           i <= std::min(g.nx - 1, static_cast<int>((xc + rad - g.x0) / g.cell) + 1); ++i)
-        if (std::hypot(cx(i) - xc, cy(j) - yc) <= rad)
-          g.region_class[static_cast<size_t>(j) * g.nx + i] = static_cast<uint8_t>(cls);
-  };
+void SceneBuilder::OutlineRegion() {
+  const auto& ter = sc_.locale.terrain;
+  Rng wr(sc_.seed, "scenes.region_outline");
+  front_w_.emplace_back(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
+  back_w_.emplace_back(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
+  side_w_.emplace_back(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
+  f0_ = s_.path.region_front_x;
+}
 
-  // Stems in a region given by a predicate and a depth function (vegSoft, bramble).
-  auto place_stems = [&](TerrainClass cls, double bx0, double bx1, double by0, double by1,
-                         auto&& inside, auto&& depth_of, uint64_t stream) {
-    const auto& sp = sc.classes.Stems(cls);
-    Rng r(seed, "scenes.stems", stream);
-    const double max_depth = bx1 - bx0;
-    const double dmax = (sp.density_per_m2 + sp.density_gain_per_m2_per_m * max_depth) *
-                        ter.stem_density_scale;
-    const uint64_t n = r.Poisson(dmax * (bx1 - bx0) * (by1 - by0));
-    for (uint64_t k = 0; k < n; ++k) {
-      const double x = r.Uniform(bx0, bx1), y = r.Uniform(by0, by1);
-      const double u = r.Uniform();
-      const double h = r.Uniform(sp.height_m[0], sp.height_m[1]);
-      const double rad = r.Uniform(sp.radius_m[0], sp.radius_m[1]);
-      const double lean = r.Uniform(0, sp.lean_deg) * kPi / 180, az = r.Uniform(0, 2 * kPi);
-      if (!inside(x, y)) continue;
-      const double d = (sp.density_per_m2 + sp.density_gain_per_m2_per_m * depth_of(x, y)) *
-                       ter.stem_density_scale;
-      if (u * dmax > d) continue;
-      const double z = g.Height(x, y) - 0.02;
-      Stem st{cls, {x, y, z},
-              {x + h * std::sin(lean) * std::cos(az), y + h * std::sin(lean) * std::sin(az),
-               z + h * std::cos(lean)},
-              rad};
-      s.stems.push_back(st);
-    }
-  };
+void SceneBuilder::MarkDisc(double xc, double yc, double rad, TerrainClass cls) {
+  HeightField& g = s_.ground;
+  for (int j = std::max(0, static_cast<int>((yc - rad - g.y0) / g.cell));
+       j <= std::min(g.ny - 1, static_cast<int>((yc + rad - g.y0) / g.cell) + 1); ++j)
+    for (int i = std::max(0, static_cast<int>((xc - rad - g.x0) / g.cell));
+         i <= std::min(g.nx - 1, static_cast<int>((xc + rad - g.x0) / g.cell) + 1); ++i)
+      if (std::hypot(cx(i) - xc, cy(j) - yc) <= rad)
+        g.region_class[static_cast<size_t>(j) * g.nx + i] = static_cast<uint8_t>(cls);
+}
 
-  auto place_bush = [&](Rng& r, double xc, double yc, double rad) {
-    const auto& bp = sc.classes.bush;
-    Bush b;
-    b.base = {xc, yc, g.Height(xc, yc)};
-    b.radius = rad;
-    b.height = r.Uniform(bp.height_m[0], bp.height_m[1]);
-    b.core_radius = std::max(0.05, rad - bp.foliage_depth_m);
-    for (int q = 0; q < bp.lobes; ++q) {
-      const double lr = rad * r.Uniform(0.45, 0.65);
-      const double off = (rad - lr) * std::sqrt(r.Uniform());
-      const double th = r.Uniform(0, 2 * kPi);
-      const double lz = b.height * r.Uniform(0.25, 0.4);
-      b.lobes.push_back({{xc + off * std::cos(th), yc + off * std::sin(th),
-                          b.base[2] + b.height - lz},
-                         {lr, lr, lz}});
-    }
-    // The lobe that defines the outline on the robot's side.
-    b.lobes.push_back({{xc, yc, b.base[2] + b.height * 0.45}, {rad, rad, b.height * 0.45}});
-    mark_disc(xc, yc, rad, TerrainClass::kBush);
-    s.bushes.push_back(std::move(b));
-  };
-  auto place_tree = [&](Rng& r, double xc, double yc, double trunk_r) {
-    const auto& tp = sc.classes.tree_big;
-    Tree t;
-    t.base = {xc, yc, g.Height(xc, yc) - 0.05};
-    t.trunk_radius = trunk_r;
-    t.trunk_height = r.Uniform(tp.trunk_height_m[0], tp.trunk_height_m[1]);
-    const double cr = r.Uniform(tp.canopy_radius_m[0], tp.canopy_radius_m[1]);
-    const double ch = r.Uniform(tp.canopy_height_m[0], tp.canopy_height_m[1]);
-    t.canopy = {{xc + r.Uniform(-0.3, 0.3), yc + r.Uniform(-0.3, 0.3), t.base[2] + t.trunk_height + ch / 2},
-                {cr, cr * r.Uniform(0.8, 1.2), ch / 2}};
-    mark_disc(xc, yc, trunk_r, TerrainClass::kTreeBig);
-    s.trees.push_back(t);
-  };
+void SceneBuilder::PlaceStems(TerrainClass cls, double bx0, double bx1, double by0, double by1,
+                              const std::function<bool(double, double)>& inside,
+                              const std::function<double(double, double)>& depth_of,
+                              uint64_t stream) {
+  const Scenario& sc = sc_;
+  const auto& ter = sc_.locale.terrain;
+  const uint64_t seed = sc_.seed;
+  HeightField& g = s_.ground;
+  Scene& s = s_;
+  const auto& sp = sc.classes.Stems(cls);
+  Rng r(seed, "scenes.stems", stream);
+  const double max_depth = bx1 - bx0;
+  const double dmax =
+      (sp.density_per_m2 + sp.density_gain_per_m2_per_m * max_depth) * ter.stem_density_scale;
+  const uint64_t n = r.Poisson(dmax * (bx1 - bx0) * (by1 - by0));
+  for (uint64_t k = 0; k < n; ++k) {
+    const double x = r.Uniform(bx0, bx1), y = r.Uniform(by0, by1);
+    const double u = r.Uniform();
+    const double h = r.Uniform(sp.height_m[0], sp.height_m[1]);
+    const double rad = r.Uniform(sp.radius_m[0], sp.radius_m[1]);
+    const double lean = r.Uniform(0, sp.lean_deg) * kPi / 180, az = r.Uniform(0, 2 * kPi);
+    if (!inside(x, y)) continue;
+    const double d = (sp.density_per_m2 + sp.density_gain_per_m2_per_m * depth_of(x, y)) *
+                     ter.stem_density_scale;
+    if (u * dmax > d) continue;
+    const double z = g.Height(x, y) - 0.02;
+    Stem st{cls,
+            {x, y, z},
+            {x + h * std::sin(lean) * std::cos(az), y + h * std::sin(lean) * std::sin(az),
+             z + h * std::cos(lean)},
+            rad};
+    s.stems.push_back(st);
+  }
+}
 
+void SceneBuilder::PlaceBush(Rng& r, double xc, double yc, double rad) {
+  const Scenario& sc = sc_;
+  HeightField& g = s_.ground;
+  Scene& s = s_;
+  const auto& bp = sc.classes.bush;
+  Bush b;
+  b.base = {xc, yc, g.Height(xc, yc)};
+  b.radius = rad;
+  b.height = r.Uniform(bp.height_m[0], bp.height_m[1]);
+  b.core_radius = std::max(0.05, rad - bp.foliage_depth_m);
+  for (int q = 0; q < bp.lobes; ++q) {
+    const double lr = rad * r.Uniform(0.45, 0.65);
+    const double off = (rad - lr) * std::sqrt(r.Uniform());
+    const double th = r.Uniform(0, 2 * kPi);
+    const double lz = b.height * r.Uniform(0.25, 0.4);
+    b.lobes.push_back(
+        {{xc + off * std::cos(th), yc + off * std::sin(th), b.base[2] + b.height - lz},
+         {lr, lr, lz}});
+  }
+  // The lobe that defines the outline on the robot's side.
+  b.lobes.push_back({{xc, yc, b.base[2] + b.height * 0.45}, {rad, rad, b.height * 0.45}});
+  MarkDisc(xc, yc, rad, TerrainClass::kBush);
+  s.bushes.push_back(std::move(b));
+}
+
+void SceneBuilder::PlaceTree(Rng& r, double xc, double yc, double trunk_r) {
+  const Scenario& sc = sc_;
+  HeightField& g = s_.ground;
+  Scene& s = s_;
+  const auto& tp = sc.classes.tree_big;
+  Tree t;
+  t.base = {xc, yc, g.Height(xc, yc) - 0.05};
+  t.trunk_radius = trunk_r;
+  t.trunk_height = r.Uniform(tp.trunk_height_m[0], tp.trunk_height_m[1]);
+  const double cr = r.Uniform(tp.canopy_radius_m[0], tp.canopy_radius_m[1]);
+  const double ch = r.Uniform(tp.canopy_height_m[0], tp.canopy_height_m[1]);
+  t.canopy = {
+      {xc + r.Uniform(-0.3, 0.3), yc + r.Uniform(-0.3, 0.3), t.base[2] + t.trunk_height + ch / 2},
+      {cr, cr * r.Uniform(0.8, 1.2), ch / 2}};
+  MarkDisc(xc, yc, trunk_r, TerrainClass::kTreeBig);
+  s.trees.push_back(t);
+}
+
+void SceneBuilder::PlaceAboveGround() {
+  const Scenario& sc = sc_;
+  const auto& loc = sc_.locale;
+  const auto& ter = loc.terrain;
+  const uint64_t seed = sc_.seed;
+  HeightField& g = s_.ground;
+  const auto& ag = loc.above_ground;
+  const double f0 = f0_;
   switch (ag.cls) {
     case TerrainClass::kVegSoft:
     case TerrainClass::kBramble: {
       const double bx0 = f0 - 3 * ter.boundary_wobble_m - 0.5;
       const double bx1 = f0 + ag.depth_m + 3 * ter.boundary_wobble_m + 0.5;
       const double by = ag.width_m / 2 + 3 * ter.boundary_wobble_m + 0.5;
-      place_stems(ag.cls, bx0, bx1, -by, by, in_region,
-                  [&](double x, double y) { return std::max(0.0, x - front_x(y)); }, 0);
+      PlaceStems(
+          ag.cls, bx0, bx1, -by, by, [this](double x, double y) { return in_region(x, y); },
+          [&](double x, double y) { return std::max(0.0, x - front_x(y)); }, 0);
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i < g.nx; ++i)
           if (in_region(cx(i), cy(j)))
@@ -415,7 +524,7 @@ Scene BuildScene(const Scenario& sc) {
             const bool target = row == 0 && y == 0.0;
             const double yy = target ? 0.0 : y + r.Uniform(-0.2, 0.2) * mean_r;
             const double xx = front_x(yy) + row + rad + (target ? 0.0 : r.Uniform(0, 0.3));
-            place_bush(r, xx, yy, rad);
+            PlaceBush(r, xx, yy, rad);
           }
       }
       break;
@@ -431,7 +540,7 @@ Scene BuildScene(const Scenario& sc) {
             const bool target = row == 0 && y == 0.0;
             const double yy = target ? 0.0 : y + r.Uniform(-0.3, 0.3) * tp.spacing_m;
             const double xx = front_x(yy) + row + tr + (target ? 0.0 : r.Uniform(0, 1.0));
-            place_tree(r, xx, yy, tr);
+            PlaceTree(r, xx, yy, tr);
           }
       }
       break;
@@ -439,7 +548,14 @@ Scene BuildScene(const Scenario& sc) {
     default:
       break;
   }
+}
 
+void SceneBuilder::PlaceOffPath() {
+  const Scenario& sc = sc_;
+  const auto& loc = sc_.locale;
+  const uint64_t seed = sc_.seed;
+  HeightField& g = s_.ground;
+  const double half_track = half_track_, L = loc.path_length_m;
   // Off-path above-ground objects, kept clear of the path and of each other.
   struct Disc {
     double x, y, r;
@@ -453,7 +569,8 @@ Scene BuildScene(const Scenario& sc) {
         double rad;
         switch (op.cls) {
           case TerrainClass::kTreeBig:
-            rad = r.Uniform(sc.classes.tree_big.trunk_radius_m[0], sc.classes.tree_big.trunk_radius_m[1]);
+            rad = r.Uniform(sc.classes.tree_big.trunk_radius_m[0],
+                            sc.classes.tree_big.trunk_radius_m[1]);
             break;
           case TerrainClass::kBush:
             rad = r.Uniform(sc.classes.bush.radius_m[0], sc.classes.bush.radius_m[1]);
@@ -471,21 +588,25 @@ Scene BuildScene(const Scenario& sc) {
         if (clash) continue;
         taken.push_back({xc, yc, rad});
         if (op.cls == TerrainClass::kTreeBig) {
-          place_tree(r, xc, yc, rad);
+          PlaceTree(r, xc, yc, rad);
         } else if (op.cls == TerrainClass::kBush) {
-          place_bush(r, xc, yc, rad);
+          PlaceBush(r, xc, yc, rad);
         } else {
           auto inside = [&](double x, double y) { return std::hypot(x - xc, y - yc) <= rad; };
-          place_stems(op.cls, xc - rad, xc + rad, yc - rad, yc + rad, inside,
-                      [&](double x, double y) { return std::max(0.0, rad - std::hypot(x - xc, y - yc)); },
-                      1000 + p * 100 + k);
-          mark_disc(xc, yc, rad, op.cls);
+          PlaceStems(
+              op.cls, xc - rad, xc + rad, yc - rad, yc + rad, inside,
+              [&](double x, double y) { return std::max(0.0, rad - std::hypot(x - xc, y - yc)); },
+              1000 + p * 100 + k);
+          MarkDisc(xc, yc, rad, op.cls);
         }
         break;
       }
     }
   }
-  return s;
 }
+
+}  // namespace
+
+Scene BuildScene(const Scenario& sc) { return SceneBuilder(sc).Build(); }
 
 }  // namespace lagr::scenes
