@@ -1,10 +1,9 @@
 # The sensor models only: spec and inputs in, products out, no file I/O (the TrialLog's types
-# come from triallog/; pipeline/ writes the products). lagr_sim is still linked for sim/trial.h's
-# OnboardEstimator (odometry.h) and sim/timeline.h; sensors would need only those headers once
-# lagr_sim is split into its timeline and its MuJoCo parts.
+# come from triallog/; pipeline/ writes the products). From sim/ only the header-only
+# lagr_timeline: the sensors never see MuJoCo.
 add_library(lagr_sensors odometry.cc proprio_synth.cc proprio_excitation.cc proprio_transducer.cc proprio_transfer.cc)
 lagr_target_defaults(lagr_sensors)
-target_link_libraries(lagr_sensors PUBLIC lagr_sim lagr_triallog lagr_core Threads::Threads)
+target_link_libraries(lagr_sensors PUBLIC lagr_timeline lagr_scenes lagr_triallog lagr_core Threads::Threads)
 # Cameras: headless OpenGL through OSMesa (llvmpipe), used only by camera*.cc and gl_context.cc.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET GLOBAL osmesa)
 target_sources(lagr_sensors PRIVATE camera.cc camera_gl.cc camera_post.cc camera_scene.cc gl_context.cc)

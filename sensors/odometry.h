@@ -8,7 +8,7 @@
 
 #include "core/rng.h"
 #include "scenarios/scenario.h"
-#include "sim/trial.h"
+#include "sim/onboard_estimator.h"
 
 namespace lagr::sensors {
 

@@ -5,7 +5,7 @@ target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_pipeline l
 
 add_executable(lagrsim_bench bench_physics.cc)
 lagr_target_defaults(lagrsim_bench)
-target_link_libraries(lagrsim_bench PRIVATE lagr_sensors)
+target_link_libraries(lagrsim_bench PRIVATE lagr_sensors lagr_sim)
 target_compile_definitions(lagrsim_bench PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(lagrsim_bench_proprio bench_proprio.cc)
@@ -21,11 +21,11 @@ target_link_libraries(lagrsim_bench_classifier PRIVATE lagr_perception)
 # Frames per second of the camera renderer (sensors/camera.h) on a >= 1 M-triangle locale.
 add_executable(lagrsim_bench_camera bench_camera.cc)
 lagr_target_defaults(lagrsim_bench_camera)
-target_link_libraries(lagrsim_bench_camera PRIVATE lagr_sensors)
+target_link_libraries(lagrsim_bench_camera PRIVATE lagr_sensors lagr_sim)
 target_compile_definitions(lagrsim_bench_camera PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Embree rays/s against MuJoCo's mj_ray on the same >= 1 M-triangle locale, and one stop's scan.
 add_executable(lagrsim_bench_lidar bench_lidar.cc)
 lagr_target_defaults(lagrsim_bench_lidar)
-target_link_libraries(lagrsim_bench_lidar PRIVATE lagr_sensors)
+target_link_libraries(lagrsim_bench_lidar PRIVATE lagr_sensors lagr_sim)
 target_compile_definitions(lagrsim_bench_lidar PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
