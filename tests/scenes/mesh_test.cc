@@ -287,7 +287,9 @@ TEST(MeshTest, CropKeepsExactlyWhatMeetsTheBox) {
       const bool meets =
           x0 + g.cell >= box[0] && x0 <= box[1] && y0 + g.cell >= box[2] && y0 <= box[3];
       expected_cells += meets;
-      if (meets) EXPECT_TRUE(cells.count(static_cast<uint32_t>(j * g.nx + i)));
+      if (meets) {
+        EXPECT_TRUE(cells.count(static_cast<uint32_t>(j * g.nx + i)));
+      }
     }
   EXPECT_EQ(cells.size(), expected_cells);
   ExpectClosed(m);
