@@ -52,4 +52,45 @@ void ParallelFor(int64_t n, int threads, const std::function<void(int64_t, int)>
   if (err) std::rethrow_exception(err);
 }
 
+WorkerPool::WorkerPool(int workers)
+    : workers_(std::max(1, workers)), sync_(std::max(1, workers)), errors_(workers_) {
+  for (int w = 1; w < workers_; ++w) threads_.emplace_back([this, w] { Loop(w); });
+}
+
+WorkerPool::~WorkerPool() {
+  if (threads_.empty()) return;
+  stop_ = true;
+  sync_.arrive_and_wait();
+  for (auto& t : threads_) t.join();
+}
+
+void WorkerPool::Share(int w) {
+  try {
+    for (size_t i = w; i < count_; i += workers_) (*fn_)(i);
+  } catch (...) {
+    errors_[w] = std::current_exception();
+  }
+}
+
+void WorkerPool::Loop(int w) {
+  for (;;) {
+    sync_.arrive_and_wait();  // a loop is ready (or the pool stops)
+    if (stop_) return;
+    Share(w);
+    sync_.arrive_and_wait();  // the loop is done
+  }
+}
+
+void WorkerPool::Run(size_t count, const std::function<void(size_t)>& fn) {
+  fn_ = &fn;
+  count_ = count;
+  std::fill(errors_.begin(), errors_.end(), nullptr);
+  if (!threads_.empty()) sync_.arrive_and_wait();
+  Share(0);
+  if (!threads_.empty()) sync_.arrive_and_wait();
+  fn_ = nullptr;
+  for (auto& e : errors_)
+    if (e) std::rethrow_exception(e);
+}
+
 }  // namespace lagr::core

@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <array>
-#include <barrier>
 #include <cmath>
-#include <exception>
 #include <map>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 
 #include "core/dsp.h"
 #include "core/parallel.h"
@@ -108,52 +105,10 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
   std::vector<double> tl_frac(B);
   const BlockTimeline bt{tl, tl_lo, tl_near, tl_frac};
 
-  // Worker threads take a fixed share of the items (mounts, then sensors) of each block; results
-  // are thread-count independent because every mount and sensor owns its state and random streams.
-  // A pool kept across blocks (not core::ParallelFor, which starts its threads per call): blocks
-  // are short, and starting threads twice per block made the synthesis 1.6x slower.
-  std::function<void(size_t)> cur_task;
-  size_t cur_count = 0;
-  bool stop = false;
-  std::barrier sync(nthreads);
-  std::vector<std::exception_ptr> errors(nthreads);
-  auto share = [&](int w) {
-    try {
-      for (size_t i = w; i < cur_count; i += nthreads) cur_task(i);
-    } catch (...) {
-      errors[w] = std::current_exception();
-    }
-  };
-  auto work = [&](int w) {
-    while (true) {
-      sync.arrive_and_wait();  // task ready
-      if (stop) return;
-      share(w);
-      sync.arrive_and_wait();  // task done
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < nthreads; ++w) pool.emplace_back(work, w);
-  auto run_parallel = [&](size_t count, std::function<void(size_t)> task) {
-    cur_task = std::move(task);
-    cur_count = count;
-    sync.arrive_and_wait();
-    share(0);
-    sync.arrive_and_wait();
-    for (auto& e : errors)
-      if (e) std::rethrow_exception(e);
-  };
-  struct Joiner {
-    std::vector<std::thread>& pool;
-    bool& stop;
-    std::barrier<>& sync;
-    ~Joiner() {
-      if (pool.empty()) return;
-      stop = true;
-      sync.arrive_and_wait();
-      for (auto& t : pool) t.join();
-    }
-  } joiner{pool, stop, sync};
+  // Workers take a fixed share of the items (mounts, then sensors) of each block; results are
+  // thread-count independent because every mount and sensor owns its state and random streams.
+  // Blocks are short: the pool keeps its threads across them.
+  core::WorkerPool pool(nthreads);
 
   for (int64_t j0 = 0; j0 < n_master; j0 += static_cast<int64_t>(B)) {
     const size_t n = static_cast<size_t>(std::min<int64_t>(B, n_master - j0));
@@ -169,7 +124,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
 
     // ---- Mount signals (in parallel: each mount owns its filters) ----
     const TransferInputs inputs = sources.Inputs(bt);
-    run_parallel(mounts.size(), [&](size_t mi) { TransferBlock(inputs, tp, n, &mounts[mi]); });
+    pool.Run(mounts.size(), [&](size_t mi) { TransferBlock(inputs, tp, n, &mounts[mi]); });
     // Diffuse ambient sound, the same field at every microphone.
     for (size_t i = 0; i < n; ++i) {
       const double amb = sources.AmbientStep();
@@ -177,7 +132,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     }
 
     const bool last = j0 + static_cast<int64_t>(n) >= n_master;
-    run_parallel(sensors.size(), [&](size_t si) {
+    pool.Run(sensors.size(), [&](size_t si) {
       const MountState& m = mounts[sensors[si].mount];
       TransduceBlock(sensors[si], m.a, m.grav, m.p, j0, n, last, t0, fm);
     });
