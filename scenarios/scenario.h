@@ -345,6 +345,8 @@ struct VehicleSpec {
   double contact_patch_m = 0.05;
   double motor_max_torque_nm = 10.0;
   double brake_torque_nm = 60.0;
+  double brake_stiffness_nm_per_rad = 2000.0;
+  double brake_damping_nms_per_rad = 40.0;
   double speed_kp_nm_s = 40.0;
   double speed_ki_nm = 120.0;
   std::vector<MountSite> mounts = DefaultMounts();
@@ -382,6 +384,9 @@ struct VehicleSpec {
              Between(0, 0.3)});
     v.Field("motor_max_torque_nm", motor_max_torque_nm, {"peak drive torque per wheel", "N m", Positive()});
     v.Field("brake_torque_nm", brake_torque_nm, {"holding brake torque per wheel", "N m", Positive()});
+    v.Field("brake_stiffness_nm_per_rad", brake_stiffness_nm_per_rad,
+            {"holding brake's lock on the wheel angle (stiff enough to hold on a slope, stable at 1 ms)", "N m/rad", Positive()});
+    v.Field("brake_damping_nms_per_rad", brake_damping_nms_per_rad, {"holding brake's damping", "N m s/rad", NonNegative()});
     v.Field("speed_kp_nm_s", speed_kp_nm_s, {"wheel-speed loop proportional gain", "N m s/rad", Positive()});
     v.Field("speed_ki_nm", speed_ki_nm, {"wheel-speed loop integral gain", "N m/rad", NonNegative()});
     v.Field("mounts", mounts, {"named sensor mount sites"});
@@ -459,6 +464,11 @@ struct TrialSpec {
   double heading_kp = 1.5;
   double lateral_kp = 1.0;
   double max_duration_s = 300.0;
+  double rest_speed_mps = 0.01;
+  double arrive_tolerance_m = 0.002;
+  double stall_grace_s = 1.0;
+  double timeout_slack_s = 15.0;
+  double max_yaw_rate_rps = 0.5;
   template <class V>
   void Visit(V& v) {
     v.Field("speed_mps", speed_mps, {"constant speed while moving", "m/s", Between(0.05, 2)});
@@ -477,6 +487,11 @@ struct TrialSpec {
     v.Field("heading_kp", heading_kp, {"yaw-rate command per rad of heading error", "1/s", NonNegative()});
     v.Field("lateral_kp", lateral_kp, {"heading correction per m of cross-track error", "rad/m", NonNegative()});
     v.Field("max_duration_s", max_duration_s, {"safety limit on the trial length", "s", Positive()});
+    v.Field("rest_speed_mps", rest_speed_mps, {"own and true speed below which the robot counts as at rest", "m/s", Between(0.0001, 0.5)});
+    v.Field("arrive_tolerance_m", arrive_tolerance_m, {"remaining distance below which a waypoint counts as reached", "m", Between(0.00001, 0.5)});
+    v.Field("stall_grace_s", stall_grace_s, {"the final drive's stall detector waits this long after its start (the robot accelerates first)", "s", NonNegative()});
+    v.Field("timeout_slack_s", timeout_slack_s, {"slack on the final drive's nominal duration before it times out", "s", Positive()});
+    v.Field("max_yaw_rate_rps", max_yaw_rate_rps, {"limit of the yaw-rate command", "rad/s", Between(0.01, 5)});
     v.Require(mallet_time_s + 0.5 < start_idle_s, "mallet_time_s",
               "the two bangs (bumper, then axle 0.5 s later) must end before start_idle_s");
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/geometry.h"
 #include "core/rng.h"
 #include "sim/lagr_model.h"
 #include "sim/mujoco_env.h"
@@ -15,10 +16,6 @@ namespace lagr::sim {
 namespace {
 
 using scenarios::TerrainClass;
-constexpr double kPi = 3.14159265358979323846;
-// Brake lock gains (N m/rad, N m s/rad): stiff enough to hold on a slope, stable at 1 ms.
-constexpr double kBrakeStiffness = 2000.0;
-constexpr double kBrakeDamping = 40.0;
 
 // Rotation matrix (row-major 3x3) -> roll, pitch, yaw (ZYX).
 void Rpy(const mjtNum* R, double* roll, double* pitch, double* yaw) {
@@ -235,7 +232,7 @@ void Plant::Drive(const ControllerCommand& cmd, double torque[2]) {
       const double ang = d_->qpos[id_.wheel_jnt_qpos[s]];
       if (!braking_[s]) braking_[s] = true, brake_lock_[s] = ang;
       integ_[s] = 0;
-      torque[s] = std::clamp(-kBrakeStiffness * (ang - brake_lock_[s]) - kBrakeDamping * w,
+      torque[s] = std::clamp(-v.brake_stiffness_nm_per_rad * (ang - brake_lock_[s]) - v.brake_damping_nms_per_rad * w,
                              -v.brake_torque_nm, v.brake_torque_nm);
     } else {
       braking_[s] = false;
@@ -416,7 +413,7 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
   const double dt = sc.physics.timestep_s;
 
   core::Rng start_rng(sc.seed, "sim.start_pose");
-  const double yaw0 = start_rng.Normal() * sc.pose_estimate.start_yaw_std_deg * kPi / 180;
+  const double yaw0 = start_rng.Normal() * sc.pose_estimate.start_yaw_std_deg * core::kPi / 180;
   Plant plant(sc, scene, yaw0);
   est.Reset(yaw0);
   plant.Settle();

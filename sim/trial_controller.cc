@@ -9,18 +9,6 @@
 namespace lagr::sim {
 namespace {
 
-// The own speed below which the robot counts as at rest, m/s.
-constexpr double kRestSpeedMps = 0.01;
-// Remaining distance below which a waypoint counts as reached, m.
-constexpr double kArriveTolM = 0.002;
-// The final drive's stall detector waits this long after the start, s: the robot has to
-// accelerate first.
-constexpr double kStallGraceS = 1.0;
-// Slack on the final drive's nominal duration before it times out, s.
-constexpr double kTimeoutSlackS = 15.0;
-// Limit of the yaw-rate command, rad/s.
-constexpr double kMaxYawRate = 0.5;
-
 // `a` wrapped into [-pi, pi] by whole turns (not core::WrapPi: the steering has always wrapped
 // this way, and a different rounding would change the trajectory).
 double WrapAngle(double a) {
@@ -31,8 +19,8 @@ double WrapAngle(double a) {
 
 }  // namespace
 
-TrialController::TrialController(const scenarios::TrialSpec& trial,
-                                 std::vector<double> waypoints_x, double dt)
+TrialController::TrialController(const scenarios::TrialSpec& trial, std::vector<double> waypoints_x,
+                                 double dt)
     : tr_(trial), wps_(std::move(waypoints_x)), dt_(dt) {}
 
 void TrialController::AddEvent(Timeline* tl, double t, const char* kind, const std::string& detail,
@@ -80,7 +68,8 @@ ControllerCommand TrialController::Command(const ControllerInput& in, Timeline* 
       break;
     case Phase::kBraking:
       cmd.brake = true;
-      if (std::abs(in.est_speed) < kRestSpeedMps && std::abs(in.true_v_forward) < kRestSpeedMps)
+      if (std::abs(in.est_speed) < tr_.rest_speed_mps &&
+          std::abs(in.true_v_forward) < tr_.rest_speed_mps)
         phase_ = Phase::kDone;
       break;
     case Phase::kDone:
@@ -99,12 +88,12 @@ ControllerCommand TrialController::Drive(const ControllerInput& in, Timeline* tl
   // Trapezoid: accelerate to the cruise speed, brake at accel_mps2 to stop on the target.
   double vc = std::min({tr_.speed_mps, v_cmd_ + tr_.accel_mps2 * dt_,
                         std::sqrt(2 * tr_.accel_mps2 * std::max(0.0, remaining))});
-  if (remaining <= kArriveTolM) vc = 0;
+  if (remaining <= tr_.arrive_tolerance_m) vc = 0;
   v_cmd_ = std::max(0.0, vc);
   // Steer back onto the line y = 0 of the estimate frame.
   const double psi_d = -std::atan(tr_.lateral_kp * in.est_y);
-  cmd.w_cmd = std::clamp(tr_.heading_kp * WrapAngle(psi_d - in.est_yaw), -kMaxYawRate,
-                         kMaxYawRate) *
+  cmd.w_cmd = std::clamp(tr_.heading_kp * WrapAngle(psi_d - in.est_yaw), -tr_.max_yaw_rate_rps,
+                         tr_.max_yaw_rate_rps) *
               std::min(1.0, v_cmd_ / tr_.speed_mps);
   if (v_cmd_ == 0) {
     cmd.brake = true;
@@ -120,7 +109,7 @@ ControllerCommand TrialController::Drive(const ControllerInput& in, Timeline* tl
   }
   if (phase_ != Phase::kFinalDrive) return cmd;
   // Stall: commanded forward but the robot's speed output stays near zero.
-  if (t - phase_t0_ > kStallGraceS && in.est_speed < tr_.stall_speed_mps) {
+  if (t - phase_t0_ > tr_.stall_grace_s && in.est_speed < tr_.stall_speed_mps) {
     if (stall_since_ < 0) stall_since_ = t;
     if (t - stall_since_ >= tr_.stall_time_s) {
       phase_ = Phase::kDone;
@@ -132,7 +121,7 @@ ControllerCommand TrialController::Drive(const ControllerInput& in, Timeline* tl
     stall_since_ = -1;
   }
   if (phase_ == Phase::kFinalDrive &&
-      t - phase_t0_ > tr_.final_drive_m / tr_.speed_mps + kTimeoutSlackS) {
+      t - phase_t0_ > tr_.final_drive_m / tr_.speed_mps + tr_.timeout_slack_s) {
     phase_ = Phase::kDone;
     tl->end_reason = "timeout";
     AddEvent(tl, t, "timeout", "", in.true_pos, 0);
@@ -143,7 +132,7 @@ ControllerCommand TrialController::Drive(const ControllerInput& in, Timeline* tl
 
 void TrialController::Stopped(const ControllerInput& in, Timeline* tl) {
   const double t = in.t;
-  if (rest_since_ < 0 && std::abs(in.est_speed) < kRestSpeedMps) {
+  if (rest_since_ < 0 && std::abs(in.est_speed) < tr_.rest_speed_mps) {
     rest_since_ = t;
     EndMove(t, tl);
     AddEvent(tl, t, "arrive", std::to_string(wp_), in.true_pos, in.est_x);
@@ -177,8 +166,8 @@ void TrialController::OnBumper(double t, double bumper_force_n, const std::array
 bool TrialController::Finished(double t, double est_speed, double true_v_forward,
                                const std::array<double, 3>& pos, Timeline* tl) {
   if (phase_ != Phase::kDone) return false;
-  if (done_since_ < 0 && std::abs(est_speed) < kRestSpeedMps &&
-      std::abs(true_v_forward) < kRestSpeedMps) {
+  if (done_since_ < 0 && std::abs(est_speed) < tr_.rest_speed_mps &&
+      std::abs(true_v_forward) < tr_.rest_speed_mps) {
     done_since_ = t;
     tl->t_rest = t;
     EndMove(t, tl);
