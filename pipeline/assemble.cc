@@ -1,5 +1,6 @@
 #include "pipeline/assemble.h"
 
+#include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -197,12 +198,18 @@ void WriteTruthWorld(const TrialProducts& p, triallog::TrialLogWriter& w) {
 void WriteTrialLog(const TrialProducts& p, const std::string& dir, bool overwrite) {
   const auto& sc = *p.scenario;
   const auto& tl = *p.timeline;
+  core::StageProfile scratch;
+  core::StageProfile& prof = p.profile ? *p.profile : scratch;
   triallog::TrialLogWriter w(dir, overwrite);
   const bool proprio = p.suite && !p.suite->sensors.empty();
   sensors::ProprioResult signals;
   if (proprio)
-    signals = sensors::SynthesizeProprio(sc, *p.suite, tl, WavSinks(w), p.threads, p.progress);
-  const ExteroResult extero = WriteExteroceptive(sc, *p.scene, tl, w, p.threads);
+    signals = prof.Time("proprio synthesis", [&] {
+      return sensors::SynthesizeProprio(sc, *p.suite, tl, WavSinks(w, &prof), p.threads,
+                                        p.progress);
+    });
+  const ExteroResult extero = WriteExteroceptive(sc, *p.scene, tl, w, p.threads, &prof);
+  const auto t_meta = std::chrono::steady_clock::now();
 
   triallog::TrialYaml y;
   y.log = Header(sc, tl);
@@ -216,7 +223,9 @@ void WriteTrialLog(const TrialProducts& p, const std::string& dir, bool overwrit
   WritePoseAndLabels(p, w);
   WriteTruthTimeline(p, w);
   WriteTruthWorld(p, w);
-  w.Commit();
+  prof.Add("trial.yaml, pose, labels, truth",
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_meta).count());
+  prof.Time("commit (rename into place)", [&] { w.Commit(); });
 }
 
 }  // namespace lagr::pipeline

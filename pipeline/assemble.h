@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/profile.h"
 #include "scenarios/scenario.h"
 #include "scenarios/suite.h"
 #include "scenes/scene.h"
@@ -20,9 +21,10 @@ struct TrialProducts {
   const scenes::Scene* scene;
   const sim::Timeline* timeline;
   const std::vector<sim::LabelInterval>* labels;
-  const scenarios::SuiteSpec* suite = nullptr;  ///< proprioceptive sensors; none when null
-  int threads = 0;                              ///< synthesis workers (0 = all cores)
-  std::function<void(double, double)> progress; ///< synthesis progress (done, total), s
+  const scenarios::SuiteSpec* suite = nullptr;   ///< proprioceptive sensors; none when null
+  int threads = 0;                               ///< synthesis workers (0 = all cores)
+  std::function<void(double, double)> progress;  ///< synthesis progress (done, total), s
+  core::StageProfile* profile = nullptr;         ///< per-stage wall-clock time (optional)
 };
 
 /// Writes the TrialLog of `p` into `dir`. Refuses an existing `dir` unless `overwrite`.

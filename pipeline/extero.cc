@@ -1,6 +1,5 @@
 #include "pipeline/extero.h"
 
-#include <chrono>
 #include <memory>
 #include <stdexcept>
 
@@ -14,7 +13,6 @@
 namespace lagr::pipeline {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using namespace lagr::sensors;
 
 // Fails on an all-black image: a render that silently produced nothing.
@@ -29,13 +27,16 @@ void CheckNotBlack(const cv::Mat& image, const char* camera, int stop) {
 }  // namespace
 
 ExteroResult WriteExteroceptive(const scenarios::Scenario& sc, const scenes::Scene& scene,
-                                const sim::Timeline& tl, triallog::TrialLogWriter& w,
-                                int threads) {
+                                const sim::Timeline& tl, triallog::TrialLogWriter& w, int threads,
+                                core::StageProfile* profile) {
+  core::StageProfile scratch;
+  core::StageProfile& prof = profile ? *profile : scratch;
   ExteroResult r;
   r.lidar = HasLidar(sc);
   r.cameras = sc.cameras.enabled;
   if ((!r.lidar && !r.cameras) || tl.stops.empty()) return r;
-  const scenes::Mesh mesh = scenes::TriangulateScene(scene);
+  const scenes::Mesh mesh =
+      prof.Time("scene triangulation", [&] { return scenes::TriangulateScene(scene); });
   r.triangles = mesh.TriangleCount();
 
   std::unique_ptr<EmbreeCaster> caster;
@@ -43,14 +44,16 @@ ExteroResult WriteExteroceptive(const scenarios::Scenario& sc, const scenes::Sce
   if (r.lidar) {
     EmbreeCasterOptions eo;
     eo.threads = threads;
-    caster = std::make_unique<EmbreeCaster>(mesh, eo);
+    caster =
+        prof.Time("Embree BVH build", [&] { return std::make_unique<EmbreeCaster>(mesh, eo); });
     lidar = std::make_unique<WobblerLidar>(sc.lidar, sc.vehicle, sc.seed);
-    r.lidar_extrinsics =
-        triallog::LidarExtrinsics{lidar->spec().site, lidar->MountRotation(), lidar->MountPosition()};
+    r.lidar_extrinsics = triallog::LidarExtrinsics{lidar->spec().site, lidar->MountRotation(),
+                                                   lidar->MountPosition()};
   }
   std::unique_ptr<CameraRig> rig;
   if (r.cameras) {
-    rig = std::make_unique<CameraRig>(sc, scene, mesh);
+    rig = prof.Time("GL context and scene upload",
+                    [&] { return std::make_unique<CameraRig>(sc, scene, mesh); });
     r.calibration = rig->calibration();
   }
 
@@ -61,32 +64,33 @@ ExteroResult WriteExteroceptive(const scenarios::Scenario& sc, const scenes::Sce
     e.stop = stop;
     e.t_image = t_mid;
     if (r.lidar) {
-      const auto t0 = Clock::now();
-      const LidarCloud cloud =
-          lidar->ScanStop(*caster, [&](double t) { return PoseAt(tl, t); }, t_mid, stop);
+      const LidarCloud cloud = prof.Time("lidar casting", [&] {
+        return lidar->ScanStop(
+            *caster, [&](double t) { return PoseAt(tl, t); }, t_mid, stop);
+      });
       if (cloud.points.empty())
         throw std::runtime_error("lidar: stop " + std::to_string(stop) + " gave an empty cloud (" +
                                  std::to_string(cloud.beams_fired) + " beams fired)");
-      w.WriteCloud(cloud);
+      prof.Time("PLY writing", [&] { w.WriteCloud(cloud); });
       e.t_lidar_start = cloud.t_start;
       e.t_lidar_end = cloud.t_end;
       e.lidar_points = cloud.points.size();
       e.lidar = "lidar/" + triallog::StopCloudFileName(stop);
       e.lidar_truth = "truth/lidar/" + triallog::StopCloudFileName(stop);
-      r.lidar_s += std::chrono::duration<double>(Clock::now() - t0).count();
     }
     if (r.cameras) {
-      const auto t0 = Clock::now();
       const Pose6 p6 = PoseAt(tl, t_mid);
       const VehiclePose pose{p6.x, p6.y, p6.z, p6.roll, p6.pitch, p6.yaw};
-      const StopImages im = rig->RenderStop(pose, stop);
+      const StopImages im = prof.Time("camera rendering (images and masks)",
+                                      [&] { return rig->RenderStop(pose, stop); });
       CheckNotBlack(im.left.image, "left", stop);
       CheckNotBlack(im.right.image, "right", stop);
-      const auto left = w.WriteStopImages("left", stop, im.left.image, im.left.mask);
-      const auto right = w.WriteStopImages("right", stop, im.right.image, im.right.mask);
-      e.left = left[0], e.left_label = left[1];
-      e.right = right[0], e.right_label = right[1];
-      r.camera_s += std::chrono::duration<double>(Clock::now() - t0).count();
+      prof.Time("PNG writing", [&] {
+        const auto left = w.WriteStopImages("left", stop, im.left.image, im.left.mask);
+        const auto right = w.WriteStopImages("right", stop, im.right.image, im.right.mask);
+        e.left = left[0], e.left_label = left[1];
+        e.right = right[0], e.right_label = right[1];
+      });
     }
     r.stops.push_back(e);
   }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/profile.h"
 #include "scenarios/scenario.h"
 #include "scenes/scene.h"
 #include "sim/timeline.h"
@@ -23,7 +24,6 @@ struct ExteroResult {
   std::optional<triallog::LidarExtrinsics> lidar_extrinsics;
   std::vector<triallog::ExteroStop> stops;  ///< trial.yaml's `extero:` list
   size_t triangles = 0;                     ///< of the scene's triangulation
-  double lidar_s = 0, camera_s = 0;         ///< wall-clock time spent, s
 };
 
 /// Scans and renders every stop of `tl` into the log `w` is building. Stops shorter than the
@@ -33,6 +33,6 @@ struct ExteroResult {
 /// or an all-black image at a stop: never a silent empty product.
 ExteroResult WriteExteroceptive(const scenarios::Scenario& sc, const scenes::Scene& scene,
                                 const sim::Timeline& tl, triallog::TrialLogWriter& w,
-                                int threads = 0);
+                                int threads = 0, core::StageProfile* profile = nullptr);
 
 }  // namespace lagr::pipeline

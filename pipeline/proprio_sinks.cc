@@ -10,20 +10,35 @@ namespace {
 
 class WavSink : public sensors::SignalSink {
  public:
-  explicit WavSink(std::unique_ptr<triallog::WavWriter> w) : w_(std::move(w)) {}
-  void Write(const std::vector<float>& samples) override { w_->Write(samples); }
-  void Close() override { w_->Close(); }
+  WavSink(std::unique_ptr<triallog::WavWriter> w, core::StageProfile* profile = nullptr)
+      : w_(std::move(w)), profile_(profile) {}
+  void Write(const std::vector<float>& samples) override {
+    Timed([&] { w_->Write(samples); });
+  }
+  void Close() override {
+    Timed([&] { w_->Close(); });
+  }
 
  private:
+  template <class F>
+  void Timed(F&& f) {
+    if (profile_)
+      profile_->Time(kStage, f, kWithin);
+    else
+      f();
+  }
+  static inline const std::string kStage = "WAV writing", kWithin = "proprio synthesis";
   std::unique_ptr<triallog::WavWriter> w_;
+  core::StageProfile* profile_;
 };
 
 }  // namespace
 
-sensors::SignalSinkFactory WavSinks(triallog::TrialLogWriter& w) {
-  return [&w](const std::string& name, int rate_hz) -> std::unique_ptr<sensors::SignalSink> {
-    return std::make_unique<WavSink>(w.OpenSignal(name, rate_hz));
-  };
+sensors::SignalSinkFactory WavSinks(triallog::TrialLogWriter& w, core::StageProfile* profile) {
+  return
+      [&w, profile](const std::string& name, int rate_hz) -> std::unique_ptr<sensors::SignalSink> {
+        return std::make_unique<WavSink>(w.OpenSignal(name, rate_hz), profile);
+      };
 }
 
 sensors::SignalSinkFactory WavSinks(const std::string& dir) {

@@ -3,13 +3,17 @@
 // one libsndfile wrapper (triallog/wav.h).
 #include <string>
 
+#include "core/profile.h"
 #include "sensors/proprio_synth.h"
 #include "triallog/writer.h"
 
 namespace lagr::pipeline {
 
 /// Sinks writing proprio/<name>.wav of the log `w` is building.
-sensors::SignalSinkFactory WavSinks(triallog::TrialLogWriter& w);
+/// `profile` (optional): the time spent encoding and writing is added to its "WAV writing" stage,
+/// within "proprio synthesis".
+sensors::SignalSinkFactory WavSinks(triallog::TrialLogWriter& w,
+                                    core::StageProfile* profile = nullptr);
 /// Sinks writing `dir`/<name>.wav (folder created as needed): for benchmarks and tests.
 sensors::SignalSinkFactory WavSinks(const std::string& dir);
 

@@ -18,27 +18,28 @@ SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::S
   if (!overwrite && std::filesystem::exists(out_dir))
     throw std::runtime_error(out_dir + ": already exists (pass --force to replace it)");
   const auto t0 = Clock::now();
-  const scenes::Scene scene = scenes::BuildScene(sc);
-  sensors::PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m, sc.physics.timestep_s, sc.seed);
-  const auto t1 = Clock::now();
+  SimulationResult r;
+  core::StageProfile& prof = r.profile;
+  const scenes::Scene scene = prof.Time("scene build", [&] { return scenes::BuildScene(sc); });
+  sensors::PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m,
+                                      sc.physics.timestep_s, sc.seed);
   // Progress: physics first, then the signal synthesis, as one fraction of the whole.
   const double t_phys = sim::ExpectedDuration(sc, scene);
-  const sim::Timeline tl = sim::RunTrial(sc, scene, est, [&](double t, double e) {
-    if (progress) progress(0.5 * t / std::max(1e-9, e) * t_phys, t_phys);
+  const sim::Timeline tl = prof.Time("physics and controller (MuJoCo)", [&] {
+    return sim::RunTrial(sc, scene, est, [&](double t, double e) {
+      if (progress) progress(0.5 * t / std::max(1e-9, e) * t_phys, t_phys);
+    });
   });
-  const auto t2 = Clock::now();
-  const auto labels = sim::MakeHumanLabels(tl, scene, sc.labels);
-  TrialProducts products{&sc, &scene, &tl, &labels, suite, threads, nullptr};
+  const auto labels =
+      prof.Time("human labels", [&] { return sim::MakeHumanLabels(tl, scene, sc.labels); });
+  TrialProducts products{&sc, &scene, &tl, &labels, suite, threads, nullptr, &prof};
   if (progress)
     products.progress = [&](double done, double total) {
       progress((0.5 + 0.5 * done / std::max(1e-9, total)) * t_phys, t_phys);
     };
   WriteTrialLog(products, out_dir, overwrite);
-  SimulationResult r;
   r.summary = sim::Summarize(tl, scene, labels);
-  r.physics_s = std::chrono::duration<double>(t2 - t1).count();
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  r.proprio_s = std::chrono::duration<double>(Clock::now() - t2).count();
   return r;
 }
 

@@ -13,6 +13,12 @@ lagr_target_defaults(lagrsim_bench_proprio)
 target_link_libraries(lagrsim_bench_proprio PRIVATE lagr_pipeline)
 target_compile_definitions(lagrsim_bench_proprio PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# One whole trial with every sensor, writing included: real-time factor and per-stage profile.
+add_executable(lagrsim_bench_trial bench_trial.cc)
+lagr_target_defaults(lagrsim_bench_trial)
+target_link_libraries(lagrsim_bench_trial PRIVATE lagr_pipeline)
+target_compile_definitions(lagrsim_bench_trial PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # Training time of the sensor-selection classifier (perception/classifier).
 add_executable(lagrsim_bench_classifier bench_classifier.cc)
 lagr_target_defaults(lagrsim_bench_classifier)

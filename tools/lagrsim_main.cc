@@ -117,9 +117,10 @@ int Simulate(const std::string& file, const std::string& out, int64_t seed, bool
     prog.Done();
     std::printf("%s", lagr::sim::TrialSummary::Header().c_str());
     std::printf("%s", r.summary.Row(sc.name).c_str());
-    std::printf("wrote %s (%.1f s simulated in %.2f s: physics %.2f s, %.0fx real time; log and signals %.2f s)\n",
-                out.c_str(), r.summary.duration_s, r.wall_s, r.physics_s,
-                r.summary.duration_s / std::max(1e-9, r.physics_s), r.proprio_s);
+    std::printf("\nwhere the time went (%.1f s of trial):\n%s", r.summary.duration_s,
+                r.profile.Table(r.wall_s, r.summary.duration_s).c_str());
+    std::printf("wrote %s (%.1f s of trial in %.2f s, writing included: %.1fx real time)\n",
+                out.c_str(), r.summary.duration_s, r.wall_s, r.RealTimeFactor());
     return 0;
   }, file);
 }

@@ -19,6 +19,7 @@ if [ "${LAGR_SKIP_ASAN:-0}" != 1 ]; then
 fi
 ./build/release/tools/lagrsim_bench
 ./build/release/tools/lagrsim_bench_proprio
+./build/release/tools/lagrsim_bench_trial
 ./build/release/tools/lagrsim_bench_lidar
 ./build/release/tools/lagrsim_bench_camera
 ./build/release/tools/lagrsim_bench_classifier
