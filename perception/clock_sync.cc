@@ -62,12 +62,14 @@ bool Core::ChooseReference() {
     throw TrialLogError(clocks_path + ": error: no boards to synchronise (the log has no " +
                         "proprioceptive sensors)");
   nb = pl.boards.size();
-  est.reference_given = !pl.robot_clock_board.empty();
+  // Boards already on the robot's clock (proprio/clocks.yaml `synchronised: true`) need nothing
+  // searched: the reference is the named board or the first, every clock offset 0, drift 0.
+  est.reference_given = !pl.robot_clock_board.empty() || pl.boards_synchronised;
   ref = 0;
   if (est.reference_given) {
     for (size_t b = 0; b < nb; ++b)
       if (pl.boards[b].name == pl.robot_clock_board) ref = b;
-  } else {
+  } else if (!pl.boards_synchronised) {
     est.warnings.push_back(clocks_path + " names no robot_clock_board: board '" +
                            pl.boards[0].name +
                            "' (the first) stands for robot time, so labels and poses are off by "
@@ -83,7 +85,7 @@ bool Core::ChooseReference() {
     est.boards[b].clock = BoardClock{pl.boards[b].name, 0, 0};
     est.boards[b].reference = b == ref;
   }
-  return nb > 1;
+  return nb > 1 && !pl.boards_synchronised;
 }
 
 void Core::SetSearchWindows(const std::vector<int64_t>& lengths) {

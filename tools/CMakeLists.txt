@@ -1,6 +1,6 @@
-add_executable(lagrsim lagrsim_main.cc experiment_commands.cc extero_truth.cc)
+add_executable(lagrsim lagrsim_main.cc experiment_commands.cc extero_truth.cc import_commands.cc)
 lagr_target_defaults(lagrsim)
-target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_pipeline lagr_report
+target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_pipeline lagr_report lagr_importers
                       opencv_imgcodecs Threads::Threads)
 
 add_executable(lagrsim_bench bench_physics.cc)

@@ -29,6 +29,7 @@
 #include "pipeline/batch.h"
 #include "pipeline/simulate.h"
 #include "tools/experiment_commands.h"
+#include "tools/import_commands.h"
 #include "report/extero_figures.h"
 #include "tools/extero_truth.h"
 #include "report/proprio_figures.h"
@@ -310,7 +311,17 @@ int main(int argc, char** argv) {
   exp_proprio->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
   exp_proprio->add_flag("--force", exp_args.force, "replace an existing output folder");
 
+  lagr::tools::ImportArgs imp_args;
+  auto* import = app.add_subcommand("import", "convert a real robot dataset into TrialLogs");
+  import->require_subcommand(1);
+  auto* imp_boreal = import->add_subcommand("borealtc", "BorealTC (Husky A200 IMU and wheel service CSVs) into one TrialLog per run (docs/borealtc.md)");
+  imp_boreal->add_option("dir", imp_args.in_dir, "the unpacked copy (terrain folders of imu_NN.csv, pro_NN.csv)")->required();
+  imp_boreal->add_option("--out", imp_args.out_dir, "output folder of the logs")->required();
+  imp_boreal->add_option("--threads", imp_args.threads, "worker threads (default: all cores)");
+  imp_boreal->add_flag("--force", imp_args.force, "replace an existing output folder");
+
   CLI11_PARSE(app, argc, argv);
+  if (*imp_boreal) return Guarded([&] { return lagr::tools::ImportBorealTc(imp_args); });
   if (*project) return Project(proj_log, proj_stop, proj_camera, proj_colour, proj_mask, proj_out, proj_check);
   if (*select) return Guarded([&] { return lagr::tools::SelectSensors(sel_args); });
   if (*exp_proprio) return Guarded([&] { return lagr::tools::ExperimentProprio(exp_args); });

@@ -39,9 +39,14 @@ struct SensorsSection {
 struct ClocksFile {
   std::vector<BoardInfo> boards;
   std::string robot_clock_board;
+  bool synchronised = false;
   template <class V>
   void Visit(V& v) {
     v.Field("boards", boards, core::Meta{"acquisition boards", "", {}, true});
+    v.Field(
+        "synchronised", synchronised,
+        core::Meta{
+            "every board already runs on the robot's clock (optional, version 3)", "", {}, false});
     v.Field("robot_clock_board", robot_clock_board,
             core::Meta{"the board that runs on the robot's clock (optional)", "", {}, false});
     std::string names;
@@ -129,7 +134,7 @@ std::unique_ptr<WavReader> OpenSignal(const std::string& path, const SensorInfo&
     }() + ")");
   if (!h.is_float32) fail("samples must be 32-bit float (SF_FORMAT_FLOAT)");
   if (h.channels != 1) fail("expected a mono file, got " + std::to_string(h.channels) + " channels");
-  if (h.rate_hz != s.rate_hz)
+  if (h.rate_hz != WavHeaderRate(s.rate_hz))
     fail("sample rate " + std::to_string(h.rate_hz) + " Hz differs from sensors '" + s.name +
          "' rate_hz " + FormatNumber(s.rate_hz) + " (" + where() + ")");
   if (h.promised_frames >= 0)
@@ -184,6 +189,7 @@ ProprioLog ReadProprio(const std::string& dir) {
         throw TrialLogError(Join(errors));
       log.boards = std::move(clocks.boards);
       log.robot_clock_board = std::move(clocks.robot_clock_board);
+      log.boards_synchronised = clocks.synchronised;
     }
     return log;
   }
@@ -256,6 +262,7 @@ ProprioLog ReadProprio(const std::string& dir) {
     }
     log.boards = std::move(clocks.boards);
     log.robot_clock_board = std::move(clocks.robot_clock_board);
+    log.boards_synchronised = clocks.synchronised;
   }
   if (!errors.empty()) throw TrialLogError(Join(errors));
   return log;
@@ -348,15 +355,19 @@ std::vector<float> ExtractInterval(const Signal& s, const BoardClock& clock, dou
   return std::vector<float>(s.samples.begin() + r.begin, s.samples.begin() + r.end);
 }
 
+int WavHeaderRate(double rate_hz) {
+  return rate_hz >= 0.5 && rate_hz < 2e9 ? static_cast<int>(std::lround(rate_hz)) : 0;
+}
+
 void WriteSignalWav(const std::string& path, const std::vector<float>& samples, double rate_hz) {
-  if (!(rate_hz >= 1 && rate_hz == std::round(rate_hz) && rate_hz < 2e9))
-    throw std::runtime_error(path + ": error: rate_hz must be a whole number of Hz, got " +
+  if (WavHeaderRate(rate_hz) < 1)
+    throw std::runtime_error(path + ": error: rate_hz must be in [0.5, 2e9) Hz, got " +
                              FormatNumber(rate_hz));
   for (size_t k = 0; k < samples.size(); ++k)
     if (!std::isfinite(samples[k]) || std::fabs(samples[k]) > 1.0f)
       throw std::runtime_error(path + ": error: sample " + std::to_string(k) + " is " +
                                FormatNumber(samples[k]) + " (must be finite with |v| <= 1)");
-  WavWriter w(path, static_cast<int>(rate_hz));
+  WavWriter w(path, WavHeaderRate(rate_hz));
   w.Write(samples);
   w.Close();
 }

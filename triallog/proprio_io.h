@@ -113,6 +113,10 @@ struct ProprioLog {
   /// (offset 0, drift 0), the reference of clock synchronisation; empty when not given. When
   /// given it names a board of the file (checked).
   std::string robot_clock_board;
+  /// proprio/clocks.yaml's optional `synchronised: true` (version 3): every board already runs on
+  /// the robot's clock (a logger that timestamped all channels on one clock, as real datasets
+  /// are published), so every offset and drift is 0 and no bang is searched.
+  bool boards_synchronised = false;
 
   /// The sensor called `name`, or nullptr.
   const SensorInfo* FindSensor(const std::string& name) const;
@@ -177,9 +181,15 @@ SampleRange IntervalSamples(const Signal& s, const BoardClock& clock, double t0_
 std::vector<float> ExtractInterval(const Signal& s, const BoardClock& clock, double t0_s,
                                    double t1_s);
 
-/// Writes `samples` (full-scale units) as the format's mono 32-bit float WAV at rate_hz (a whole
-/// number of Hz). For writers of TrialLogs (simulator, converters of real data) and tests.
-/// Throws std::runtime_error naming `path` for a non-finite sample, |v| > 1, or an I/O error.
+/// The sample rate a WAV header holds for a signal of nominal rate rate_hz: the rate rounded to
+/// whole Hz (a WAV header cannot hold 6.5 Hz; trial.yaml's rate_hz is the authority, version 3);
+/// 0 when rate_hz is outside [0.5, 2e9).
+int WavHeaderRate(double rate_hz);
+
+/// Writes `samples` (full-scale units) as the format's mono 32-bit float WAV at rate_hz (the
+/// header holds WavHeaderRate(rate_hz)). For writers of TrialLogs (simulator, converters of real
+/// data) and tests. Throws std::runtime_error naming `path` for a rate outside [0.5, 2e9) Hz, a
+/// non-finite sample, |v| > 1, or an I/O error.
 void WriteSignalWav(const std::string& path, const std::vector<float>& samples, double rate_hz);
 
 }  // namespace lagr::triallog

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace lagr::triallog {
@@ -97,7 +98,55 @@ void ReadExtero(const YAML::Node& list, const std::string& ty, TrialLog* log) {
   }
 }
 
+// trial.yaml's optional `classes:` vocabulary (version 3): distinct, non-empty names without
+// commas (they are CSV cells), at most kNumClasses.
+void ReadClasses(const YAML::Node& list, const std::string& ty, TrialLog* log) {
+  if (!list) return;
+  const int line = list.Mark().line + 1;
+  if (log->version < 3) Fail(ty, line, "classes: needs TrialLog version 3 or later");
+  if (!list.IsSequence() || list.size() == 0) Fail(ty, line, "classes: expected a non-empty list");
+  if (list.size() > static_cast<size_t>(kNumClasses))
+    Fail(ty, line,
+         "classes: at most " + std::to_string(kNumClasses) + " classes, got " +
+             std::to_string(list.size()));
+  for (const auto& c : list) {
+    std::string name;
+    try {
+      name = c.as<std::string>();
+    } catch (const YAML::Exception&) {
+      Fail(ty, c.Mark().line + 1, "classes: expected class names");
+    }
+    if (name.empty() || name.find_first_of(",\n\r") != std::string::npos)
+      Fail(ty, c.Mark().line + 1, "classes: bad class name '" + name + "'");
+    for (const auto& seen : log->classes)
+      if (seen == name) Fail(ty, c.Mark().line + 1, "classes: duplicate class '" + name + "'");
+    log->classes.push_back(name);
+  }
+}
+
+// The class named `name` in the log's vocabulary (the thesis's when it has none).
+std::optional<TerrainClass> ParseLogClass(const TrialLog& log, const std::string& name) {
+  if (log.classes.empty()) return ParseClass(name);
+  for (size_t i = 0; i < log.classes.size(); ++i)
+    if (log.classes[i] == name) return static_cast<TerrainClass>(i);
+  return std::nullopt;
+}
+
+std::string Vocabulary(const TrialLog& log) {
+  if (log.classes.empty()) return AllClassNames();
+  std::string s;
+  for (const auto& c : log.classes) s += (s.empty() ? "" : ", ") + c;
+  return s;
+}
+
 }  // namespace
+
+std::string ClassLabel(const std::vector<std::string>& classes, TerrainClass c) {
+  const int i = static_cast<int>(c);
+  if (classes.empty() && i >= 0 && i < kNumClasses) return std::string(ClassName(c));
+  if (i >= 0 && i < static_cast<int>(classes.size())) return classes[static_cast<size_t>(i)];
+  return "class " + std::to_string(i);
+}
 
 TrialLog ReadTrialLog(const std::string& dir) {
   TrialLog log;
@@ -158,6 +207,7 @@ TrialLog ReadTrialLog(const std::string& dir) {
     log.moves.push_back(mv);
   }
   ReadExtero(root["extero"], ty, &log);
+  ReadClasses(root["classes"], ty, &log);
 
   const std::string pp = dir + "/pose.csv";
   ReadCsv(pp, "t,x,y,yaw,speed", [&](const std::vector<std::string>& f, int n) {
@@ -171,8 +221,9 @@ TrialLog ReadTrialLog(const std::string& dir) {
   const std::string lp = dir + "/labels/intervals.csv";
   ReadCsv(lp, "t_start,t_end,class", [&](const std::vector<std::string>& f, int n) {
     const double t0 = Num(lp, n, "t_start", f[0]), t1 = Num(lp, n, "t_end", f[1]);
-    const auto cls = ParseClass(f[2]);
-    if (!cls) Fail(lp, n, "unknown class '" + f[2] + "' (expected one of: " + AllClassNames() + ")");
+    const auto cls = ParseLogClass(log, f[2]);
+    if (!cls)
+      Fail(lp, n, "unknown class '" + f[2] + "' (expected one of: " + Vocabulary(log) + ")");
     if (!(t0 < t1)) Fail(lp, n, "t_start must be < t_end");
     if (t0 < log.pose.front().t - 1e-9 || t1 > log.duration_s + 1e-9)
       Fail(lp, n, "interval [" + f[0] + ", " + f[1] + "] lies outside the recording [" +

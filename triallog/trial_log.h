@@ -14,8 +14,10 @@ namespace lagr::triallog {
 
 /// trial.yaml's `format:`.
 inline constexpr const char* kTrialLogFormat = "lagrsim-triallog";
-/// The version the writer writes; the reader reads kTrialLogOldestVersion .. kTrialLogVersion.
-inline constexpr int kTrialLogVersion = 2;
+/// The newest version; the reader reads kTrialLogOldestVersion .. kTrialLogVersion. The writer
+/// writes the oldest version that holds the log (docs/triallog.md "Versions"): 2 unless the log
+/// uses a version-3 key (a class vocabulary, synchronised boards, a fractional board rate).
+inline constexpr int kTrialLogVersion = 3;
 inline constexpr int kTrialLogOldestVersion = 1;
 
 /// A problem in a TrialLog; what() is "file:line: error: message" (line omitted when unknown).
@@ -69,7 +71,16 @@ struct TrialLog {
   std::vector<ExteroStop> extero;  ///< optional `extero:` list (empty: no lidar, no cameras)
   std::vector<PoseSample> pose;
   std::vector<TimeLabel> labels;
+  /// Optional `classes:` (version 3): the log's class vocabulary. Empty: the thesis's seven
+  /// classes (terrain_class.h names). Otherwise the names labels/intervals.csv uses, at most
+  /// kNumClasses of them; label i of the list is carried as TerrainClass value i, so perception
+  /// (which works on class values) runs unchanged and only names differ.
+  std::vector<std::string> classes;
 };
+
+/// The name of class `c` in `classes` (a log's vocabulary; empty: the thesis's names), or
+/// "class N" when the vocabulary has no entry N.
+std::string ClassLabel(const std::vector<std::string>& classes, TerrainClass c);
 
 /// Reads and checks a TrialLog directory. Throws TrialLogError naming the file and line.
 TrialLog ReadTrialLog(const std::string& dir);

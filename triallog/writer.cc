@@ -74,10 +74,10 @@ std::string LidarCalibrationYaml(const LidarExtrinsics& lidar,
   return o;
 }
 
-void HeaderYaml(const TrialLog& l, std::ostringstream& o) {
+void HeaderYaml(const TrialLog& l, int version, std::ostringstream& o) {
   o << "# lagrsim TrialLog; format documented in docs/triallog.md\n";
   o << "format: " << kTrialLogFormat << "\n";
-  o << "version: " << kTrialLogVersion << "\n";
+  o << "version: " << version << "\n";
   o << "locale: {id: \"" << l.locale_id << "\", role: " << l.locale_role << "}\n";
   o << "scenario: \"" << l.scenario << "\"\n";
   o << "seed: " << l.seed << "\n";
@@ -110,6 +110,9 @@ void HeaderYaml(const TrialLog& l, std::ostringstream& o) {
       << ", t_start: " << core::Fixed(m.t_start, 3) << ", t_end: " << core::Fixed(m.t_end, 3)
       << ", t_cv_start: " << core::Fixed(m.t_cv_start, 3) << ", t_cv_end: " << core::Fixed(m.t_cv_end, 3)
       << "}\n";
+  if (l.classes.empty()) return;
+  o << "classes:  # the class vocabulary of labels/intervals.csv (class value = position)\n";
+  for (const std::string& c : l.classes) o << "  - \"" << c << "\"\n";
 }
 
 void SensorsYaml(const std::vector<SensorInfo>& sensors, std::ostringstream& o) {
@@ -158,9 +161,15 @@ std::string CalibrationBlock(const std::vector<CameraCalibration>& cameras,
   return o;
 }
 
+int TrialYamlVersion(const TrialYaml& y) {
+  bool v3 = !y.log.classes.empty() || y.boards_synchronised;
+  for (const SensorInfo& s : y.sensors) v3 = v3 || s.rate_hz != std::round(s.rate_hz);
+  return v3 ? 3 : 2;
+}
+
 std::string TrialYamlText(const TrialYaml& y) {
   std::ostringstream o;
-  HeaderYaml(y.log, o);
+  HeaderYaml(y.log, TrialYamlVersion(y), o);
   SensorsYaml(y.sensors, o);
   o << CalibrationBlock(y.cameras, y.lidar);
   ExteroYaml(y.log.extero, o);
@@ -205,17 +214,24 @@ void TrialLogWriter::WritePose(const std::vector<PoseSample>& pose) {
   WriteFile("pose.csv", o);
 }
 
-void TrialLogWriter::WriteLabels(const std::vector<TimeLabel>& labels) {
+void TrialLogWriter::WriteLabels(const std::vector<TimeLabel>& labels,
+                                 const std::vector<std::string>& classes) {
   std::string o = "t_start,t_end,class\n";
-  for (const TimeLabel& l : labels)
+  for (const TimeLabel& l : labels) {
+    const auto i = static_cast<size_t>(l.cls);
+    if (!classes.empty() && i >= classes.size())
+      throw std::runtime_error(Path("labels/intervals.csv").string() + ": error: class value " +
+                               std::to_string(i) + " is not in the log's vocabulary of " +
+                               std::to_string(classes.size()) + " classes");
     o += core::Fixed(l.t_start, 3) + "," + core::Fixed(l.t_end, 3) + "," +
-         std::string(ClassName(l.cls)) + "\n";
+         ClassLabel(classes, l.cls) + "\n";
+  }
   WriteFile("labels/intervals.csv", o);
 }
 
 void TrialLogWriter::WriteClocks(const std::vector<BoardInfo>& boards,
                                  const std::string& robot_clock_board,
-                                 const std::vector<BoardClock>* truth) {
+                                 const std::vector<BoardClock>* truth, bool synchronised) {
   std::string known =
       "# what is known about the DAQ boards; their offsets and drifts must be recovered\n"
       "# from the rubber-mallet bangs at the trial start\nboards:\n";
@@ -226,6 +242,10 @@ void TrialLogWriter::WriteClocks(const std::vector<BoardInfo>& boards,
              ", bits: " + std::to_string(b.bits) + ", signals: [" + sig + "]}\n";
   }
   if (!robot_clock_board.empty()) known += "robot_clock_board: " + robot_clock_board + "\n";
+  if (synchronised)
+    known +=
+        "# every board's samples are already on the robot's clock (version 3)\n"
+        "synchronised: true\n";
   WriteFile("proprio/clocks.yaml", known);
   if (!truth) return;
   std::string t =

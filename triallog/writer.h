@@ -43,7 +43,13 @@ struct TrialYaml {
   /// state.csv, events.csv, objects.csv, scenario.yaml, scene_map.png and, with sensors,
   /// truth/clocks.yaml.
   bool simulator_truth = false;
+  /// The boards already run on the robot's clock (WriteClocks' `synchronised`; version 3).
+  bool boards_synchronised = false;
 };
+
+/// The version trial.yaml gets: the oldest that holds it (3 with a class vocabulary, synchronised
+/// boards or a fractional board rate, else 2), so simulated logs keep their version-2 bytes.
+int TrialYamlVersion(const TrialYaml& y);
 
 /// The text of trial.yaml (format name and version first), fixed precision.
 std::string TrialYamlText(const TrialYaml& y);
@@ -67,12 +73,15 @@ class TrialLogWriter {
   void WriteTrialYaml(const TrialYaml& y);
   /// pose.csv: the robot's own estimate (t, x, y, yaw, speed), t increasing.
   void WritePose(const std::vector<PoseSample>& pose);
-  /// labels/intervals.csv.
-  void WriteLabels(const std::vector<TimeLabel>& labels);
+  /// labels/intervals.csv, the classes named by `classes` (the log's vocabulary, TrialLog::classes;
+  /// empty: the thesis's names). Throws std::runtime_error for a class outside the vocabulary.
+  void WriteLabels(const std::vector<TimeLabel>& labels,
+                   const std::vector<std::string>& classes = {});
   /// proprio/clocks.yaml (what is known about the boards) and, when `truth` is given,
-  /// truth/clocks.yaml (simulation only).
+  /// truth/clocks.yaml (simulation only). `synchronised`: every board already runs on the
+  /// robot's clock (`synchronised: true`, version 3; set TrialYaml::boards_synchronised too).
   void WriteClocks(const std::vector<BoardInfo>& boards, const std::string& robot_clock_board,
-                   const std::vector<BoardClock>* truth);
+                   const std::vector<BoardClock>* truth, bool synchronised = false);
   /// proprio/<name>.wav, to be filled block by block and closed by the caller.
   std::unique_ptr<WavWriter> OpenSignal(const std::string& name, int rate_hz);
   /// lidar/stop_NNN.ply and truth/lidar/stop_NNN.ply of `cloud`.

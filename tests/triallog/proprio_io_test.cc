@@ -185,7 +185,13 @@ TEST_F(ProprioIoTest, ASignalRoundTripsThroughTheWriter) {
   EXPECT_EQ(s.samples, x);  // exact: float in, float out
   EXPECT_THROW(WriteSignalWav((dir_ / "x.wav").string(), {1.5f}, 8000), std::runtime_error);
   EXPECT_THROW(WriteSignalWav((dir_ / "x.wav").string(), {NAN}, 8000), std::runtime_error);
-  EXPECT_THROW(WriteSignalWav((dir_ / "x.wav").string(), {0.f}, 8000.5), std::runtime_error);
+  EXPECT_THROW(WriteSignalWav((dir_ / "x.wav").string(), {0.f}, 0.3), std::runtime_error);
+  // A fractional rate (version 3: a 6.5 Hz wheel service) is written; the header holds it
+  // rounded, trial.yaml's rate_hz is the authority.
+  EXPECT_EQ(WavHeaderRate(6.5), 7);
+  EXPECT_EQ(WavHeaderRate(8000), 8000);
+  EXPECT_EQ(WavHeaderRate(0.3), 0);
+  EXPECT_NO_THROW(WriteSignalWav((dir_ / "x.wav").string(), {0.f}, 6.5));
   EXPECT_THROW(WriteSignalWav((dir_ / "no/such/dir/x.wav").string(), {0.f}, 8000),
                std::runtime_error);
 }

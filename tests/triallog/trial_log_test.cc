@@ -66,8 +66,9 @@ std::string Replace(std::string s, const std::string& a, const std::string& b) {
 TEST(TrialLogTest, BadLogsGiveClearErrors) {
   ExpectBroken("trial.yaml", [](std::string) { return "<delete>"; },
                "trial.yaml: error: cannot open file (is this a TrialLog folder?)");
-  ExpectBroken("trial.yaml", [](std::string s) { return Replace(s, "version: 1", "version: 7"); },
-               "trial.yaml:3: error: unsupported TrialLog version 7 (this reader knows 1 and 2)");
+  ExpectBroken(
+      "trial.yaml", [](std::string s) { return Replace(s, "version: 1", "version: 7"); },
+      "trial.yaml:3: error: unsupported TrialLog version 7 (this reader knows 1, 2 and 3)");
   ExpectBroken("trial.yaml", [](std::string s) { return Replace(s, "  wheel_track_m: 0.66\n", ""); },
                "trial.yaml:6: error: missing key 'wheel_track_m'");
   ExpectBroken("pose.csv", [](std::string s) { return Replace(s, "0.5,", "abc,"); },

@@ -141,7 +141,7 @@ TEST(TrialLogWriterTest, HandWrittenLogRoundTripsThroughTheReaders) {
     w.Commit();
   }
   const TrialLog l = ReadTrialLog(dir.string());
-  EXPECT_EQ(l.version, kTrialLogVersion);
+  EXPECT_EQ(l.version, 2);  // the oldest version that holds it: no version-3 key
   EXPECT_EQ(l.locale_id, "yard");
   EXPECT_EQ(l.locale_role, "current");
   EXPECT_DOUBLE_EQ(l.wheel_track_m, 0.66);
