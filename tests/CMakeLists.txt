@@ -31,6 +31,7 @@ endfunction()
 
 # Labels (ctest -L takes a regular expression, so no label contains another):
 #   core config scenes sim sensors proprio lidar camera perception figures tools cli docs fuzz
+#   importers (real datasets into TrialLogs)
 #   boundary (dependency rules)  triallog e2e (a TrialLog written and read back)
 #   scenario (simulates whole thesis locales)  slow (minutes; tools/run_tests.sh skips it
 #   under ASan).
@@ -41,7 +42,7 @@ endfunction()
 set(LAGR_MESA_LSAN "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sensors/mesa_lsan.supp")
 
 # Each test folder adds its sources to one test binary per library.
-foreach(dir core scenarios scenes sim sensors triallog pipeline perception report tools)
+foreach(dir core scenarios scenes sim sensors triallog importers pipeline perception report tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
