@@ -20,6 +20,8 @@ set_source_files_properties(${_lagr_classifier_sources} PROPERTIES COMPILE_OPTIO
 # Clock synchronisation from the mallet bangs; labelled windows and their feature cache.
 target_sources(lagr_perception PRIVATE clock_sync.cc onset_detection.cc clock_fit.cc dataset.cc
                proprio_experiment.cc)
+# Cross-validated proprio experiments over pooled logs (proprio.protocol).
+target_sources(lagr_perception PRIVATE cross_validation.cc)
 # The experiment-suite language (SPEC.md §7, §9), read through core/config_io.h.
 target_sources(lagr_perception PRIVATE experiment_suite.cc)
 # Image-patch features (thesis §6.1).

@@ -130,6 +130,10 @@ struct ProprioExperimentSpec {
   std::vector<std::string> sensors = {"vt500-bumper", "adxl-axle-up"};
   double window_s = 0.2;  ///< window length, s
   int mode_filter = 5;    ///< predictions in the mode filter (1 = none; odd)
+  /// train-test (train locales vs the test locale), or a cross-validation over the train
+  /// locales pooled (perception/cross_validation.h): stratified-windows, grouped-locales.
+  std::string protocol = "train-test";
+  int folds = 5;  ///< folds of the cross-validation protocols
   template <class V>
   void Visit(V& v) {
     v.Field("sensors", sensors, {"sensors of the experiment; empty = a selection's winner"});
@@ -137,6 +141,14 @@ struct ProprioExperimentSpec {
     v.Field("mode_filter", mode_filter,
             {"width of the mode filter (1 = off)", "", core::Between(1, 99)});
     v.Require(mode_filter % 2 == 1, "mode_filter", "must be odd");
+    v.Field("protocol", protocol,
+            {"train-test, stratified-windows (k folds over windows) or grouped-locales (k folds "
+             "over whole locales)"});
+    v.Field("folds", folds, {"folds of the cross-validation protocols", "", core::Between(2, 100)});
+    v.Require(protocol == "train-test" || protocol == "stratified-windows" ||
+                  protocol == "grouped-locales",
+              "protocol",
+              "must be train-test, stratified-windows or grouped-locales; got '" + protocol + "'");
   }
 };
 

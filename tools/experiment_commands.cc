@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "core/progress.h"
+#include "perception/cross_validation.h"
 #include "perception/experiment_suite.h"
 #include "perception/proprio_experiment.h"
 #include "pipeline/locale_cache.h"
@@ -56,6 +57,33 @@ Loaded LoadSuiteLocales(const ExperimentArgs& a, const std::vector<std::string>&
   return l;
 }
 
+// proprio.protocol stratified-windows or grouped-locales: k folds over the train locales.
+int ExperimentCv(const ExperimentArgs& a, const perception::ExperimentSuite& suite) {
+  const auto protocol = perception::ParseCvProtocol(suite.proprio.protocol);
+  if (!protocol) throw std::runtime_error(a.suite_file + ": unknown proprio.protocol");
+  core::AtomicDir out(a.out_dir, a.force);
+  Loaded l = LoadSuiteLocales(a, {"train"});
+  const auto pool = l.With("train");
+  perception::RunSpec spec{l.suite.proprio.sensors, l.suite.proprio.window_s};
+  if (!a.selection_dir.empty()) spec = report::ReadWinner(a.selection_dir);
+  if (spec.sensors.empty())
+    throw std::runtime_error(a.suite_file + ": proprio.sensors is empty: give sensors");
+  std::fprintf(stderr, "[experiment proprio] %s, %d folds over %zu locales with (%s) at %.2f s\n",
+               suite.proprio.protocol.c_str(), suite.proprio.folds, pool.size(),
+               spec.SensorLabel().c_str(), spec.window_s);
+  core::Progress prog("experiment proprio " + suite.proprio.protocol, "folds");
+  const auto r = perception::RunCrossValidation(pool, spec, l.suite, *protocol,
+                                                [&](int d, int t) { prog.Update(d, t); });
+  prog.Done();
+  const std::string md = perception::CvReportMarkdown(r);
+  core::WriteFileAtomic(out.path() / "report.md", md);
+  core::WriteFileAtomic(out.path() / "confusion.csv", perception::CvConfusionCsv(r));
+  out.Commit();
+  std::printf("%s", md.c_str());
+  std::printf("wrote %s\n", a.out_dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int SelectSensors(const ExperimentArgs& a) {
@@ -81,6 +109,10 @@ int SelectSensors(const ExperimentArgs& a) {
 }
 
 int ExperimentProprio(const ExperimentArgs& a) {
+  {
+    const perception::ExperimentSuite suite = perception::LoadExperimentSuite(a.suite_file);
+    if (suite.proprio.protocol != "train-test") return ExperimentCv(a, suite);
+  }
   core::AtomicDir out(a.out_dir, a.force);
   Loaded l = LoadSuiteLocales(a, {"train", "test"});
   const auto train = l.With("train");
