@@ -186,6 +186,16 @@ BorealImportRow ImportRun(const BorealRun& run, const std::vector<std::string>& 
     return static_cast<double>(b.grid.k0 + static_cast<int64_t>(b.table.rows())) / b.grid.rate_hz;
   };
   row.duration_s = std::max(end_of(b_imu), end_of(b_wheels));
+  // Labels and moves must lie inside every recording: the IMU often stops a little before the
+  // wheel service (ASPHALT 02 by 0.35 s).
+  const double t_common = std::min(end_of(b_imu), end_of(b_wheels));
+  row.cut.t_move_end = std::min(row.cut.t_move_end, t_common);
+  row.cut.t_cv_end = std::min(row.cut.t_cv_end, t_common);
+  if (!(row.cut.t_cv_end > row.cut.t_cv_start))
+    throw ImportError(run.imu_csv + ": error: the recording ends at " +
+                      core::FormatNumber(t_common) +
+                      " s, before the constant-velocity part starts at " +
+                      core::FormatNumber(row.cut.t_cv_start) + " s");
 
   tl::TrialYaml y;
   tl::TrialLog& log = y.log;
