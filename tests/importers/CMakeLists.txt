@@ -1,7 +1,7 @@
 # Importers of real robot datasets (importers/): the BorealTC importer on generated copies, the
 # bad-CSV corpus (bad_csv/) and the round trip through triallog's reader and perception's
 # dataset code.
-add_executable(importers_test borealtc_test.cc)
+add_executable(importers_test borealtc_test.cc borealtc_excerpt_test.cc)
 lagr_target_defaults(importers_test)
 target_link_libraries(importers_test PRIVATE lagr_importers lagr_perception GTest::gtest_main)
 target_compile_definitions(importers_test PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
