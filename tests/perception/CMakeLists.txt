@@ -3,6 +3,8 @@ lagr_target_defaults(perception_test)
 target_sources(perception_test PRIVATE clock_sync_test.cc dataset_test.cc selection_runs_test.cc
                                        seams_test.cc experiment_suite_test.cc
                                        patch_features_test.cc)
+# Fold assignment of the cross-validated proprio experiments.
+target_sources(perception_test PRIVATE cross_validation_test.cc)
 target_link_libraries(perception_test PRIVATE lagr_perception GTest::gtest_main)
 target_compile_definitions(perception_test
                            PRIVATE LAGR_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
