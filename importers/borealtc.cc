@@ -166,12 +166,13 @@ std::vector<tl::PoseSample> Odometry(const Board& wheels) {
   return pose;
 }
 
-BorealImportRow ImportRun(const BorealRun& run, const std::vector<std::string>& classes,
-                          const fs::path& dest) {
-  Board b_imu{ReadNumericCsv(run.imu_csv, Columns(ImuChannels())), {}};
-  Board b_wheels{ReadNumericCsv(run.pro_csv, Columns(WheelChannels())), {}};
-  b_imu.grid = CheckGrid(b_imu.table);
-  b_wheels.grid = CheckGrid(b_wheels.table);
+double EndOf(const Board& b) {
+  return static_cast<double>(b.grid.k0 + static_cast<int64_t>(b.table.rows())) / b.grid.rate_hz;
+}
+
+// The run's row: its cut from the wheel speed (|velL| + |velR|) / 2, ending where every
+// recording still runs (the IMU often stops a little before the wheels: ASPHALT 02 by 0.35 s).
+BorealImportRow CutRun(const BorealRun& run, const Board& b_imu, const Board& b_wheels) {
   const auto& t = b_wheels.table.col[0];
   std::vector<double> speed(t.size());
   for (size_t k = 0; k < t.size(); ++k)
@@ -182,13 +183,8 @@ BorealImportRow ImportRun(const BorealRun& run, const std::vector<std::string>& 
   row.cut = CutConstantVelocity(t, speed, b_wheels.grid.rate_hz, run.pro_csv);
   row.imu_rows = static_cast<int>(b_imu.table.rows());
   row.pro_rows = static_cast<int>(b_wheels.table.rows());
-  auto end_of = [](const Board& b) {
-    return static_cast<double>(b.grid.k0 + static_cast<int64_t>(b.table.rows())) / b.grid.rate_hz;
-  };
-  row.duration_s = std::max(end_of(b_imu), end_of(b_wheels));
-  // Labels and moves must lie inside every recording: the IMU often stops a little before the
-  // wheel service (ASPHALT 02 by 0.35 s).
-  const double t_common = std::min(end_of(b_imu), end_of(b_wheels));
+  row.duration_s = std::max(EndOf(b_imu), EndOf(b_wheels));
+  const double t_common = std::min(EndOf(b_imu), EndOf(b_wheels));
   row.cut.t_move_end = std::min(row.cut.t_move_end, t_common);
   row.cut.t_cv_end = std::min(row.cut.t_cv_end, t_common);
   if (!(row.cut.t_cv_end > row.cut.t_cv_start))
@@ -196,7 +192,16 @@ BorealImportRow ImportRun(const BorealRun& run, const std::vector<std::string>& 
                       core::FormatNumber(t_common) +
                       " s, before the constant-velocity part starts at " +
                       core::FormatNumber(row.cut.t_cv_start) + " s");
+  return row;
+}
 
+BorealImportRow ImportRun(const BorealRun& run, const std::vector<std::string>& classes,
+                          const fs::path& dest) {
+  Board b_imu{ReadNumericCsv(run.imu_csv, Columns(ImuChannels())), {}};
+  Board b_wheels{ReadNumericCsv(run.pro_csv, Columns(WheelChannels())), {}};
+  b_imu.grid = CheckGrid(b_imu.table);
+  b_wheels.grid = CheckGrid(b_wheels.table);
+  BorealImportRow row = CutRun(run, b_imu, b_wheels);
   tl::TrialYaml y;
   tl::TrialLog& log = y.log;
   log.locale_id = row.name;
