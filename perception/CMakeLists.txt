@@ -24,6 +24,8 @@ target_sources(lagr_perception PRIVATE clock_sync.cc onset_detection.cc clock_fi
 target_sources(lagr_perception PRIVATE experiment_suite.cc)
 # Image-patch features (thesis §6.1).
 target_sources(lagr_perception PRIVATE patch_features.cc)
+# Registration of windows, lidar points and images (thesis §4.1-§4.2); the vision experiments.
+target_sources(lagr_perception PRIVATE registration.cc vision_experiment.cc)
 
 get_target_property(_lagr_perception_libs lagr_perception LINK_LIBRARIES)
 foreach(_lib IN LISTS _lagr_perception_libs)

@@ -140,6 +140,60 @@ struct ProprioExperimentSpec {
   }
 };
 
+/// The vision experiments (SPEC.md §6, §8, §9; thesis §4.1-§4.3, §7.2-§7.4): registration,
+/// patch features and the classifier of the floor, the ceiling and the self-supervision
+/// (perception/vision_experiment.h). The reduced defaults keep the experiment stage to minutes:
+/// at most max_train_per_class training patches per class, 3-fold grid search.
+struct VisionSpec {
+  std::string features = "rgb";  ///< patch features (perception/patch_features.h)
+  int patch_px = 28;             ///< patch side, px
+  std::string camera = "left";   ///< the camera used (the thesis: left only)
+  double min_range_m = 0.8, max_range_m = 50;  ///< lidar points used, m
+  double lidar_window_s = 3;                   ///< lidar points centred on the image time, s
+  double hard_extension_m = 0.3;  ///< forward extension of bush / treeBig footprints, m
+  /// Training patches kept per class before balancing (random, seeded); 0 = all.
+  int max_train_per_class = 1000;
+  /// Test patches kept per class (random, seeded); 0 = all.
+  int max_test_per_class = 0;
+  /// Where the floor is tested: outside (the same test set as ceiling and self-supervision)
+  /// or whole (every patch of the test locale, thesis Table 7.6).
+  std::string floor_test = "outside";
+  int overlay_stops = 3;  ///< test stops drawn with their predictions
+  ClassifierSpec classifier = [] {
+    ClassifierSpec c;
+    c.folds = 3;
+    return c;
+  }();
+  template <class V>
+  void Visit(V& v) {
+    v.Field("features", features, {"patch features: rgb (mean R, G, B)"});
+    v.Field("patch_px", patch_px, {"patch side", "px", core::Between(2, 200)});
+    v.Field("camera", camera, {"camera of the patches: left or right"});
+    v.Field("min_range_m", min_range_m, {"nearest lidar point used", "m", core::Between(0, 100)});
+    v.Field("max_range_m", max_range_m, {"farthest lidar point used", "m", core::Between(0, 1000)});
+    v.Field("lidar_window_s", lidar_window_s,
+            {"lidar window centred on the image time", "s", core::Between(0.01, 100)});
+    v.Field("hard_extension_m", hard_extension_m,
+            {"forward extension of bush and treeBig footprints", "m", core::Between(0, 5)});
+    v.Field("max_train_per_class", max_train_per_class,
+            {"training patches kept per class before balancing; 0 = all", "",
+             core::Between(0, 100000000)});
+    v.Field("max_test_per_class", max_test_per_class,
+            {"test patches kept per class; 0 = all", "", core::Between(0, 100000000)});
+    v.Field("floor_test", floor_test, {"floor test set: outside (the path) or whole (image)"});
+    v.Field("overlay_stops", overlay_stops,
+            {"test stops drawn with their predictions", "", core::Between(0, 1000)});
+    v.Field("classifier", classifier, {"the binary classifiers of the vision DAGs"});
+    // One line per extractor when the VAE and Gabor features arrive (MakePatchFeatures).
+    v.Require(features == "rgb", "features", "must be rgb; got '" + features + "'");
+    v.Require(camera == "left" || camera == "right", "camera",
+              "must be left or right; got '" + camera + "'");
+    v.Require(min_range_m < max_range_m, "max_range_m", "must be greater than min_range_m");
+    v.Require(floor_test == "outside" || floor_test == "whole", "floor_test",
+              "must be outside or whole; got '" + floor_test + "'");
+  }
+};
+
 /// A whole experiment suite file.
 struct ExperimentSuite {
   std::string name;
@@ -152,6 +206,7 @@ struct ExperimentSuite {
   ClassifierSpec classifier;
   SelectionSpec selection;
   ProprioExperimentSpec proprio;
+  VisionSpec vision;
   /// Folder of the suite file, set by LoadExperimentSuite before reading (not a YAML key): the
   /// scenario files and logs named relative to it must exist.
   std::string base_dir;
@@ -165,6 +220,7 @@ struct ExperimentSuite {
     v.Field("classifier", classifier, {"the binary classifiers of the DAG"});
     v.Field("selection", selection, {"the learned sensor selection"});
     v.Field("proprio", proprio, {"the proprio experiment"});
+    v.Field("vision", vision, {"the vision experiments (floor, ceiling, self-supervision)"});
     if (!base_dir.empty())
       for (size_t i = 0; i < locales.size(); ++i) {
         const SuiteLocale& l = locales[i];

@@ -3,7 +3,8 @@
 # matrices, signal tables, lidar-to-image projections, the experiments' output folders. Reads
 # TrialLogs (and writes audio) through lagr_triallog only.
 add_library(lagr_report proprio_figures.cc spectrogram_render.cc signal_table.cc
-            confusion_figure.cc extero_figures.cc experiment_report.cc)
+            confusion_figure.cc extero_figures.cc experiment_report.cc
+            registration_figures.cc vision_report.cc)
 lagr_target_defaults(lagr_report)
 target_link_libraries(lagr_report
   PUBLIC lagr_core lagr_triallog lagr_perception opencv_core opencv_imgproc opencv_imgcodecs)

@@ -1,5 +1,7 @@
 add_executable(lagrsim lagrsim_main.cc experiment_commands.cc extero_truth.cc)
 lagr_target_defaults(lagrsim)
+# Registration quality against truth/ (issue 11 item 2).
+target_sources(lagrsim PRIVATE registration_quality.cc)
 target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_pipeline lagr_report
                       opencv_imgcodecs Threads::Threads)
 

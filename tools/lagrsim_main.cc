@@ -310,7 +310,47 @@ int main(int argc, char** argv) {
   exp_proprio->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
   exp_proprio->add_flag("--force", exp_args.force, "replace an existing output folder");
 
+  auto* exp_all = experiment->add_subcommand("all", "the proprio experiment, the vision floor, ceiling and self-supervision, and thesis Tables 7.14-7.16");
+  exp_all->add_option("suite", exp_args.suite_file, "experiment suite YAML")->required();
+  exp_all->add_option("--out", exp_args.out_dir, "output folder")->required();
+  exp_all->add_option("--selection", exp_args.selection_dir, "take the proprio sensors from this select-sensors output");
+  exp_all->add_option("--cache", exp_args.cache_dir, "cache of simulated locales (default: the suite's, else OUT/../cache)");
+  exp_all->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
+  exp_all->add_flag("--force", exp_args.force, "replace an existing output folder");
+
+  std::vector<CLI::App*> exp_vision;
+  for (const char* which : {"floor", "ceiling", "selfsup"}) {
+    auto* e = experiment->add_subcommand(which, std::string("one vision experiment (thesis Table 7.1): ") + which);
+    e->add_option("suite", exp_args.suite_file, "experiment suite YAML")->required();
+    e->add_option("--out", exp_args.out_dir, "output folder")->required();
+    e->add_option("--selection", exp_args.selection_dir, "take the proprio sensors from this select-sensors output (selfsup)");
+    e->add_option("--cache", exp_args.cache_dir, "cache of simulated locales (default: the suite's, else OUT/../cache)");
+    e->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
+    e->add_flag("--force", exp_args.force, "replace an existing output folder");
+    exp_vision.push_back(e);
+  }
+
+  lagr::tools::RegistrationArgs reg_args;
+  auto* reg = app.add_subcommand("register", "register a log's footprints with its lidar points and left image; print per-stop counts and draw one stop (thesis Figs. 4.8-4.10)");
+  reg->add_option("log", reg_args.logs, "TrialLog folder")->required()->expected(1);
+  reg->add_option("--stop", reg_args.stop, "stop drawn (index among the log's extero stops)");
+  reg->add_option("--out", reg_args.out, "PNG to write");
+  reg->add_option("--suite", reg_args.suite_file, "take the vision and window settings from this experiment suite");
+  reg->add_option("--threads", reg_args.threads, "worker threads (default: all cores)");
+  lagr::tools::RegistrationArgs regq_args;
+  auto* regq = app.add_subcommand("registration-quality", "fraction of inside points whose footprint label is their true class (reads truth/), per log");
+  regq->add_option("logs", regq_args.logs, "TrialLog folders")->required();
+  regq->add_option("--figures", regq_args.out, "folder for registration_<locale>.png (must exist)");
+  regq->add_option("--stop", regq_args.stop, "stop drawn in the figures");
+  regq->add_option("--suite", regq_args.suite_file, "take the vision and window settings from this experiment suite");
+  regq->add_option("--threads", regq_args.threads, "worker threads (default: all cores)");
+
   CLI11_PARSE(app, argc, argv);
+  for (auto* e : exp_vision)
+    if (*e) return Guarded([&] { return lagr::tools::ExperimentVision(exp_args, e->get_name()); });
+  if (*exp_all) return Guarded([&] { return lagr::tools::ExperimentAll(exp_args); });
+  if (*reg) return Guarded([&] { return lagr::tools::Register(reg_args); });
+  if (*regq) return Guarded([&] { return lagr::tools::RegistrationQualityCommand(regq_args); });
   if (*project) return Project(proj_log, proj_stop, proj_camera, proj_colour, proj_mask, proj_out, proj_check);
   if (*select) return Guarded([&] { return lagr::tools::SelectSensors(sel_args); });
   if (*exp_proprio) return Guarded([&] { return lagr::tools::ExperimentProprio(exp_args); });

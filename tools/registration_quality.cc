@@ -1,0 +1,61 @@
+#include "tools/registration_quality.h"
+
+#include <sstream>
+
+#include "core/format.h"
+#include "triallog/lidar_io.h"
+
+namespace lagr::tools {
+
+using triallog::TerrainClass;
+
+RegistrationQuality MeasureRegistration(const perception::VisionLocale& l) {
+  RegistrationQuality q;
+  q.locale = l.name;
+  q.stops = static_cast<int>(l.stops.size());
+  for (const auto& s : l.stops) {
+    const triallog::LidarCloud cloud = triallog::ReadStopCloud(l.log.dir, s.stop, true);
+    for (const auto& p : s.points) {
+      ++q.points;
+      if (!p.inside) continue;
+      ++q.inside;
+      const int lab = p.labels.empty() ? -1 : p.labels[perception::kHumanLabels];
+      if (lab < 0) continue;
+      ++q.labelled;
+      const int truth = cloud.points.at(p.index).cls;
+      ++q.confusion[lab][truth];
+      q.agree += lab == truth;
+    }
+  }
+  return q;
+}
+
+namespace {
+
+std::string Disagreements(const RegistrationQuality& q) {
+  std::string s;
+  for (int a = 0; a < triallog::kNumClasses; ++a)
+    for (int b = 0; b < triallog::kNumClasses; ++b)
+      if (a != b && q.confusion[a][b] > 0) {
+        if (!s.empty()) s += ", ";
+        s += std::string(triallog::ClassName(static_cast<TerrainClass>(a))) + " -> " +
+             std::string(triallog::ClassName(static_cast<TerrainClass>(b))) + ": " +
+             std::to_string(q.confusion[a][b]);
+      }
+  return s.empty() ? "none" : s;
+}
+
+}  // namespace
+
+std::string RegistrationQualityMarkdown(const std::vector<RegistrationQuality>& qs) {
+  std::ostringstream o;
+  o << "| locale | stops | points | inside | labelled | agree | fraction | disagreements "
+       "(footprint label -> true class: points) |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& q : qs)
+    o << "| " << q.locale << " | " << q.stops << " | " << q.points << " | " << q.inside << " | "
+      << q.labelled << " | " << q.agree << " | " << core::Fixed(q.Fraction(), 4) << " | "
+      << Disagreements(q) << " |\n";
+  return o.str();
+}
+
+}  // namespace lagr::tools

@@ -1,0 +1,36 @@
+#pragma once
+// Registration quality (issue 11 item 2; thesis §4.2, Figs. 4.8-4.10): how well the footprint
+// labels of a log's registration (perception/registration.h, human labels) match the lidar
+// points' true classes (truth/lidar/stop_NNN.ply). Evaluation of simulated logs only: it reads
+// truth/, so it lives in tools/, outside perception's pipeline.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "perception/vision_experiment.h"
+
+namespace lagr::tools {
+
+/// How well the footprint labels of a locale match the lidar points' true classes.
+struct RegistrationQuality {
+  std::string locale;
+  int stops = 0;
+  int64_t points = 0;    ///< registered points (patch inside the image)
+  int64_t inside = 0;    ///< of those, inside the path
+  int64_t labelled = 0;  ///< of those, in a labelled footprint (human labels)
+  int64_t agree = 0;     ///< of those, whose footprint label is the point's true class
+  /// confusion[footprint label][true class] of the labelled points.
+  std::array<std::array<int64_t, triallog::kNumClasses>, triallog::kNumClasses> confusion{};
+  double Fraction() const { return labelled ? static_cast<double>(agree) / labelled : 0.0; }
+};
+
+/// Compares the human-label registration of `l` (labelling perception::kHumanLabels) with the
+/// true class of each point (truth/lidar/stop_NNN.ply). Throws triallog::TrialLogError naming
+/// the file when the log has no truth.
+RegistrationQuality MeasureRegistration(const perception::VisionLocale& l);
+
+/// Markdown table of several locales' qualities, with each locale's disagreements.
+std::string RegistrationQualityMarkdown(const std::vector<RegistrationQuality>& q);
+
+}  // namespace lagr::tools
