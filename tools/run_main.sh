@@ -5,7 +5,9 @@
 # that is also written to out/default/summary.md; draws per-class spectrograms, signal tables
 # and lidar-on-image figures into out/default/figures/; then runs the thesis's proprioceptive
 # experiments on those logs: the 380-run sensor selection (out/default/selection/) and the proprio
-# experiment with its winner (out/default/proprio/).
+# experiment with its winner (out/default/proprio/); the vision floor, ceiling and
+# self-supervision and Tables 7.14-7.16 (out/default/experiments/); the registration quality of
+# every locale (out/default/registration_quality.md).
 # Extra arguments go to `lagrsim batch`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,3 +31,8 @@ echo "figures and tables in out/default/figures/"
 sed -e 's#scenario: \.\./locales/\([a-z0-9-]*\)\.yaml#log: \1#' scenarios/experiments/thesis.yaml > out/default/thesis_suite.yaml
 $bin select-sensors out/default/thesis_suite.yaml --out out/default/selection --force
 $bin experiment proprio out/default/thesis_suite.yaml --out out/default/proprio --selection out/default/selection --force
+# The vision floor, ceiling and self-supervision with the proprio winner, and thesis Tables
+# 7.14-7.16 (reduced defaults: docs/registration.md), then the registration quality of every
+# locale against truth/ (evaluation of the simulated logs).
+$bin experiment all out/default/thesis_suite.yaml --out out/default/experiments --selection out/default/selection --force
+$bin registration-quality $logs --suite out/default/thesis_suite.yaml > out/default/registration_quality.md

@@ -3,6 +3,9 @@ lagr_target_defaults(perception_test)
 target_sources(perception_test PRIVATE clock_sync_test.cc dataset_test.cc selection_runs_test.cc
                                        seams_test.cc experiment_suite_test.cc
                                        patch_features_test.cc)
+# Registration and the vision experiments on hand-made logs (vision_test_log.h).
+target_sources(perception_test PRIVATE registration_test.cc vision_experiment_test.cc
+                                       vision_test_log.cc)
 target_link_libraries(perception_test PRIVATE lagr_perception GTest::gtest_main)
 target_compile_definitions(perception_test
                            PRIVATE LAGR_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
