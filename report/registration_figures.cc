@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "triallog/camera_io.h"
 
@@ -39,6 +40,38 @@ void Legend(cv::Mat& img) {
   }
 }
 
+// The outline of footprint `f` on the ground (z = 0 of V at `pose`), each edge sampled so
+// that the parts outside the camera's view (where the distortion model is meaningless) are
+// left out.
+void DrawFootprint(cv::Mat& img, const triallog::CameraCalibration& cam,
+                   const perception::Pose2& pose, const perception::Footprint& f,
+                   const cv::Scalar& colour) {
+  constexpr int kSteps = 24;
+  const auto k = f.Corners();
+  const double c = std::cos(pose.yaw), sn = std::sin(pose.yaw);
+  for (int e = 0; e < 4; ++e) {
+    const auto& a = k[e];
+    const auto& b = k[(e + 1) % 4];
+    std::optional<cv::Point> prev;
+    for (int i = 0; i <= kSteps; ++i) {
+      const double t = static_cast<double>(i) / kSteps;
+      const double dx = a[0] + t * (b[0] - a[0]) - pose.x, dy = a[1] + t * (b[1] - a[1]) - pose.y;
+      const triallog::Vec3 pv = {c * dx + sn * dy, -sn * dx + c * dy, 0.0};
+      const triallog::Vec3 pc = cam.CameraFromVehicle(pv);
+      std::optional<cv::Point> cur;
+      if (pc[2] > 0.05) {
+        const double u0 = cam.fx * pc[0] / pc[2] + cam.cx, v0 = cam.fy * pc[1] / pc[2] + cam.cy;
+        double u = 0, v = 0;
+        if (u0 > -0.25 * cam.width && u0 < 1.25 * cam.width && v0 > -0.25 * cam.height &&
+            v0 < 1.25 * cam.height && cam.Project(pv, &u, &v))
+          cur = cv::Point(static_cast<int>(std::lround(u)), static_cast<int>(std::lround(v)));
+      }
+      if (prev && cur) cv::line(img, *prev, *cur, colour, 1, cv::LINE_AA);
+      prev = cur;
+    }
+  }
+}
+
 }  // namespace
 
 cv::Mat DrawRegistration(const VisionLocale& l, int slot, int labelling) {
@@ -49,25 +82,13 @@ cv::Mat DrawRegistration(const VisionLocale& l, int slot, int labelling) {
   double t_end = s.t_image_s;
   for (const auto& st : l.log.stops)
     if (st.index == s.stop) t_end = st.t_end;
-  const double c = std::cos(s.pose.yaw), sn = std::sin(s.pose.yaw);
   cv::Mat feet = img.clone(), in = img.clone(), out = img.clone();
   // Footprints of the path ahead: unlabelled path windows in white, labelled in their class.
   auto draw = [&](const std::vector<perception::Footprint>& fs, bool labelled) {
     for (const auto& f : fs) {
       if (f.t0_s < t_end || f.length_m <= 0) continue;
       if (labelled && !f.cls) continue;
-      std::vector<cv::Point3d> v;
-      for (const auto& k : f.Corners()) {
-        const double dx = k[0] - s.pose.x, dy = k[1] - s.pose.y;
-        v.emplace_back(c * dx + sn * dy, -sn * dx + c * dy, 0.0);
-      }
-      std::vector<uint8_t> front;
-      const auto px = triallog::ProjectPoints(cam, v, &front);
-      if (std::count(front.begin(), front.end(), 1) != 4) continue;
-      std::vector<cv::Point> poly;
-      for (const auto& p : px) poly.emplace_back(std::lround(p.x), std::lround(p.y));
-      cv::polylines(feet, poly, true, ColourOf(labelled && f.cls ? static_cast<int>(*f.cls) : -1),
-                    1, cv::LINE_AA);
+      DrawFootprint(feet, cam, s.pose, f, ColourOf(labelled ? static_cast<int>(*f.cls) : -1));
     }
   };
   draw(l.path, false);
