@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "core/format.h"
+#include "triallog/camera_io.h"
 #include "triallog/lidar_io.h"
 
 namespace lagr::tools {
@@ -13,9 +14,11 @@ RegistrationQuality MeasureRegistration(const perception::VisionLocale& l) {
   RegistrationQuality q;
   q.locale = l.name;
   q.stops = static_cast<int>(l.stops.size());
-  for (const auto& s : l.stops) {
+  for (size_t si = 0; si < l.stops.size(); ++si) {
+    const auto& s = l.stops[si];
     const triallog::LidarCloud cloud = triallog::ReadStopCloud(l.log.dir, s.stop, true);
-    for (const auto& p : s.points) {
+    for (size_t pi = 0; pi < s.points.size(); ++pi) {
+      const auto& p = s.points[pi];
       ++q.points;
       if (!p.inside) continue;
       ++q.inside;
@@ -25,6 +28,10 @@ RegistrationQuality MeasureRegistration(const perception::VisionLocale& l) {
       const int truth = cloud.points.at(p.index).cls;
       ++q.confusion[lab][truth];
       q.agree += lab == truth;
+      const uint8_t m = l.painted[si][pi];
+      if (m == triallog::kNoClassIndex) continue;
+      ++q.painted;
+      q.agree_painted += m == lab;
     }
   }
   return q;
@@ -49,12 +56,14 @@ std::string Disagreements(const RegistrationQuality& q) {
 
 std::string RegistrationQualityMarkdown(const std::vector<RegistrationQuality>& qs) {
   std::ostringstream o;
-  o << "| locale | stops | points | inside | labelled | agree | fraction | disagreements "
-       "(footprint label -> true class: points) |\n|---|---|---|---|---|---|---|---|\n";
+  o << "| locale | stops | points | inside | labelled | agree | fraction | fraction agreeing with "
+       "the painted mask | disagreements (footprint label -> true class: points) "
+       "|\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& q : qs)
     o << "| " << q.locale << " | " << q.stops << " | " << q.points << " | " << q.inside << " | "
       << q.labelled << " | " << q.agree << " | " << core::Fixed(q.Fraction(), 4) << " | "
-      << Disagreements(q) << " |\n";
+      << core::Fixed(q.PaintedFraction(), 4) << " (" << q.painted << ") | " << Disagreements(q)
+      << " |\n";
   return o.str();
 }
 

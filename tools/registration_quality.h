@@ -20,9 +20,15 @@ struct RegistrationQuality {
   int64_t inside = 0;    ///< of those, inside the path
   int64_t labelled = 0;  ///< of those, in a labelled footprint (human labels)
   int64_t agree = 0;     ///< of those, whose footprint label is the point's true class
+  /// Of the labelled points, those whose patch centre is painted (labels/<camera>/) and those
+  /// whose painted class is the footprint label: what the camera sees there.
+  int64_t painted = 0, agree_painted = 0;
   /// confusion[footprint label][true class] of the labelled points.
   std::array<std::array<int64_t, triallog::kNumClasses>, triallog::kNumClasses> confusion{};
   double Fraction() const { return labelled ? static_cast<double>(agree) / labelled : 0.0; }
+  double PaintedFraction() const {
+    return painted ? static_cast<double>(agree_painted) / painted : 0.0;
+  }
 };
 
 /// Compares the human-label registration of `l` (labelling perception::kHumanLabels) with the
