@@ -145,9 +145,9 @@ struct ProprioExperimentSpec {
 /// (perception/vision_experiment.h). The reduced defaults keep the experiment stage to minutes:
 /// at most max_train_per_class training patches per class, 3-fold grid search.
 struct VisionSpec {
-  std::string features = "rgb";  ///< patch features (perception/patch_features.h)
-  int patch_px = 28;             ///< patch side, px
-  std::string camera = "left";   ///< the camera used (the thesis: left only)
+  std::string features = "rgb";                ///< patch features (perception/patch_features.h)
+  int patch_px = 28;                           ///< patch side, px
+  std::string camera = "left";                 ///< the camera used (the thesis: left only)
   double min_range_m = 0.8, max_range_m = 50;  ///< lidar points used, m
   double lidar_window_s = 3;                   ///< lidar points centred on the image time, s
   double hard_extension_m = 0.3;  ///< forward extension of bush / treeBig footprints, m
@@ -155,6 +155,9 @@ struct VisionSpec {
   int max_train_per_class = 1000;
   /// Test patches kept per class (random, seeded); 0 = all.
   int max_test_per_class = 0;
+  /// A class with fewer training patches is left out of the model (with a warning): balancing
+  /// to the smallest class would shrink every class to it (a stray prediction inside the path).
+  int min_train_per_class = 20;
   /// Where the floor is tested: outside (the same test set as ceiling and self-supervision)
   /// or whole (every patch of the test locale, thesis Table 7.6).
   std::string floor_test = "outside";
@@ -180,6 +183,9 @@ struct VisionSpec {
              core::Between(0, 100000000)});
     v.Field("max_test_per_class", max_test_per_class,
             {"test patches kept per class; 0 = all", "", core::Between(0, 100000000)});
+    v.Field("min_train_per_class", min_train_per_class,
+            {"a class with fewer training patches is left out (warning)", "",
+             core::Between(1, 100000000)});
     v.Field("floor_test", floor_test, {"floor test set: outside (the path) or whole (image)"});
     v.Field("overlay_stops", overlay_stops,
             {"test stops drawn with their predictions", "", core::Between(0, 1000)});

@@ -164,6 +164,23 @@ std::vector<Ref> TrainRefs(const std::string& which, const std::vector<const Vis
   return refs;
 }
 
+// `refs` without the classes of fewer than spec.min_train_per_class patches (a warning each).
+std::vector<Ref> DropScarce(const std::vector<Ref>& refs,
+                            const std::array<int64_t, triallog::kNumClasses>& counts,
+                            const VisionSpec& spec, VisionRun* r) {
+  std::vector<Ref> out;
+  for (int k = 0; k < triallog::kNumClasses; ++k)
+    if (counts[k] > 0 && counts[k] < spec.min_train_per_class)
+      r->warnings.push_back(r->title + ": class " +
+                            std::string(triallog::ClassName(static_cast<TerrainClass>(k))) +
+                            " left out: " + std::to_string(counts[k]) +
+                            " training patch(es), fewer than vision.min_train_per_class = " +
+                            std::to_string(spec.min_train_per_class));
+  for (const auto& x : refs)
+    if (counts[static_cast<int>(x.p.cls)] >= spec.min_train_per_class) out.push_back(x);
+  return out;
+}
+
 }  // namespace
 
 VisionLocale LoadVisionLocale(const std::string& name, const std::string& role,
@@ -218,7 +235,8 @@ VisionRun RunVisionExperiment(const std::string& which, const VisionInputs& in,
   const std::vector<Ref> all_train = TrainRefs(which, train_locales);
   r.train_available = Count(all_train);
   const std::vector<Ref> train =
-      CapPerClass(all_train, spec.max_train_per_class, suite.seed, which + ".train");
+      CapPerClass(DropScarce(all_train, r.train_available, spec, &r), spec.max_train_per_class,
+                  suite.seed, which + ".train");
   LabelledPoints pts;
   {
     auto x = Features(train, train_locales, *fx, spec.camera, threads);

@@ -86,6 +86,8 @@ struct VisionRun {
   std::array<int64_t, triallog::kNumClasses> test_counts{};
   std::vector<PatchRef> test;                       ///< the test patches (test locale)
   std::vector<triallog::TerrainClass> predictions;  ///< per test patch
+  /// Classes left out for having fewer than min_train_per_class training patches.
+  std::vector<std::string> warnings;
 };
 
 /// The experiments' inputs: train locales registered without predictions, the test locale with

@@ -62,6 +62,8 @@ std::string WriteComparison(const fs::path& dir, const perception::ExperimentSui
   md << "; self-supervision";
   for (auto c : selfsup.classes) md << " " << triallog::ClassName(c);
   md << ".\n";
+  for (const auto* r : {&floor, &ceiling, &selfsup})
+    for (const auto& w : r->warnings) md << "\nWarning: " << w << ".\n";
   core::WriteFileAtomic(dir / "report.md", md.str());
   return md.str();
 }

@@ -253,6 +253,7 @@ perception::VisionRun RunAndWriteVision(const std::string& which, const VisionDa
   std::fprintf(stderr, "[experiment] vision %s\n", which.c_str());
   const auto& vs = l.suite.vision;
   perception::VisionRun r = perception::RunVisionExperiment(which, d.Inputs(), l.suite, threads);
+  for (const auto& w : r.warnings) std::fprintf(stderr, "[experiment] warning: %s\n", w.c_str());
   const fs::path sub = dir / which;
   fs::create_directories(sub);
   report::WriteRun(sub, which, r.title + " (" + vs.features + ") on " + d.test.name, r.result);

@@ -42,7 +42,7 @@ class VisionExperimentTest : public ::testing::Test {
   }
   // The proprio experiment's path predictions of the test log: its human labels, as a perfect
   // proprio classifier would give.
-  static ProprioResult Predictions(const triallog::TrialLog& log) {
+  static ProprioResult Predictions(const triallog::TrialLog& log, bool stray = false) {
     ProprioResult r;
     for (const auto& w : MakeWindows(log, 0.2, 0.5).prediction) {
       ProprioResult::Prediction p;
@@ -50,6 +50,7 @@ class VisionExperimentTest : public ::testing::Test {
       p.constant_velocity = w.constant_velocity;
       p.t0_s = w.t0_s, p.t1_s = w.t1_s;
       p.raw = p.filtered = w.t0_s < 3 ? TerrainClass::kGrass : TerrainClass::kBramble;
+      if (stray && w.t0_s > 1.95 && w.t0_s < 2.15) p.filtered = TerrainClass::kPavement;
       r.path_predictions.push_back(p);
     }
     return r;
@@ -58,13 +59,13 @@ class VisionExperimentTest : public ::testing::Test {
     VisionLocale train, test;
     VisionInputs Inputs() const { return {{&train}, &test}; }
   };
-  static Loaded Load(int threads) {
+  static Loaded Load(int threads, bool stray = false) {
     const ExperimentSuite s = Suite();
     Loaded l;
     l.train = LoadVisionLocale("train", "train", (root_ / "train").string(), s.vision, 0.2, 0.5,
                                nullptr, threads);
     const auto log = triallog::ReadTrialLog((root_ / "test").string());
-    const auto pred = PredictedSpans(log, Predictions(log));
+    const auto pred = PredictedSpans(log, Predictions(log, stray));
     l.test = LoadVisionLocale("test", "test", (root_ / "test").string(), s.vision, 0.2, 0.5, &pred,
                               threads);
     return l;
@@ -116,6 +117,19 @@ TEST_F(VisionExperimentTest, ComparisonTableHasTheThesisColumns) {
   EXPECT_GT(*t.average[3], 0.9);
   EXPECT_NE(t.Markdown().find("| average |"), std::string::npos);
   EXPECT_THROW(MakeComparisonTable("f1", {}, c, c, c, c.classes), std::invalid_argument);
+}
+
+TEST_F(VisionExperimentTest, AScarceClassIsLeftOutWithAWarning) {
+  const Loaded l = Load(2, true);
+  const VisionRun r = RunVisionExperiment("selfsup", l.Inputs(), Suite(), 2);
+  const int pavement = static_cast<int>(TerrainClass::kPavement);
+  EXPECT_GT(r.train_available[pavement], 0);
+  EXPECT_LT(r.train_available[pavement], 20);
+  EXPECT_EQ(r.result.train_counts[pavement], 0);
+  EXPECT_EQ(r.classes, (std::vector<TerrainClass>{TerrainClass::kGrass, TerrainClass::kBramble}));
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("class pavement left out"), std::string::npos) << r.warnings[0];
+  EXPECT_TRUE(RunVisionExperiment("ceiling", l.Inputs(), Suite(), 2).warnings.empty());
 }
 
 TEST_F(VisionExperimentTest, SelfSupervisionNeedsPredictions) {
