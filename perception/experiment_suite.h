@@ -151,6 +151,9 @@ struct VisionSpec {
   double min_range_m = 0.8, max_range_m = 50;  ///< lidar points used, m
   double lidar_window_s = 3;                   ///< lidar points centred on the image time, s
   double hard_extension_m = 0.3;  ///< forward extension of bush / treeBig footprints, m
+  /// Where the extension starts: "axle" (the pose's origin, the front axle: SPEC.md §6) or
+  /// "bumper" (trial.yaml robot.bumper_front_x_m ahead of it, where a hard obstacle stops it).
+  std::string hard_extension_from = "axle";
   /// Training patches kept per class before balancing (random, seeded); 0 = all.
   int max_train_per_class = 1000;
   /// Test patches kept per class (random, seeded); 0 = all.
@@ -178,6 +181,8 @@ struct VisionSpec {
             {"lidar window centred on the image time", "s", core::Between(0.01, 100)});
     v.Field("hard_extension_m", hard_extension_m,
             {"forward extension of bush and treeBig footprints", "m", core::Between(0, 5)});
+    v.Field("hard_extension_from", hard_extension_from,
+            {"where the extension starts: axle (pose origin) or bumper (robot.bumper_front_x_m)"});
     v.Field("max_train_per_class", max_train_per_class,
             {"training patches kept per class before balancing; 0 = all", "",
              core::Between(0, 100000000)});
@@ -194,6 +199,8 @@ struct VisionSpec {
     v.Require(features == "rgb", "features", "must be rgb; got '" + features + "'");
     v.Require(camera == "left" || camera == "right", "camera",
               "must be left or right; got '" + camera + "'");
+    v.Require(hard_extension_from == "axle" || hard_extension_from == "bumper",
+              "hard_extension_from", "must be axle or bumper; got '" + hard_extension_from + "'");
     v.Require(min_range_m < max_range_m, "max_range_m", "must be greater than min_range_m");
     v.Require(floor_test == "outside" || floor_test == "whole", "floor_test",
               "must be outside or whole; got '" + floor_test + "'");

@@ -164,6 +164,16 @@ std::vector<Ref> TrainRefs(const std::string& which, const std::vector<const Vis
   return refs;
 }
 
+// The forward extension of hard-class footprints from the front axle, m.
+double HardExtension(const triallog::TrialLog& log, const VisionSpec& spec) {
+  if (spec.hard_extension_from == "axle") return spec.hard_extension_m;
+  if (!(log.bumper_front_x_m > 0))
+    throw TrialLogError(TrialYaml(log) +
+                        ": error: robot.bumper_front_x_m is missing or not > 0 (vision."
+                        "hard_extension_from: bumper needs it)");
+  return log.bumper_front_x_m + spec.hard_extension_m;
+}
+
 // `refs` without the classes of fewer than spec.min_train_per_class patches (a warning each).
 std::vector<Ref> DropScarce(const std::vector<Ref>& refs,
                             const std::array<int64_t, triallog::kNumClasses>& counts,
@@ -196,13 +206,14 @@ VisionLocale LoadVisionLocale(const std::string& name, const std::string& role,
   LogCalibration(l.log);  // a clear error before any work
   l.path = MakeFootprints(l.log, PathSpans(l.log, window_s, overlap), 0);
   const auto human = HumanSpans(l.log, window_s, overlap);
-  l.labellings.push_back(MakeFootprints(l.log, human, spec.hard_extension_m));
+  const double ext = HardExtension(l.log, spec);
+  l.labellings.push_back(MakeFootprints(l.log, human, ext));
   if (predicted) {
     if (predicted->empty())
       throw std::invalid_argument(
           "self-supervision: the proprio experiment predicted no window of " + dir +
           " (empty footprint set)");
-    l.labellings.push_back(MakeFootprints(l.log, *predicted, spec.hard_extension_m));
+    l.labellings.push_back(MakeFootprints(l.log, *predicted, ext));
   }
   l.stops = RegisterLog(l.log, l.path, l.labellings, RegOptions(spec), threads);
   l.painted.resize(l.stops.size());

@@ -52,18 +52,33 @@ std::string Disagreements(const RegistrationQuality& q) {
   return s.empty() ? "none" : s;
 }
 
+// "class: agree / labelled" per footprint class.
+std::string PerClass(const RegistrationQuality& q) {
+  std::string s;
+  for (int a = 0; a < triallog::kNumClasses; ++a) {
+    int64_t n = 0;
+    for (int b = 0; b < triallog::kNumClasses; ++b) n += q.confusion[a][b];
+    if (n == 0) continue;
+    if (!s.empty()) s += ", ";
+    s += std::string(triallog::ClassName(static_cast<TerrainClass>(a))) + " " +
+         std::to_string(q.confusion[a][a]) + "/" + std::to_string(n);
+  }
+  return s.empty() ? "none" : s;
+}
+
 }  // namespace
 
 std::string RegistrationQualityMarkdown(const std::vector<RegistrationQuality>& qs) {
   std::ostringstream o;
   o << "| locale | stops | points | inside | labelled | agree | fraction | fraction agreeing with "
-       "the painted mask | disagreements (footprint label -> true class: points) "
-       "|\n|---|---|---|---|---|---|---|---|---|\n";
+       "the painted mask | per footprint class (agree/labelled) | disagreements (footprint label "
+       "-> true class: points) "
+       "|\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& q : qs)
     o << "| " << q.locale << " | " << q.stops << " | " << q.points << " | " << q.inside << " | "
       << q.labelled << " | " << q.agree << " | " << core::Fixed(q.Fraction(), 4) << " | "
-      << core::Fixed(q.PaintedFraction(), 4) << " (" << q.painted << ") | " << Disagreements(q)
-      << " |\n";
+      << core::Fixed(q.PaintedFraction(), 4) << " (" << q.painted << ") | " << PerClass(q) << " | "
+      << Disagreements(q) << " |\n";
   return o.str();
 }
 
