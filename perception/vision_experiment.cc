@@ -193,6 +193,12 @@ std::vector<Ref> DropScarce(const std::vector<Ref>& refs,
 
 }  // namespace
 
+void CheckVisionLog(const triallog::TrialLog& log, const VisionSpec& spec) {
+  CheckCameras(log, spec.camera);
+  LidarStops(log);
+  LogCalibration(log);
+}
+
 VisionLocale LoadVisionLocale(const std::string& name, const std::string& role,
                               const std::string& dir, const VisionSpec& spec, double window_s,
                               double overlap, const std::vector<LabelledSpan>* predicted,
@@ -202,8 +208,7 @@ VisionLocale LoadVisionLocale(const std::string& name, const std::string& role,
   l.role = role;
   l.camera = spec.camera;
   l.log = triallog::ReadTrialLog(dir);
-  CheckCameras(l.log, spec.camera);
-  LogCalibration(l.log);  // a clear error before any work
+  CheckVisionLog(l.log, spec);  // a clear error before any work
   l.path = MakeFootprints(l.log, PathSpans(l.log, window_s, overlap), 0);
   const auto human = HumanSpans(l.log, window_s, overlap);
   const double ext = HardExtension(l.log, spec);

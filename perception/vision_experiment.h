@@ -62,6 +62,11 @@ std::vector<LabelledSpan> HumanSpans(const triallog::TrialLog& log, double windo
 /// The self-supervision windows of a proprio experiment's path predictions (see above).
 std::vector<LabelledSpan> PredictedSpans(const triallog::TrialLog& log, const ProprioResult& r);
 
+/// Throws triallog::TrialLogError naming the file when `log` cannot be registered for the
+/// vision experiments (no `extero:` entries, a stop without the camera's image or mask or without
+/// lidar, no camera calibration): a check before any long work.
+void CheckVisionLog(const triallog::TrialLog& log, const VisionSpec& spec);
+
 /// Reads the TrialLog in `dir`, registers every stop (human labels and, when `predicted` is
 /// given, the predicted ones) and reads the painted masks. Throws triallog::TrialLogError
 /// naming the file for a log without calibration, lidar, images or masks.

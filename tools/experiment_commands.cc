@@ -226,6 +226,9 @@ VisionData LoadVision(const ExperimentArgs& a, const Loaded& l, bool with_propri
   const LocaleData& test = *l.With("test")[0];
   const auto& vs = l.suite.vision;
   const double overlap = l.suite.pipeline.overlap;
+  for (const LocaleData* t : with_train ? l.With("train") : std::vector<const LocaleData*>{})
+    perception::CheckVisionLog(t->cache->log(), vs);
+  perception::CheckVisionLog(test.cache->log(), vs);
   d.spec = with_proprio ? ProprioSpec(a, l)
                         : perception::RunSpec{l.suite.proprio.sensors, l.suite.proprio.window_s};
   if (with_proprio) {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # lagrsim select-sensors and experiment proprio end to end on simulated locales (proprioception
 # only, a reduced selection): outputs complete, ranked, identical at 1 and 2 threads, atomic, and
-# bad suites rejected. Usage: experiment_cli_test.sh LAGRSIM SOURCE_DIR
+# bad suites rejected; the vision experiments refuse these logs without cameras. Usage: experiment_cli_test.sh LAGRSIM SOURCE_DIR
 set -euo pipefail
 bin=$1
 src=$2
@@ -68,4 +68,12 @@ sed 's#logs/veg2-1#logs/nope#' "$work/suite.yaml" > "$work/bad.yaml"
 if "$bin" select-sensors "$work/bad.yaml" --out "$work/sel3" > "$work/err.txt" 2>&1; then fail "accepted a missing log"; fi
 grep -q "locales\[4\].log: TrialLog directory 'logs/nope' not found" "$work/err.txt" || fail "unclear message: $(cat "$work/err.txt")"
 [ ! -e "$work/sel3" ] || fail "a failed selection left an output folder"
+# The vision experiments need the lidar and the cameras: on these logs they say so, naming the
+# log's trial.yaml, and write nothing.
+for e in ceiling all; do
+  if "$bin" experiment $e "$work/suite.yaml" --out "$work/vis" > "$work/err.txt" 2>&1; then fail "experiment $e ran without cameras"; fi
+  grep -q "logs/[a-z0-9-]*/trial.yaml: error: the log has no lidar or cameras" "$work/err.txt" \
+    || fail "unclear message: $(cat "$work/err.txt")"
+  [ ! -e "$work/vis" ] || fail "a failed experiment $e left an output folder"
+done
 echo "ok"
