@@ -26,6 +26,8 @@ target_sources(lagr_perception PRIVATE experiment_suite.cc)
 target_sources(lagr_perception PRIVATE patch_features.cc)
 # Registration of windows, lidar points and images (thesis §4.1-§4.2); the vision experiments.
 target_sources(lagr_perception PRIVATE registration.cc vision_experiment.cc)
+# The semantic terrain map (issue 11 item 5).
+target_sources(lagr_perception PRIVATE terrain_map.cc)
 
 get_target_property(_lagr_perception_libs lagr_perception LINK_LIBRARIES)
 foreach(_lib IN LISTS _lagr_perception_libs)

@@ -165,6 +165,7 @@ struct VisionSpec {
   /// or whole (every patch of the test locale, thesis Table 7.6).
   std::string floor_test = "outside";
   int overlay_stops = 3;  ///< test stops drawn with their predictions
+  double map_resolution_m = 0.2;  ///< cell size of the semantic terrain map, m
   ClassifierSpec classifier = [] {
     ClassifierSpec c;
     c.folds = 3;
@@ -194,6 +195,8 @@ struct VisionSpec {
     v.Field("floor_test", floor_test, {"floor test set: outside (the path) or whole (image)"});
     v.Field("overlay_stops", overlay_stops,
             {"test stops drawn with their predictions", "", core::Between(0, 1000)});
+    v.Field("map_resolution_m", map_resolution_m,
+            {"cell size of the semantic terrain map", "m", core::Between(0.01, 10)});
     v.Field("classifier", classifier, {"the binary classifiers of the vision DAGs"});
     // One line per extractor when the VAE and Gabor features arrive (MakePatchFeatures).
     v.Require(features == "rgb", "features", "must be rgb; got '" + features + "'");

@@ -271,7 +271,9 @@ VisionRun RunVisionExperiment(const std::string& which, const VisionInputs& in,
   }
   TrainOptions opt = MakeTrainOptions(spec.classifier, suite.seed, 0, threads);
   opt.balance = BalanceRule::kSmallestClass;
-  const DagClassifier model = TrainDag(pts, opt);
+  const auto trained = std::make_shared<const DagClassifier>(TrainDag(pts, opt));
+  const DagClassifier& model = *trained;
+  r.model = trained;
   r.classes = model.classes();
   const int64_t per_class = BalancedClassSize(pts, opt.balance);
   for (int k = 0; k < triallog::kNumClasses; ++k)

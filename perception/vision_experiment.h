@@ -93,6 +93,7 @@ struct VisionRun {
   std::vector<triallog::TerrainClass> predictions;  ///< per test patch
   /// Classes left out for having fewer than min_train_per_class training patches.
   std::vector<std::string> warnings;
+  std::shared_ptr<const DagClassifier> model;  ///< the trained model (terrain map)
 };
 
 /// The experiments' inputs: train locales registered without predictions, the test locale with

@@ -11,10 +11,12 @@
 #include "core/progress.h"
 #include "perception/experiment_suite.h"
 #include "perception/proprio_experiment.h"
+#include "perception/terrain_map.h"
 #include "perception/vision_experiment.h"
 #include "pipeline/locale_cache.h"
 #include "report/experiment_report.h"
 #include "report/registration_figures.h"
+#include "report/terrain_map_io.h"
 #include "report/vision_report.h"
 #include "tools/registration_quality.h"
 
@@ -308,6 +310,12 @@ int ExperimentAll(const ExperimentArgs& a) {
   for (const std::string which : {"floor", "ceiling", "selfsup"})
     runs[which] = RunAndWriteVision(which, d, l, out.path(), a.threads);
   WriteRegistrationFigures(d, l.suite.vision.overlay_stops, out.path() / "registration");
+  // The semantic terrain map of the test trial from the self-supervised model.
+  const auto fx = perception::MakeSuitePatchFeatures(l.suite.vision);
+  const auto map = perception::BuildTerrainMap(d.test, *runs.at("selfsup").model, *fx,
+                                               l.suite.vision.map_resolution_m, a.threads);
+  fs::create_directories(out.path() / "terrain_map");
+  report::WriteTerrainMap(out.path() / "terrain_map", "selfsup", map);
   const std::string md =
       report::WriteComparison(out.path(), l.suite, d.spec, *d.proprio, runs.at("floor"),
                               runs.at("selfsup"), runs.at("ceiling"), train, test);

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 
+#include "perception/terrain_map.h"
 #include "tests/perception/vision_test_log.h"
 
 namespace lagr::perception {
@@ -130,6 +132,32 @@ TEST_F(VisionExperimentTest, AScarceClassIsLeftOutWithAWarning) {
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("class pavement left out"), std::string::npos) << r.warnings[0];
   EXPECT_TRUE(RunVisionExperiment("ceiling", l.Inputs(), Suite(), 2).warnings.empty());
+}
+
+TEST_F(VisionExperimentTest, TerrainMapVotesPredictionsIntoTheTrialFrame) {
+  const Loaded l = Load(2);
+  const VisionRun r = RunVisionExperiment("ceiling", l.Inputs(), Suite(), 2);
+  const auto fx = MakeSuitePatchFeatures(Suite().vision);
+  const TerrainMap m = BuildTerrainMap(l.test, *r.model, *fx, 0.2, 2);
+  EXPECT_EQ(m.votes.size(), static_cast<size_t>(m.width) * m.height);
+  // V at the test stop (3, -2, 0.4 rad) to L.
+  auto winner = [&](double x, double y) {
+    const double c = std::cos(0.4), s = std::sin(0.4);
+    int col = 0, row = 0;
+    EXPECT_TRUE(m.CellOf(3 + c * x - s * y, -2 + s * x + c * y, &col, &row));
+    return m.Winner(col, row);
+  };
+  EXPECT_EQ(winner(3.05, 1.55), static_cast<int>(TerrainClass::kGrass));
+  EXPECT_EQ(winner(3.05, -1.55), static_cast<int>(TerrainClass::kBramble));
+  int64_t votes = 0;
+  for (const auto& v : m.votes)
+    for (int32_t n : v) votes += n;
+  int64_t points = 0;
+  for (const auto& s : l.test.stops) points += static_cast<int64_t>(s.points.size());
+  EXPECT_EQ(votes, points);
+  const TerrainMap m1 = BuildTerrainMap(l.test, *r.model, *fx, 0.2, 1);
+  EXPECT_EQ(m1.votes, m.votes);
+  EXPECT_THROW(BuildTerrainMap(l.test, *r.model, *fx, 0, 1), std::invalid_argument);
 }
 
 TEST_F(VisionExperimentTest, SelfSupervisionNeedsPredictions) {
