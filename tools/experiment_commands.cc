@@ -193,6 +193,16 @@ int RegistrationQualityCommand(const RegistrationArgs& a) {
   return 0;
 }
 
+int TerrainMapQualityCommand(const RegistrationArgs& a) {
+  const RegSettings s = SettingsOf(a.suite_file);
+  if (a.logs.size() != 1)
+    throw std::runtime_error("terrain-map-quality: give the map's TrialLog folder");
+  const auto l = perception::LoadVisionLocale(LogName(a.logs[0]), "", a.logs[0], s.vision,
+                                              s.window_s, s.overlap, nullptr, a.threads);
+  std::printf("%s", TerrainMapQualityMarkdown(MeasureTerrainMap(l, a.out)).c_str());
+  return 0;
+}
+
 namespace {
 
 // What the vision experiments need, loaded once: the proprio result (self-supervision), the

@@ -46,5 +46,8 @@ int Register(const RegistrationArgs& a);
 /// The fraction of inside points whose footprint label is their true class (truth/), per log,
 /// as a Markdown table; with `out`, registration_<locale>.png per log.
 int RegistrationQualityCommand(const RegistrationArgs& a);
+/// `lagrsim terrain-map-quality MAP_YAML LOG`: the map's cells against the log's truth (reads
+/// truth/), as Markdown. `out` holds MAP_YAML.
+int TerrainMapQualityCommand(const RegistrationArgs& a);
 
 }  // namespace lagr::tools

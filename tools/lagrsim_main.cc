@@ -345,7 +345,15 @@ int main(int argc, char** argv) {
   regq->add_option("--suite", regq_args.suite_file, "take the vision and window settings from this experiment suite");
   regq->add_option("--threads", regq_args.threads, "worker threads (default: all cores)");
 
+  lagr::tools::RegistrationArgs mapq_args;
+  auto* mapq = app.add_subcommand("terrain-map-quality", "a semantic terrain map (experiment all: terrain_map/*.yaml) against the true classes of its log's lidar points (reads truth/)");
+  mapq->add_option("map", mapq_args.out, "terrain map YAML")->required();
+  mapq->add_option("log", mapq_args.logs, "the map's (test) TrialLog folder")->required()->expected(1);
+  mapq->add_option("--suite", mapq_args.suite_file, "take the vision and window settings from this experiment suite");
+  mapq->add_option("--threads", mapq_args.threads, "worker threads (default: all cores)");
+
   CLI11_PARSE(app, argc, argv);
+  if (*mapq) return Guarded([&] { return lagr::tools::TerrainMapQualityCommand(mapq_args); });
   for (auto* e : exp_vision)
     if (*e) return Guarded([&] { return lagr::tools::ExperimentVision(exp_args, e->get_name()); });
   if (*exp_all) return Guarded([&] { return lagr::tools::ExperimentAll(exp_args); });

@@ -1,6 +1,12 @@
 #include "tools/registration_quality.h"
 
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/format.h"
 #include "triallog/camera_io.h"
@@ -79,6 +85,86 @@ std::string RegistrationQualityMarkdown(const std::vector<RegistrationQuality>& 
       << q.labelled << " | " << q.agree << " | " << core::Fixed(q.Fraction(), 4) << " | "
       << core::Fixed(q.PaintedFraction(), 4) << " (" << q.painted << ") | " << PerClass(q) << " | "
       << Disagreements(q) << " |\n";
+  return o.str();
+}
+
+namespace {
+
+struct MapFile {
+  double res = 0, x0 = 0, y0 = 0;
+  cv::Mat classes;  // CV_8U, row 0 = highest y
+};
+
+MapFile ReadMap(const std::string& yaml) {
+  MapFile m;
+  try {
+    const YAML::Node n = YAML::LoadFile(yaml);
+    m.res = n["resolution"].as<double>();
+    m.x0 = n["origin"][0].as<double>();
+    m.y0 = n["origin"][1].as<double>();
+    const auto img = std::filesystem::path(yaml).parent_path() / n["image"].as<std::string>();
+    m.classes = cv::imread(img.string(), cv::IMREAD_UNCHANGED);
+    if (m.classes.empty() || m.classes.type() != CV_8U)
+      throw std::runtime_error("image " + img.string() + " is missing or not 8-bit grey");
+  } catch (const std::exception& e) {
+    throw std::runtime_error(yaml + ": error: not a terrain map: " + e.what());
+  }
+  if (!(m.res > 0)) throw std::runtime_error(yaml + ": error: resolution must be > 0");
+  return m;
+}
+
+}  // namespace
+
+TerrainMapQuality MeasureTerrainMap(const perception::VisionLocale& l,
+                                    const std::string& map_yaml) {
+  const MapFile m = ReadMap(map_yaml);
+  const int w = m.classes.cols, h = m.classes.rows;
+  std::vector<std::array<int64_t, triallog::kNumClasses>> votes(static_cast<size_t>(w) * h);
+  for (const auto& s : l.stops) {
+    const triallog::LidarCloud cloud = triallog::ReadStopCloud(l.log.dir, s.stop, true);
+    for (const auto& p : s.points) {
+      const double c = std::floor((p.p_l[0] - m.x0) / m.res),
+                   r = std::floor((p.p_l[1] - m.y0) / m.res);
+      if (c < 0 || r < 0 || c >= w || r >= h) continue;
+      const int img_row = h - 1 - static_cast<int>(r);
+      ++votes[static_cast<size_t>(img_row) * w + static_cast<int>(c)][cloud.points.at(p.index).cls];
+    }
+  }
+  TerrainMapQuality q;
+  q.locale = l.name;
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c) {
+      const auto& v = votes[static_cast<size_t>(r) * w + c];
+      const auto best = std::max_element(v.begin(), v.end());
+      const int truth = *best > 0 ? static_cast<int>(best - v.begin()) : -1;
+      const uint8_t k = m.classes.at<uint8_t>(r, c);
+      q.map_cells += k != triallog::kNoClassIndex;
+      q.truth_cells += truth >= 0;
+      if (k == triallog::kNoClassIndex || k >= triallog::kNumClasses || truth < 0) continue;
+      ++q.compared;
+      q.agree += k == truth;
+      ++q.confusion[k][truth];
+    }
+  return q;
+}
+
+std::string TerrainMapQualityMarkdown(const TerrainMapQuality& q) {
+  std::ostringstream o;
+  o << "| locale | map cells | cells with truth | compared | agree | fraction |\n"
+       "|---|---|---|---|---|---|\n| "
+    << q.locale << " | " << q.map_cells << " | " << q.truth_cells << " | " << q.compared << " | "
+    << q.agree << " | " << core::Fixed(q.Fraction(), 4) << " |\n\n"
+    << "Cells: map class (rows) against true class (columns).\n\n| map \\ true |";
+  for (auto c : triallog::kAllClasses) o << " " << triallog::ClassName(c) << " |";
+  o << "\n|---|";
+  for (size_t i = 0; i < triallog::kAllClasses.size(); ++i) o << "---|";
+  o << "\n";
+  for (auto a : triallog::kAllClasses) {
+    o << "| " << triallog::ClassName(a) << " |";
+    for (auto b : triallog::kAllClasses)
+      o << " " << q.confusion[static_cast<int>(a)][static_cast<int>(b)] << " |";
+    o << "\n";
+  }
   return o.str();
 }
 

@@ -39,4 +39,24 @@ RegistrationQuality MeasureRegistration(const perception::VisionLocale& l);
 /// Markdown table of several locales' qualities, with each locale's disagreements.
 std::string RegistrationQualityMarkdown(const std::vector<RegistrationQuality>& q);
 
+/// A semantic terrain map written by `experiment all` (report/terrain_map_io.h) against the
+/// true classes of the same log's registered lidar points (truth/lidar/), voted into the map's
+/// own grid: the cells both have a class for, and those where the classes agree.
+struct TerrainMapQuality {
+  std::string locale;
+  int64_t map_cells = 0;    ///< cells with a predicted class
+  int64_t truth_cells = 0;  ///< cells with a true class
+  int64_t compared = 0, agree = 0;
+  /// confusion[map class][true class] over the compared cells.
+  std::array<std::array<int64_t, triallog::kNumClasses>, triallog::kNumClasses> confusion{};
+  double Fraction() const { return compared ? static_cast<double>(agree) / compared : 0.0; }
+};
+
+/// Reads the map of `map_yaml` (its `image`, `resolution`, `origin`) and compares it with the
+/// truth of `l` (registered without predictions, as the map's test locale). Throws
+/// std::runtime_error naming the file for a map that cannot be read.
+TerrainMapQuality MeasureTerrainMap(const perception::VisionLocale& l, const std::string& map_yaml);
+/// A Markdown line-up of the result and its confusion.
+std::string TerrainMapQualityMarkdown(const TerrainMapQuality& q);
+
 }  // namespace lagr::tools

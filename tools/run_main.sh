@@ -7,7 +7,8 @@
 # experiments on those logs: the 380-run sensor selection (out/default/selection/) and the proprio
 # experiment with its winner (out/default/proprio/); the vision floor, ceiling and
 # self-supervision and Tables 7.14-7.16 (out/default/experiments/); the registration quality of
-# every locale (out/default/registration_quality.md).
+# every locale (out/default/registration_quality.md) and the self-supervised terrain map's
+# accuracy (out/default/terrain_map_quality.md).
 # Extra arguments go to `lagrsim batch`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,3 +37,4 @@ $bin experiment proprio out/default/thesis_suite.yaml --out out/default/proprio 
 # locale against truth/ (evaluation of the simulated logs).
 $bin experiment all out/default/thesis_suite.yaml --out out/default/experiments --selection out/default/selection --force
 $bin registration-quality $logs --suite out/default/thesis_suite.yaml > out/default/registration_quality.md
+$bin terrain-map-quality out/default/experiments/terrain_map/selfsup.yaml out/default/bramble1-1 --suite out/default/thesis_suite.yaml > out/default/terrain_map_quality.md
