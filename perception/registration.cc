@@ -47,6 +47,47 @@ int8_t LabelOf(std::span<const Footprint> fs, std::span<const int> containing, d
   return static_cast<int8_t>(*fs[winner].cls);
 }
 
+// True when the patch_px square centred on `c` lies wholly inside an image of `size`.
+bool PatchFits(cv::Point c, int patch_px, cv::Size size) {
+  const cv::Rect rect(c.x - patch_px / 2, c.y - patch_px / 2, patch_px, patch_px);
+  return rect.x >= 0 && rect.y >= 0 && rect.x + rect.width <= size.width &&
+         rect.y + rect.height <= size.height;
+}
+
+// The data point of lidar point `index` (p_v in V at the stop pose): its (x, y) in L, inside or
+// outside the path, and its class under each labelling (footprints ahead: *_idx).
+RegisteredPoint MakePoint(int32_t index, const cv::Point3d& p_v, cv::Point centre,
+                          const Pose2& pose, std::span<const Footprint> path,
+                          const std::vector<int>& path_idx,
+                          const std::vector<std::vector<Footprint>>& labellings,
+                          const std::vector<std::vector<int>>& lab_idx) {
+  RegisteredPoint q;
+  q.index = index;
+  q.p_v = {static_cast<float>(p_v.x), static_cast<float>(p_v.y), static_cast<float>(p_v.z)};
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double xl = pose.x + c * p_v.x - s * p_v.y;
+  const double yl = pose.y + s * p_v.x + c * p_v.y;
+  q.p_l = {static_cast<float>(xl), static_cast<float>(yl)};
+  q.u = centre.x;
+  q.v = centre.y;
+  for (int i : path_idx)
+    if (path[i].Contains(xl, yl)) {
+      q.inside = true;
+      break;
+    }
+  q.labels.assign(labellings.size(), -1);
+  std::vector<int> containing;
+  for (size_t l = 0; l < labellings.size(); ++l) {
+    containing.clear();
+    for (int i : lab_idx[l])
+      if (labellings[l][i].cls && labellings[l][i].Contains(xl, yl)) containing.push_back(i);
+    if (containing.empty()) continue;
+    q.inside = true;
+    q.labels[l] = LabelOf(labellings[l], containing, xl, yl);
+  }
+  return q;
+}
+
 }  // namespace
 
 Pose2 PoseAt(const TrialLog& log, double t_s) {
@@ -210,45 +251,17 @@ StopRegistration RegisterStop(const TrialLog& log,
   }
   std::vector<uint8_t> front;
   const std::vector<cv::Point2d> px = triallog::ProjectPoints(*cam, pts_v, &front);
-  const double c = std::cos(r.pose.yaw), s = std::sin(r.pose.yaw);
   const cv::Size size(cam->width, cam->height);
-  std::vector<int> containing;
   for (size_t k = 0; k < kept.size(); ++k) {
     if (!front[k]) continue;
     ++r.in_front;
     if (!std::isfinite(px[k].x) || !std::isfinite(px[k].y)) continue;
     const cv::Point centre(static_cast<int>(std::lround(px[k].x)),
                            static_cast<int>(std::lround(px[k].y)));
-    const cv::Rect rect(centre.x - opt.patch_px / 2, centre.y - opt.patch_px / 2, opt.patch_px,
-                        opt.patch_px);
-    if (rect.x < 0 || rect.y < 0 || rect.x + rect.width > size.width ||
-        rect.y + rect.height > size.height)
-      continue;
+    if (!PatchFits(centre, opt.patch_px, size)) continue;
     ++r.in_image;
-    RegisteredPoint q;
-    q.index = kept[k];
-    q.p_v = {static_cast<float>(pts_v[k].x), static_cast<float>(pts_v[k].y),
-             static_cast<float>(pts_v[k].z)};
-    const double xl = r.pose.x + c * pts_v[k].x - s * pts_v[k].y;
-    const double yl = r.pose.y + s * pts_v[k].x + c * pts_v[k].y;
-    q.p_l = {static_cast<float>(xl), static_cast<float>(yl)};
-    q.u = centre.x;
-    q.v = centre.y;
-    for (int i : path_idx)
-      if (path[i].Contains(xl, yl)) {
-        q.inside = true;
-        break;
-      }
-    q.labels.assign(labellings.size(), -1);
-    for (size_t l = 0; l < labellings.size(); ++l) {
-      containing.clear();
-      for (int i : lab_idx[l])
-        if (labellings[l][i].cls && labellings[l][i].Contains(xl, yl)) containing.push_back(i);
-      if (containing.empty()) continue;
-      q.inside = true;
-      q.labels[l] = LabelOf(labellings[l], containing, xl, yl);
-    }
-    r.points.push_back(std::move(q));
+    r.points.push_back(
+        MakePoint(kept[k], pts_v[k], centre, r.pose, path, path_idx, labellings, lab_idx));
   }
   return r;
 }

@@ -164,6 +164,19 @@ std::vector<Ref> TrainRefs(const std::string& which, const std::vector<const Vis
   return refs;
 }
 
+// The test patches of `t`: painted ones outside the path (every painted one when `whole`).
+std::vector<Ref> TestRefs(const VisionLocale& t, bool whole) {
+  std::vector<Ref> test;
+  for (int s = 0; s < static_cast<int>(t.stops.size()); ++s)
+    for (int p = 0; p < static_cast<int>(t.stops[s].points.size()); ++p) {
+      const uint8_t m = t.painted[s][p];
+      if (m == triallog::kNoClassIndex) continue;
+      if (!whole && t.stops[s].points[p].inside) continue;
+      test.push_back({0, {s, p, static_cast<TerrainClass>(m)}});
+    }
+  return test;
+}
+
 // The forward extension of hard-class footprints from the front axle, m.
 double HardExtension(const triallog::TrialLog& log, const VisionSpec& spec) {
   if (spec.hard_extension_from == "axle") return spec.hard_extension_m;
@@ -279,20 +292,10 @@ VisionRun RunVisionExperiment(const std::string& which, const VisionInputs& in,
   for (int k = 0; k < triallog::kNumClasses; ++k)
     r.result.train_counts[k] = present[k] ? per_class : 0;
 
-  // The test set: the test locale's painted patches outside the path (or all for a whole floor).
-  const bool whole = which == "floor" && spec.floor_test == "whole";
-  std::vector<Ref> test;
-  const VisionLocale& t = *in.test;
-  for (int s = 0; s < static_cast<int>(t.stops.size()); ++s)
-    for (int p = 0; p < static_cast<int>(t.stops[s].points.size()); ++p) {
-      const uint8_t m = t.painted[s][p];
-      if (m == triallog::kNoClassIndex) continue;
-      if (!whole && t.stops[s].points[p].inside) continue;
-      test.push_back({0, {s, p, static_cast<TerrainClass>(m)}});
-    }
+  std::vector<Ref> test = TestRefs(*in.test, which == "floor" && spec.floor_test == "whole");
   test = CapPerClass(test, spec.max_test_per_class, suite.seed, which + ".test");
   if (test.empty())
-    throw std::invalid_argument("vision " + which + ": " + t.name + " has no test patch");
+    throw std::invalid_argument("vision " + which + ": " + in.test->name + " has no test patch");
   r.test_counts = Count(test);
   const auto tx = Features(test, {in.test}, *fx, spec.camera, threads);
   r.predictions = model.Predict(tx, threads);
