@@ -36,5 +36,7 @@ $bin experiment proprio out/default/thesis_suite.yaml --out out/default/proprio 
 # 7.14-7.16 (reduced defaults: docs/registration.md), then the registration quality of every
 # locale against truth/ (evaluation of the simulated logs).
 $bin experiment all out/default/thesis_suite.yaml --out out/default/experiments --selection out/default/selection --force
-$bin registration-quality $logs --suite out/default/thesis_suite.yaml > out/default/registration_quality.md
-$bin terrain-map-quality out/default/experiments/terrain_map/selfsup.yaml out/default/bramble1-1 --suite out/default/thesis_suite.yaml > out/default/terrain_map_quality.md
+$bin registration-quality $logs --suite out/default/thesis_suite.yaml > out/default/.registration_quality.md.tmp
+mv out/default/.registration_quality.md.tmp out/default/registration_quality.md
+$bin terrain-map-quality out/default/experiments/terrain_map/selfsup.yaml out/default/bramble1-1 --suite out/default/thesis_suite.yaml > out/default/.terrain_map_quality.md.tmp
+mv out/default/.terrain_map_quality.md.tmp out/default/terrain_map_quality.md
