@@ -6,13 +6,14 @@
 #include <cmath>
 #include <exception>
 #include <fstream>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <tuple>
 
+#include "core/config_io.h"
 #include "core/format.h"
 #include "core/parallel.h"
-#include "core/config_io.h"
 
 namespace lagr::perception {
 namespace {
@@ -211,10 +212,19 @@ std::shared_ptr<const SensorFeatures> FeatureCache::Compute(const Signal& sig, d
     }
     if (ok) return std::string();
     return "lies outside the recording of sensor '" + sig.name + "' (board '" + sig.board +
-           "' at " + core::FormatNumber(rate) + " Hz: samples [" + Fmt(k0, 1) + ", " +
-           Fmt(k1, 1) + ") of its " + std::to_string(n) + ", which cover robot time [" +
+           "' at " + core::FormatNumber(rate) + " Hz: samples [" + Fmt(k0, 1) + ", " + Fmt(k1, 1) +
+           ") of its " + std::to_string(n) + ", which cover robot time [" +
            Fmt(clock.RobotTime(0, rate)) + ", " +
            Fmt(clock.RobotTime(static_cast<double>(n), rate)) + "] s)";
+  };
+
+  // The window one hop before a sequence's first, for its flux (features.h SequenceFeatures);
+  // none when it would start before the recording (a sequence within one hop of its start).
+  auto lead = [&](const std::vector<double>& starts) -> std::optional<SampleRange> {
+    if (starts.empty()) return std::nullopt;
+    const int64_t b = std::llround(clock.SampleIndex(starts[0] - w->hop_s, rate));
+    if (b < 0 || b + len > n) return std::nullopt;
+    return SampleRange{b, b + len};
   };
 
   std::vector<SampleRange> ranges;
@@ -228,7 +238,7 @@ std::shared_ptr<const SensorFeatures> FeatureCache::Compute(const Signal& sig, d
       throw TrialLogError(log_.dir + "/labels/intervals.csv:" + std::to_string(seq.line) +
                           ": error: interval [" + Fmt(seq.t_start_s) + ", " + Fmt(seq.t_end_s) +
                           "] (" + std::string(triallog::ClassName(seq.cls)) + ") " + bad);
-    for (auto& v : SequenceFeatures(x, rate, ranges, set, opt_.features))
+    for (auto& v : SequenceFeatures(x, rate, ranges, set, opt_.features, lead(starts)))
       out->labelled.push_back(std::move(v));
   }
   out->prediction.reserve(w->prediction.size());
@@ -242,7 +252,7 @@ std::shared_ptr<const SensorFeatures> FeatureCache::Compute(const Signal& sig, d
       throw TrialLogError(MovePosition(log_.dir + "/trial.yaml", si) +
                           ": error: moving_intervals[" + std::to_string(si) + "] [" +
                           Fmt(seq.t_start_s) + ", " + Fmt(seq.t_end_s) + "] " + bad);
-    for (auto& v : SequenceFeatures(x, rate, ranges, set, opt_.features))
+    for (auto& v : SequenceFeatures(x, rate, ranges, set, opt_.features, lead(starts)))
       out->prediction.push_back(std::move(v));
   }
   return out;

@@ -8,7 +8,10 @@
 // to its t0 through the sensor's board clock (BoardClock::SampleIndex): windows of boards of
 // different rates and offsets cover the same robot-time span to within half a sample, and a
 // sensor's windows all have the same length. Feature vectors come from SequenceFeatures, one
-// call per sequence, so the spectral flux chains within a sequence and is 0 on its first window.
+// call per sequence, so the spectral flux chains within a sequence; a sequence's first window
+// takes its flux against the window one hop earlier in the recording (t0 - hop, which the
+// sequence's own windows never include), so it is computed like every other window's (0 only
+// when that window would start before the recording).
 //
 // Two kinds of sequences:
 //  - labelled: the rows of labels/intervals.csv, one class each (ground classes over the

@@ -141,10 +141,14 @@ WindowFeatures AnalyseScaled(const std::vector<double>& x, double rate_hz,
       f.skewness = m3 / (m2 * f.std_hz);
       f.kurtosis = m4 / (m2 * m2);
     }
+    // Rolloff on power (thesis §5.3: "the frequency value under which a certain percentage of
+    // the total power lies"): the cumulative sum of p_k^2, not of the magnitudes.
+    double power = 0;
+    for (double v : sp.p) power += v * v;
     double cum = 0;
     for (size_t i = 0; i < sp.p.size(); ++i) {
-      cum += sp.p[i];
-      if (cum >= opt.rolloff_fraction * total) {
+      cum += sp.p[i] * sp.p[i];
+      if (cum >= opt.rolloff_fraction * power) {
         f.rolloff_hz = i * df;
         break;
       }
@@ -186,7 +190,8 @@ WindowFeatures AnalyseWindowT(std::span<const T> window, double rate_hz, const S
 template <class T>
 std::vector<std::vector<double>> SequenceFeaturesT(std::span<const T> signal, double rate_hz,
                                                    const std::vector<SampleRange>& windows,
-                                                   FeatureSet set, const FeatureOptions& opt) {
+                                                   FeatureSet set, const FeatureOptions& opt,
+                                                   const std::optional<SampleRange>& lead) {
   opt.ValidateOrThrow();
   CheckRate(rate_hz);
   std::vector<std::vector<double>> out;
@@ -201,12 +206,24 @@ std::vector<std::vector<double>> SequenceFeaturesT(std::span<const T> signal, do
           std::to_string(w.end) + ") is not a window of " + std::to_string(n) +
           " samples inside the signal of " + std::to_string(signal.size()) + " samples");
   }
+  if (lead &&
+      (lead->begin < 0 || lead->end > static_cast<int64_t>(signal.size()) || lead->size() != n))
+    throw std::invalid_argument("features: the lead window [" + std::to_string(lead->begin) + ", " +
+                                std::to_string(lead->end) + ") is not a window of " +
+                                std::to_string(n) + " samples inside the signal of " +
+                                std::to_string(signal.size()) + " samples");
   const std::vector<double> hamming = Hamming(static_cast<int>(n));
   out.reserve(windows.size());
   Spectrum prev;
+  bool have_prev = false;
+  if (lead) {
+    prev = SpectrumOfScaled(Scaled(signal.subspan(lead->begin, n), opt), rate_hz, hamming);
+    have_prev = true;
+  }
   for (size_t i = 0; i < windows.size(); ++i) {
     const std::vector<double> x = Scaled(signal.subspan(windows[i].begin, n), opt);
-    WindowFeatures f = AnalyseScaled(x, rate_hz, hamming, i ? &prev : nullptr, opt);
+    WindowFeatures f = AnalyseScaled(x, rate_hz, hamming, have_prev ? &prev : nullptr, opt);
+    have_prev = true;
     out.push_back(FeatureVector(f, set, opt));
     prev = std::move(f.spectrum);
   }
@@ -403,13 +420,15 @@ std::vector<SampleRange> CutWindows(SampleRange interval, double rate_hz, double
 
 std::vector<std::vector<double>> SequenceFeatures(std::span<const float> signal, double rate_hz,
                                                   const std::vector<SampleRange>& windows,
-                                                  FeatureSet set, const FeatureOptions& opt) {
-  return SequenceFeaturesT(signal, rate_hz, windows, set, opt);
+                                                  FeatureSet set, const FeatureOptions& opt,
+                                                  const std::optional<SampleRange>& lead) {
+  return SequenceFeaturesT(signal, rate_hz, windows, set, opt, lead);
 }
 std::vector<std::vector<double>> SequenceFeatures(std::span<const double> signal, double rate_hz,
                                                   const std::vector<SampleRange>& windows,
-                                                  FeatureSet set, const FeatureOptions& opt) {
-  return SequenceFeaturesT(signal, rate_hz, windows, set, opt);
+                                                  FeatureSet set, const FeatureOptions& opt,
+                                                  const std::optional<SampleRange>& lead) {
+  return SequenceFeaturesT(signal, rate_hz, windows, set, opt, lead);
 }
 
 std::string_view SensorCombinationName(SensorCombination c) {

@@ -9,9 +9,10 @@
 //      hamming(N)), DFT (cv::dft, no zero padding), magnitude of the one-sided bins k = 0..N/2
 //      at f_k = k * rate_hz / N, phase dropped;
 //   4. magnitudes normalised to sum 1: p_k, a distribution over frequency;
-//   5. spectral features of p: centroid, standard deviation, skewness, kurtosis, rolloff, flux
-//      (flux against the previous window of the same sequence), and the two baselines (raw
-//      bins below 400 Hz, 65 log-spaced bins).
+//   5. spectral features of p: centroid, standard deviation, skewness, kurtosis, rolloff (on
+//      the power p_k^2), flux (against the window one hop earlier in the recording, also for a
+//      sequence's first window), and the two baselines (raw bins below 400 Hz, 65 log-spaced
+//      bins).
 // Every feature is invariant to the amplitude of the input (step 1).
 //
 // The spectrum is of magnitudes, not power, so leakage weighs heavily: a tone on a bin centre
@@ -113,11 +114,12 @@ struct WindowFeatures {
   /// Spectral kurtosis sum (f_k - mu)^4 p_k / sigma^4 (unit-less, not excess: 3 for a Gaussian,
   /// 1.8 for a flat spectrum; Peeters 2004). 0 when sigma = 0.
   double kurtosis = 0;
-  /// Spectral rolloff: the smallest f_k with sum_{i <= k} p_i >= rolloff_fraction, Hz. 0 for an
-  /// all-zero window.
+  /// Spectral rolloff on power (thesis §5.3: "the frequency value under which a certain
+  /// percentage of the total power lies"): the smallest f_k with
+  /// sum_{i <= k} p_i^2 >= rolloff_fraction * sum_i p_i^2, Hz. 0 for an all-zero window.
   double rolloff_hz = 0;
-  /// Spectral flux sum_k (p_k - p_prev_k)^2 against the previous window of the same sequence
-  /// (unit-less); 0 for the first window of a sequence.
+  /// Spectral flux sum_k (p_k - p_prev_k)^2 against the window one hop earlier (unit-less); 0
+  /// when there is none (AnalyseWindow without `prev`, SequenceFeatures without a lead).
   double flux = 0;
   Spectrum spectrum;  ///< the window's normalised spectrum
 };
@@ -175,15 +177,21 @@ std::vector<SampleRange> CutWindows(SampleRange interval, double rate_hz, double
 
 /// Feature vectors of `set` for consecutive windows of one sequence of `signal` (sampled at
 /// rate_hz; windows index into it and must lie inside it, all of the same length, e.g. from
-/// CutWindows). The flux of each window is taken against the window before it in `windows`,
-/// and is 0 for the first: call once per labelled sequence. Throws std::invalid_argument as
-/// AnalyseWindow does, and for windows outside the signal or of differing lengths.
-std::vector<std::vector<double>> SequenceFeatures(std::span<const float> signal, double rate_hz,
-                                                  const std::vector<SampleRange>& windows,
-                                                  FeatureSet set, const FeatureOptions& opt = {});
-std::vector<std::vector<double>> SequenceFeatures(std::span<const double> signal, double rate_hz,
-                                                  const std::vector<SampleRange>& windows,
-                                                  FeatureSet set, const FeatureOptions& opt = {});
+/// CutWindows). The flux of each window is taken against the window before it in `windows`;
+/// that of the first against `lead`, the window one hop before it in the recording (same
+/// length, inside the signal), and 0 when no lead is given: call once per labelled sequence.
+/// Without the lead, the first window of every sequence would carry a flux of 0 that no other
+/// window has (for a class of 3 windows per sequence, a third of its points). Throws
+/// std::invalid_argument as AnalyseWindow does, and for windows (or a lead) outside the signal
+/// or of differing lengths.
+std::vector<std::vector<double>> SequenceFeatures(
+    std::span<const float> signal, double rate_hz, const std::vector<SampleRange>& windows,
+    FeatureSet set, const FeatureOptions& opt = {},
+    const std::optional<SampleRange>& lead = std::nullopt);
+std::vector<std::vector<double>> SequenceFeatures(
+    std::span<const double> signal, double rate_hz, const std::vector<SampleRange>& windows,
+    FeatureSet set, const FeatureOptions& opt = {},
+    const std::optional<SampleRange>& lead = std::nullopt);
 
 /// How the vectors of several sensors' windows become data points (thesis §5.5, Fig. 5.3).
 enum class SensorCombination {

@@ -106,7 +106,8 @@ void WriteGoodLog(const fs::path& dir, std::vector<Board> boards = kBoards, doub
     std::vector<float> x(n);
     for (uint64_t k = 0; k < n; ++k)
       x[k] = ChirpAt((k / b.rate_hz - b.offset_s) / scale, b.rate_hz, k);
-    triallog::WriteSignalWav((dir / "proprio" / (sensor_of.at(b.name) + ".wav")).string(), x, b.rate_hz);
+    triallog::WriteSignalWav((dir / "proprio" / (sensor_of.at(b.name) + ".wav")).string(), x,
+                             b.rate_hz);
   }
 }
 
@@ -217,12 +218,11 @@ TEST_F(DatasetTest, FluxChainsWithinASequence) {
   FeatureCache cache = Cache();
   const auto f = cache.Features("acc-b", 0.2, FeatureSet::kGianna);  // flux is component 5
   const auto table = cache.Windows(0.2);
-  for (const LabelledSequence& s : table->labelled_sequences) {
-    EXPECT_EQ(f->labelled[s.first_window][5], 0.0);
-    for (int i = 1; i < s.num_windows; ++i) EXPECT_GT(f->labelled[s.first_window + i][5], 0.0);
-  }
+  // Every window has a flux, the first of a sequence against the window one hop earlier.
+  for (const LabelledSequence& s : table->labelled_sequences)
+    for (int i = 0; i < s.num_windows; ++i) EXPECT_GT(f->labelled[s.first_window + i][5], 0.0);
   for (const PredictionSequence& s : table->prediction_sequences)
-    EXPECT_EQ(f->prediction[s.first_window][5], 0.0);
+    for (int i = 0; i < s.num_windows; ++i) EXPECT_GT(f->prediction[s.first_window + i][5], 0.0);
   // The vectors are SequenceFeatures of the windows' samples.
   const ProprioLog p = ReadProprio(dir_.string());
   const Signal sig = LoadSignal(p, "acc-b");
@@ -232,8 +232,9 @@ TEST_F(DatasetTest, FluxChainsWithinASequence) {
     const auto b = std::llround(c.SampleIndex(table->labelled[i].t0_s, 12500));
     r.push_back({b, b + 2500});
   }
-  const auto want =
-      SequenceFeatures(std::span<const float>(sig.samples), 12500, r, FeatureSet::kGianna);
+  const auto b = std::llround(c.SampleIndex(table->labelled[0].t0_s - table->hop_s, 12500));
+  const auto want = SequenceFeatures(std::span<const float>(sig.samples), 12500, r,
+                                     FeatureSet::kGianna, {}, SampleRange{b, b + 2500});
   for (int i = 0; i < 9; ++i) EXPECT_EQ(f->labelled[i], want[i]) << i;
 }
 

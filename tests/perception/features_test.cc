@@ -190,6 +190,54 @@ TEST(FeaturesTest, Flux) {
   EXPECT_THROW(Analyse(Sine(1000), kRate, &other.spectrum), std::invalid_argument);
 }
 
+TEST(FeaturesTest, FluxOfTheFirstWindowAgainstTheLead) {
+  // The lead window (one hop before the first) gives the first window a flux like every other.
+  const std::vector<double> sig = Noise(6 * kN, 33);
+  const auto windows = CutWindows({kN, static_cast<int64_t>(sig.size())}, kRate, 0.2);
+  const std::span<const double> x(sig);
+  const auto without = SequenceFeatures(x, kRate, windows, FeatureSet::kGianna);
+  const SampleRange lead{kN / 2, kN / 2 + kN};
+  const auto with = SequenceFeatures(x, kRate, windows, FeatureSet::kGianna, {}, lead);
+  ASSERT_EQ(with.size(), without.size());
+  EXPECT_EQ(without[0][5], 0.0);
+  const WindowFeatures l =
+      Analyse(std::vector<double>(sig.begin() + lead.begin, sig.begin() + lead.end));
+  const WindowFeatures first =
+      Analyse(std::vector<double>(sig.begin() + kN, sig.begin() + 2 * kN), kRate, &l.spectrum);
+  EXPECT_GT(with[0][5], 0.0);
+  EXPECT_EQ(with[0][5], first.flux);
+  // The other windows and components do not change.
+  for (size_t i = 1; i < with.size(); ++i) EXPECT_EQ(with[i], without[i]) << i;
+  for (int c = 0; c < 5; ++c) EXPECT_EQ(with[0][c], without[0][c]) << c;
+  // A lead outside the signal or of another length is refused.
+  try {
+    SequenceFeatures(x, kRate, windows, FeatureSet::kGianna, {}, SampleRange{-1, kN - 1});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "features: the lead window [-1, 1999) is not a window of 2000 samples inside "
+                 "the signal of 12000 samples");
+  }
+  EXPECT_THROW(SequenceFeatures(x, kRate, windows, FeatureSet::kGianna, {}, SampleRange{0, 10}),
+               std::invalid_argument);
+}
+
+TEST(FeaturesTest, RolloffIsOnPower) {
+  // Two on-bin tones, 500 Hz at amplitude 1 and 3000 Hz at 0.4: the magnitudes put 1 / 1.4 =
+  // 71 % of the spectrum at 500 Hz (below 80 %, so a rolloff on magnitudes would be at 3000 Hz),
+  // the power 1 / 1.16 = 86 %: the rolloff is at the 500 Hz tone's main lobe (its upper bin,
+  // 505 Hz, where the power's cumulative sum crosses 80 %).
+  std::vector<double> x = Sine(500);
+  const std::vector<double> b = Sine(3000, kN, kRate, 0.4, 1.1);
+  for (int i = 0; i < kN; ++i) x[i] += b[i];
+  const WindowFeatures w = Analyse(x);
+  EXPECT_NEAR(w.rolloff_hz, 505, 1e-9);
+  double mag = 0;
+  size_t k = 0;
+  for (; k < w.spectrum.p.size() && mag < 0.8; ++k) mag += w.spectrum.p[k];
+  EXPECT_NEAR(w.spectrum.FrequencyHz(static_cast<int>(k - 1)), 3000, 10);
+}
+
 TEST(FeaturesTest, SkewnessSign) {
   // A comb of on-bin tones whose amplitudes fall (rise) linearly with frequency over
   // 100..4000 Hz: mass at low (high) frequencies, tail to high (low) ones.
