@@ -4,22 +4,26 @@
 // Margin DAGs for Multiclass Classification", NIPS 2000).
 //
 // Training (TrainDag):
-//   1. the data are balanced (Balance; by default the thesis's proprioceptive rule: every class
-//      gets as many points as the smallest ground class, §5.6.1);
+//   1. the grid search's folds (or holdout) are drawn by source window, in contiguous blocks of
+//      each labelled sequence (SplitBySourceWindow), before any balancing; then each training
+//      part, and the whole data for the final model, is balanced on its own (by default the
+//      thesis's proprioceptive rule: every class gets as many points as the smallest ground
+//      class, §5.6.1). The held-out points are scored once each, never as balanced copies, and
+//      no copy of a held-out window is trained on;
 //   2. for every pair of classes (a, b), a < b in TerrainClass order, one binary node is trained
 //      on the points of a and b only:
 //      - a zero-mean + whitening transform (Whitening) is fitted on those points and stored in the
 //        node; everything below happens in the whitened space;
 //      - SVM nodes (RBF or linear kernel, C-SVC solved by libsvm) tune C and the RBF width by a
-//        grid search scored by the mean recall of the node's two classes (§5.4), with stratified
-//        k-fold cross-validation or one holdout split (sensor selection holds out half, §5.6.1),
-//        then are retrained on all the node's points with the best cell;
+//        grid search scored by the mean recall of the node's two classes (§5.4), with the
+//        k-fold cross-validation or the holdout split of step 1 (sensor selection holds out
+//        half, §5.6.1), then are retrained on all the node's balanced points with the best cell;
 //      - k-NN nodes (the thesis baseline: k = 10, inverse-distance weights, L2) store the
 //        whitened points; there is nothing to tune (§5.4: k was chosen empirically);
 //   3. prediction walks the DAG: a list of candidate classes, the first tested against the last by
 //      their node, the loser removed, N - 1 node evaluations for N classes.
 //
-// Whitening happens before the grid search, on all the node's training points, as the thesis
+// Whitening happens before the grid search, on all the node's balanced points, as the thesis
 // describes it (§5.5: "First, we zero mean shifted and whitened the training data ... We then
 // used ... cross validation on the training data"); the folds are not re-whitened.
 //
@@ -47,12 +51,26 @@ namespace lagr::perception {
 
 /// Labelled feature vectors: point i is x[i] with class y[i]. Units are those of the features;
 /// the classifier is invariant to affine changes of them (each node whitens its data).
+///
+/// Where the points come from (optional; both empty or both of size()): `source[i]` identifies
+/// the window point i was computed from (points of one window, e.g. one per sensor with
+/// double-data, share it) and `sequence[i]` the labelled sequence of that window (unique across
+/// locales); a sequence's windows come in time order. Without them every point is its own
+/// window and sequence. Training splits by source window (SplitBySourceWindow), so copies and
+/// overlapping neighbours of a window never land on both sides of a split.
 struct LabelledPoints {
   std::vector<std::vector<double>> x;
   std::vector<triallog::TerrainClass> y;
+  std::vector<int64_t> sequence, source;
 
-  /// Appends one point.
+  /// Appends one point (its own window and sequence when the set has no sources yet).
   void Add(std::vector<double> point, triallog::TerrainClass cls);
+  /// Appends one point of window `source_id` of labelled sequence `sequence_id` (points added
+  /// before without sources become their own window and sequence).
+  void Add(std::vector<double> point, triallog::TerrainClass cls, int64_t sequence_id,
+           int64_t source_id);
+  /// True when sequence and source are given.
+  bool HasSources() const { return !source.empty(); }
   /// The number of points.
   size_t size() const { return y.size(); }
   bool empty() const { return y.empty(); }
@@ -63,9 +81,30 @@ struct LabelledPoints {
   /// Throws std::invalid_argument naming the first bad point, e.g.
   /// "LabelledPoints: point 12: dimension 8, but point 0 has dimension 9", for: x and y of
   /// different sizes, a point of dimension 0, a dimension different from x[0]'s, a component
-  /// that is not finite, a class outside the seven of terrain_class.h. An empty set is valid.
+  /// that is not finite, a class outside the seven of terrain_class.h, sequence or source of
+  /// another size than y (when given), points of one source window with different classes or
+  /// sequences. An empty set is valid.
   void ValidateOrThrow() const;
 };
+
+// ---- splitting ----
+
+/// The split of every point of `data` for the grid search, drawn by source window before any
+/// balancing (thesis §5.6.1 balances the training data; the held-out part is scored as it is):
+/// 1. each class's source windows are cut into contiguous blocks of each labelled sequence, of
+///    L = max(1, floor(n_c / (4 * parts))) windows (n_c: the class's windows; parts: `folds`, or
+///    2 for a holdout; a sequence's last block may be shorter), so windows that share samples
+///    (50 % overlap) stay together but for the blocks' borders;
+/// 2. the blocks are shuffled by core::Rng(seed, "perception.classifier.blocks", class);
+/// 3. k-fold (holdout_fraction = 0): each block in turn goes to the fold with the fewest windows
+///    of the class so far (ties: the lowest fold); holdout: blocks go to the held-out part
+///    (split 0) until it holds at least clamp(round(fraction * n_c), 1, n_c - 1) windows, the
+///    rest to the training part (1).
+/// Returns per point its fold (k-fold: 0..folds-1, the held-out part of split f is fold f) or
+/// 0 / 1 (holdout). Every point of a window gets its window's split. Throws
+/// std::invalid_argument for an invalid `data`, folds < 2, or a fraction outside [0, 1).
+std::vector<int> SplitBySourceWindow(const LabelledPoints& data, int folds, double holdout_fraction,
+                                     uint64_t seed);
 
 // ---- balancing ----
 
@@ -97,6 +136,19 @@ int64_t BalancedClassSize(const LabelledPoints& data, BalanceRule rule);
 /// input order. Classes absent from `data` stay absent. Throws std::invalid_argument for an
 /// invalid `data` (see LabelledPoints::ValidateOrThrow) or per_class < 1.
 LabelledPoints ResampleClasses(const LabelledPoints& data, int64_t per_class, uint64_t seed);
+
+/// Split index of ResampledIndices for the whole data set (the streams of ResampleClasses).
+inline constexpr uint64_t kAllData = ~uint64_t{0};
+/// The indices into `data` of ResampleClasses applied to the points `subset` (indices into
+/// `data`, ascending), in the same order. With split = kAllData the random choices are those of
+/// ResampleClasses(data restricted to subset, per_class, seed); the training part of split s
+/// draws from core::Rng(seed, "perception.balance.split", s * 7 + class). Throws
+/// std::invalid_argument for per_class < 1.
+std::vector<int64_t> ResampledIndices(const LabelledPoints& data, std::span<const int64_t> subset,
+                                      int64_t per_class, uint64_t seed, uint64_t split);
+/// BalancedClassSize of the points `subset` of `data`.
+int64_t BalancedClassSize(const LabelledPoints& data, std::span<const int64_t> subset,
+                          BalanceRule rule);
 
 /// ResampleClasses(data, BalancedClassSize(data, rule), seed); kNone returns `data` unchanged.
 /// An already balanced set comes back in TerrainClass order with every point once. Throws as
@@ -320,6 +372,9 @@ struct GridCell {
 struct NodeReport {
   triallog::TerrainClass first{}, second{};
   int64_t first_points = 0, second_points = 0;  ///< the node's training points per class
+  /// SVM nodes: the held-out points per class pooled over the splits, each point once (never
+  /// a balanced copy); 0 for k-NN.
+  int64_t held_out_first = 0, held_out_second = 0;
   int whitened_dim = 0;
   /// SVM nodes: the grid in order C-major (c_grid[0] with every gamma, then c_grid[1], ...);
   /// empty for k-NN. The chosen cell has the highest score; ties go to the smaller C, then the
@@ -330,9 +385,9 @@ struct NodeReport {
 };
 
 /// Trains the binary node between first < second on the points of `data` of those two classes
-/// (other points are ignored; no balancing). Throws std::invalid_argument for invalid options or
-/// data, first >= second, or a class with too few points: k-fold needs >= folds points per
-/// class, holdout >= 2, k-NN >= 1.
+/// (other points are ignored; no balancing; split by SplitBySourceWindow). Throws
+/// std::invalid_argument for invalid options or data, first >= second, or a class with too few
+/// source windows: SVM nodes need 2 (a training and a held-out part), k-NN 1.
 std::unique_ptr<BinaryNode> TrainNode(const LabelledPoints& data, triallog::TerrainClass first,
                                       triallog::TerrainClass second, const TrainOptions& options,
                                       NodeReport* report = nullptr);
@@ -374,10 +429,10 @@ class DagClassifier {
   /// Predict of each point, on `threads` threads (0: hardware concurrency); the result does not
   /// depend on the thread count. Throws as Predict, naming the first bad point.
   std::vector<triallog::TerrainClass> Predict(const std::vector<std::vector<double>>& x,
-                                               int threads = 0) const;
+                                              int threads = 0) const;
   /// PredictByVoting of each point, as the batch Predict.
   std::vector<triallog::TerrainClass> PredictByVoting(const std::vector<std::vector<double>>& x,
-                                                       int threads = 0) const;
+                                                      int threads = 0) const;
 
   /// The model as text (format below; written without yaml-cpp's emitter, which is slow on 10^5
   /// numbers). Every number is written with 17 significant digits ("%.17g"), so
@@ -445,13 +500,15 @@ class ClassifierFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Trains a DAG on `data`: balances it (options.balance, options.seed), then trains every node
-/// (TrainNode) in parallel over nodes and grid cells on options.threads threads. The classes are
+/// Trains a DAG on `data`: splits it by source window for the grid search, balances each
+/// training part and the final model's points (options.balance, options.seed; step 1 above),
+/// then trains every node in parallel over nodes and grid cells on options.threads threads. The
+/// classes are
 /// those present in `data`, or `classes` when not empty (every listed class must have points and
 /// every point must be of a listed class). When `reports` is not null it receives one NodeReport
 /// per node in node order. Throws std::invalid_argument for invalid options or data (see
 /// LabelledPoints::ValidateOrThrow), fewer than 2 classes, a repeated class in `classes`, or a
-/// class with too few points after balancing for the folds or holdout (see TrainNode).
+/// class with too few source windows (see TrainNode).
 DagClassifier TrainDag(const LabelledPoints& data, const TrainOptions& options,
                        std::span<const triallog::TerrainClass> classes = {},
                        std::vector<NodeReport>* reports = nullptr);

@@ -1,10 +1,12 @@
 // Training (TrainDag, TrainNode): per node whitening, stratified splits, the grid search over C
 // and the RBF width scored by mean recall, and the final SVM on all the node's points.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <numeric>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -72,7 +74,8 @@ struct NodeJob {
   WhitenedPoints pts;
   std::vector<double> y;  // +1 first, -1 second
   std::vector<TerrainClass> labels;
-  std::vector<std::vector<int>> train, test;  // per split, ascending point indices
+  std::vector<std::vector<int>> train, test;  // per split: balanced (repeats), held out (once)
+  std::vector<int> final_points;              // the final model's points (balanced)
   int64_t test_first = 0, test_second = 0;    // held-out points per class, pooled over splits
   std::vector<GridCell> cells;                // C-major
   std::vector<int64_t> keys;                  // integer score numerators of the cells
@@ -138,102 +141,129 @@ void FinalSvm(NodeJob& job, const TrainOptions& o, int best, Scratch& scratch) {
   const bool pre = job.pts.n <= o.kernel_matrix_max_points;
   const SvmRows rows(scratch, o.kernel, cell.gamma, job.pts, pre);
   std::vector<svm_node*> x;
-  for (int i = 0; i < job.pts.n; ++i) x.push_back(rows.row(i));
-  std::vector<double> y = job.y;
+  std::vector<double> y;
+  for (int i : job.final_points) x.push_back(rows.row(i)), y.push_back(job.y[i]);
   const SvmSolution sol =
       SolveSvm(x, y, LibsvmKernelType(o.kernel, pre), cell.gamma, cell.c, o.svm_tolerance);
   std::vector<std::vector<double>> sv;
-  for (int i : sol.sv) sv.emplace_back(job.pts.point(i), job.pts.point(i) + job.pts.k);
+  for (int v : sol.sv) {
+    const int i = job.final_points[v];
+    sv.emplace_back(job.pts.point(i), job.pts.point(i) + job.pts.k);
+  }
   job.num_sv = static_cast<int>(sv.size());
   job.node = std::make_unique<SvmNode>(job.first, job.second, job.whitening, o.kernel, cell.c,
                                        cell.gamma, sol.rho, std::move(sv), sol.coef, cell.score);
 }
 
-// Refuses pairs whose classes have too few points for the chosen validation.
+// The points every split trains on (balanced inside the training part, with repeats) and
+// scores (each held-out point once), and those of the final model: indices into the data.
+struct SplitPlan {
+  std::vector<std::vector<int64_t>> train, test;
+  std::vector<int64_t> final_points;
+};
+
+std::vector<int64_t> BalancedPart(const LabelledPoints& data, std::vector<int64_t> part,
+                                  const TrainOptions& o, bool balance, uint64_t split) {
+  if (!balance || o.balance == BalanceRule::kNone || part.empty()) return part;
+  return ResampledIndices(data, part, BalancedClassSize(data, part, o.balance), o.seed, split);
+}
+
+SplitPlan MakePlan(const LabelledPoints& data, const TrainOptions& o, bool balance) {
+  SplitPlan plan;
+  std::vector<int64_t> all(data.size());
+  std::iota(all.begin(), all.end(), 0);
+  plan.final_points = BalancedPart(data, all, o, balance, kAllData);
+  if (o.kernel == NodeKernel::kKnn) return plan;
+  const bool holdout = o.holdout_fraction > 0;
+  const std::vector<int> split = SplitBySourceWindow(data, o.folds, o.holdout_fraction, o.seed);
+  const int splits = holdout ? 1 : o.folds;
+  for (int s = 0; s < splits; ++s) {
+    std::vector<int64_t> train, test;
+    for (int64_t i : all) {
+      const bool held = holdout ? split[i] == 0 : split[i] == s;
+      (held ? test : train).push_back(i);
+    }
+    plan.train.push_back(BalancedPart(data, std::move(train), o, balance, s));
+    plan.test.push_back(std::move(test));
+  }
+  return plan;
+}
+
+// Refuses pairs whose classes have too few source windows for the chosen validation: an SVM
+// node needs 2 (one to train on, one to hold out), a k-NN node 1.
 void CheckClassSizes(const LabelledPoints& data,
                      const std::vector<std::pair<TerrainClass, TerrainClass>>& pairs,
-                     const TrainOptions& o, bool balanced) {
-  const bool holdout = o.holdout_fraction > 0;
-  const auto counts = data.CountByClass();
+                     const TrainOptions& o) {
+  std::array<std::set<int64_t>, kNumClasses> windows;
+  for (size_t i = 0; i < data.size(); ++i)
+    windows[Idx(data.y[i])].insert(data.HasSources() ? data.source[i] : -1 - int64_t(i));
   for (const auto& [a, b] : pairs)
     for (TerrainClass c : {a, b}) {
-      const int64_t n = counts[Idx(c)];
+      const int64_t n = static_cast<int64_t>(windows[Idx(c)].size());
       const std::string has = "class " + Name(c) + " has " + std::to_string(n) +
-                              (n == 1 ? " point" : " points") +
-                              (balanced ? " after balancing" : "");
+                              (n == 1 ? " source window" : " source windows");
       if (o.kernel == NodeKernel::kKnn) {
         if (n < 1) throw std::invalid_argument("classifier: " + has);
-      } else if (holdout) {
-        if (n < 2)
-          throw std::invalid_argument("classifier: " + has +
-                                      ", fewer than the 2 a holdout split needs");
-      } else if (n < o.folds) {
-        throw std::invalid_argument("classifier: " + has + ", fewer than the " +
-                                    std::to_string(o.folds) + " cross-validation folds");
+      } else if (n < 2) {
+        throw std::invalid_argument("classifier: " + has +
+                                    ", fewer than the 2 a training and a held-out part need");
       }
     }
 }
 
-// The points of one node whitened, and (SVM nodes) its stratified splits: each class's points
-// shuffled by their own stream. k-NN nodes are complete after this step.
-void PrepareNode(NodeJob& job, const LabelledPoints& data,
+// `idx` (indices into the data) as indices among the node's points (`local`, -1: not the node's).
+std::vector<int> Local(const std::vector<int64_t>& idx, const std::vector<int>& local) {
+  std::vector<int> out;
+  for (int64_t i : idx)
+    if (local[i] >= 0) out.push_back(local[i]);
+  return out;
+}
+
+// The points of one node whitened (the transform fitted on the final model's balanced points),
+// and (SVM nodes) its splits. k-NN nodes are complete after this step.
+void PrepareNode(NodeJob& job, const LabelledPoints& data, const SplitPlan& plan,
                  const std::pair<TerrainClass, TerrainClass>& pair, const TrainOptions& o,
                  int num_cells) {
-  const bool holdout = o.holdout_fraction > 0;
   job.first = pair.first;
   job.second = pair.second;
-  std::vector<std::vector<double>> raw;
+  std::vector<int> local(data.size(), -1);
   for (size_t i = 0; i < data.size(); ++i)
     if (data.y[i] == job.first || data.y[i] == job.second) {
-      raw.push_back(data.x[i]);
+      local[i] = static_cast<int>(job.labels.size());
       job.labels.push_back(data.y[i]);
       job.y.push_back(data.y[i] == job.first ? 1.0 : -1.0);
     }
-  job.pts.n = static_cast<int>(raw.size());
-  job.whitening = Whitening::Fit(raw, o.eigen_floor);
+  job.final_points = Local(plan.final_points, local);
+  std::vector<std::vector<double>> fit;
+  for (int64_t i : plan.final_points)
+    if (local[i] >= 0) fit.push_back(data.x[i]);
+  job.whitening = Whitening::Fit(fit, o.eigen_floor);
+  job.pts.n = static_cast<int>(job.labels.size());
   job.pts.k = job.whitening.out_dim();
   job.pts.z.resize(static_cast<size_t>(job.pts.n) * job.pts.k);
-  for (int i = 0; i < job.pts.n; ++i)
-    job.whitening.Apply(raw[i].data(), &job.pts.z[static_cast<size_t>(i) * job.pts.k]);
+  for (size_t i = 0; i < data.size(); ++i)
+    if (local[i] >= 0)
+      job.whitening.Apply(data.x[i].data(), &job.pts.z[static_cast<size_t>(local[i]) * job.pts.k]);
   job.pts.zt.resize(job.pts.z.size());
   for (int i = 0; i < job.pts.n; ++i)
     for (int d = 0; d < job.pts.k; ++d)
       job.pts.zt[static_cast<size_t>(d) * job.pts.n + i] = job.pts.point(i)[d];
   if (o.kernel == NodeKernel::kKnn) {
     std::vector<std::vector<double>> pts;
-    for (int i = 0; i < job.pts.n; ++i)
-      pts.emplace_back(job.pts.z.begin() + static_cast<ptrdiff_t>(i) * job.pts.k,
-                       job.pts.z.begin() + static_cast<ptrdiff_t>(i + 1) * job.pts.k);
+    std::vector<TerrainClass> labels;
+    for (int i : job.final_points) {
+      pts.emplace_back(job.pts.point(i), job.pts.point(i) + job.pts.k);
+      labels.push_back(job.labels[i]);
+    }
     job.node = std::make_unique<KnnNode>(job.first, job.second, job.whitening, o.knn_k,
-                                         std::move(pts), job.labels);
+                                         std::move(pts), std::move(labels));
     return;
   }
-  // Stratified splits.
-  const int splits = holdout ? 1 : o.folds;
-  std::vector<int> fold(job.pts.n);
-  for (TerrainClass c : {job.first, job.second}) {
-    std::vector<int> members;
-    for (int i = 0; i < job.pts.n; ++i)
-      if (job.labels[i] == c) members.push_back(i);
-    const int64_t nc = static_cast<int64_t>(members.size());
-    Rng rng(o.seed, "perception.classifier.folds",
-            static_cast<uint64_t>(49 * Idx(job.first) + 7 * Idx(job.second) + Idx(c)));
-    const std::vector<int64_t> order = [&] {
-      std::vector<int64_t> idx(nc);
-      std::iota(idx.begin(), idx.end(), 0);
-      for (int64_t i = 0; i + 1 < nc; ++i)
-        std::swap(idx[i], idx[i + static_cast<int64_t>(rng.Below(static_cast<uint64_t>(nc - i)))]);
-      return idx;
-    }();
-    const int64_t held = std::clamp<int64_t>(std::llround(o.holdout_fraction * nc), 1, nc - 1);
-    for (int64_t p = 0; p < nc; ++p)
-      fold[members[order[p]]] = holdout ? (p < held ? 0 : 1) : static_cast<int>(p % o.folds);
-    (c == job.first ? job.test_first : job.test_second) = holdout ? held : nc;
+  for (size_t s = 0; s < plan.train.size(); ++s) {
+    job.train.push_back(Local(plan.train[s], local));
+    job.test.push_back(Local(plan.test[s], local));
+    for (int i : job.test.back()) ++(job.y[i] > 0 ? job.test_first : job.test_second);
   }
-  job.train.resize(splits);
-  job.test.resize(splits);
-  for (int s = 0; s < splits; ++s)
-    for (int i = 0; i < job.pts.n; ++i) (fold[i] == s ? job.test : job.train)[s].push_back(i);
   job.cells.resize(num_cells);
   job.keys.assign(num_cells, 0);
 }
@@ -263,18 +293,21 @@ void SearchGrids(std::vector<NodeJob>& jobs, const TrainOptions& o, int threads,
   });
 }
 
-// Trains the nodes of `pairs` on `data` (already balanced as wanted).
+// Trains the nodes of `pairs` on `data`: split by source window, then (when `balance`) each
+// training part and the final model's points balanced by o.balance.
 std::vector<std::unique_ptr<BinaryNode>> TrainNodes(
     const LabelledPoints& data, const std::vector<std::pair<TerrainClass, TerrainClass>>& pairs,
-    const TrainOptions& o, bool balanced, std::vector<NodeReport>* reports) {
+    const TrainOptions& o, bool balance, std::vector<NodeReport>* reports) {
   SilenceLibsvm();
   const int threads = core::ResolveThreads(o.threads);
-  CheckClassSizes(data, pairs, o, balanced);
+  CheckClassSizes(data, pairs, o);
+  const SplitPlan plan = MakePlan(data, o, balance);
   std::vector<NodeJob> jobs(pairs.size());
   const int num_g = o.kernel == NodeKernel::kRbf ? static_cast<int>(o.gamma_grid.size()) : 1;
   const int num_cells = static_cast<int>(o.c_grid.size()) * num_g;
-  core::ParallelFor(static_cast<int64_t>(jobs.size()), threads,
-                    [&](int64_t m, int) { PrepareNode(jobs[m], data, pairs[m], o, num_cells); });
+  core::ParallelFor(static_cast<int64_t>(jobs.size()), threads, [&](int64_t m, int) {
+    PrepareNode(jobs[m], data, plan, pairs[m], o, num_cells);
+  });
   if (o.kernel != NodeKernel::kKnn) SearchGrids(jobs, o, threads, num_g, num_cells);
 
   std::vector<std::unique_ptr<BinaryNode>> nodes;
@@ -284,7 +317,9 @@ std::vector<std::unique_ptr<BinaryNode>> TrainNodes(
       NodeReport r;
       r.first = job.first;
       r.second = job.second;
-      for (TerrainClass c : job.labels) ++(c == job.first ? r.first_points : r.second_points);
+      for (int i : job.final_points) ++(job.y[i] > 0 ? r.first_points : r.second_points);
+      r.held_out_first = job.test_first;
+      r.held_out_second = job.test_second;
       r.whitened_dim = job.pts.k;
       r.grid = job.cells;
       if (!job.cells.empty()) {
@@ -349,11 +384,10 @@ DagClassifier TrainDag(const LabelledPoints& data, const TrainOptions& options,
                                 std::to_string(cls.size()) +
                                 (names.empty() ? "" : " (" + names + ")"));
   }
-  const LabelledPoints balanced = Balance(data, options.balance, options.seed);
   std::vector<std::pair<TerrainClass, TerrainClass>> pairs;
   for (size_t i = 0; i < cls.size(); ++i)
     for (size_t j = i + 1; j < cls.size(); ++j) pairs.emplace_back(cls[i], cls[j]);
-  auto nodes = TrainNodes(balanced, pairs, options, options.balance != BalanceRule::kNone, reports);
+  auto nodes = TrainNodes(data, pairs, options, true, reports);
   return DagClassifier(std::move(cls), data.dim(), options, std::move(nodes));
 }
 

@@ -19,7 +19,9 @@ namespace {
 
 FeatureSet SetOf(const ProprioPipelineSpec& p) {
   const auto s = ParseFeatureSet(p.features);
-  if (!s) throw std::invalid_argument("unknown feature set '" + p.features + "'; known: " + AllFeatureSetNames());
+  if (!s)
+    throw std::invalid_argument("unknown feature set '" + p.features +
+                                "'; known: " + AllFeatureSetNames());
   return *s;
 }
 
@@ -46,7 +48,8 @@ LocaleData LoadLocale(const std::string& name, const std::string& role, const st
   opt.overlap = pipeline.overlap;
   opt.features.subtract_mean = pipeline.subtract_mean;
   opt.threads = threads;
-  d.cache = std::make_shared<FeatureCache>(std::move(log), std::move(proprio), d.clocks.Clocks(), opt);
+  d.cache =
+      std::make_shared<FeatureCache>(std::move(log), std::move(proprio), d.clocks.Clocks(), opt);
   return d;
 }
 
@@ -65,7 +68,8 @@ TrainOptions MakeTrainOptions(const ClassifierSpec& c, uint64_t seed, double hol
   std::sort(o.gamma_grid.begin(), o.gamma_grid.end());
   o.gamma_grid.erase(std::unique(o.gamma_grid.begin(), o.gamma_grid.end()), o.gamma_grid.end());
   o.folds = c.folds >= 2 ? c.folds : 5;
-  o.holdout_fraction = holdout_fraction > 0 ? holdout_fraction : (c.folds == 0 ? c.holdout_fraction : 0);
+  o.holdout_fraction =
+      holdout_fraction > 0 ? holdout_fraction : (c.folds == 0 ? c.holdout_fraction : 0);
   o.seed = seed;
   o.knn_k = c.knn_k;
   o.threads = threads;
@@ -79,13 +83,19 @@ std::string RunSpec::SensorLabel() const {
   return s;
 }
 
-perception::LabelledPoints TrainingPoints(const std::vector<const LocaleData*>& train, const RunSpec& spec,
-                                          FeatureSet set, SensorCombination combination) {
+perception::LabelledPoints TrainingPoints(const std::vector<const LocaleData*>& train,
+                                          const RunSpec& spec, FeatureSet set,
+                                          SensorCombination combination) {
   perception::LabelledPoints out;
-  for (const LocaleData* l : train) {
-    const Dataset d = l->cache->Get(spec.sensors, spec.window_s, set);
+  // Source window and labelled sequence of every point, unique across the locales, so the grid
+  // search splits by window in blocks of each sequence (classifier.h SplitBySourceWindow).
+  for (size_t li = 0; li < train.size(); ++li) {
+    const Dataset d = train[li]->cache->Get(spec.sensors, spec.window_s, set);
     Points p = MakeLabelledPoints(d, combination);
-    for (size_t i = 0; i < p.x.size(); ++i) out.Add(std::move(p.x[i]), p.cls[i]);
+    const int64_t base = static_cast<int64_t>(li) << 32;
+    for (size_t i = 0; i < p.x.size(); ++i)
+      out.Add(std::move(p.x[i]), p.cls[i], base + d.windows->labelled[p.window[i]].sequence,
+              base + p.window[i]);
   }
   return out;
 }
@@ -99,8 +109,9 @@ struct Predicted {
   std::vector<int> window;
 };
 
-Predicted PredictAndFilter(const DagClassifier& model, Points p, const std::vector<int>& sequence_of_window,
-                           int points_per_window, int mode_filter) {
+Predicted PredictAndFilter(const DagClassifier& model, Points p,
+                           const std::vector<int>& sequence_of_window, int points_per_window,
+                           int mode_filter) {
   Predicted r;
   r.raw = model.Predict(p.x, 1);
   r.window = p.window;
@@ -110,7 +121,8 @@ Predicted PredictAndFilter(const DagClassifier& model, Points p, const std::vect
     size_t i = 0;
     while (i < r.raw.size()) {
       size_t j = i;
-      while (j < r.raw.size() && sequence_of_window[p.window[j]] == sequence_of_window[p.window[i]]) ++j;
+      while (j < r.raw.size() && sequence_of_window[p.window[j]] == sequence_of_window[p.window[i]])
+        ++j;
       for (int k = 0; k < points_per_window; ++k) {
         std::vector<TerrainClass> stream;
         for (size_t q = i + k; q < j; q += points_per_window) stream.push_back(r.raw[q]);
@@ -126,8 +138,9 @@ Predicted PredictAndFilter(const DagClassifier& model, Points p, const std::vect
 
 }  // namespace
 
-RunResult RunOne(const std::vector<const LocaleData*>& train, const LocaleData& eval, const RunSpec& spec,
-                 FeatureSet set, SensorCombination combination, const TrainOptions& options, int mode_filter,
+RunResult RunOne(const std::vector<const LocaleData*>& train, const LocaleData& eval,
+                 const RunSpec& spec, FeatureSet set, SensorCombination combination,
+                 const TrainOptions& options, int mode_filter,
                  std::unique_ptr<DagClassifier>* model_out) {
   RunResult r;
   r.spec = spec;
@@ -141,9 +154,9 @@ RunResult RunOne(const std::vector<const LocaleData*>& train, const LocaleData& 
   std::vector<int> seq_of_window;
   for (const auto& w : d.windows->labelled) seq_of_window.push_back(w.sequence);
   const std::vector<TerrainClass> actual = p.cls;
-  const Predicted pr = PredictAndFilter(*model, std::move(p), seq_of_window,
-                                        PointsPerWindow(combination, static_cast<int>(spec.sensors.size())),
-                                        mode_filter);
+  const Predicted pr = PredictAndFilter(
+      *model, std::move(p), seq_of_window,
+      PointsPerWindow(combination, static_cast<int>(spec.sensors.size())), mode_filter);
   r.confusion = MakeConfusionMatrix(actual, pr.filtered);
   r.test_points = static_cast<int64_t>(actual.size());
   r.metrics = ComputeMetrics(r.confusion);
@@ -156,25 +169,29 @@ std::vector<std::string> CommonSensors(const std::vector<const LocaleData*>& loc
   if (locales.empty()) return out;
   for (const auto& s : locales[0]->cache->proprio().sensors) {
     bool all = true;
-    for (const LocaleData* l : locales) all = all && l->cache->proprio().FindSensor(s.name) != nullptr;
+    for (const LocaleData* l : locales)
+      all = all && l->cache->proprio().FindSensor(s.name) != nullptr;
     if (all) out.push_back(s.name);
   }
   return out;
 }
 
-std::vector<RunSpec> SelectionRuns(const std::vector<std::string>& sensors, const SelectionSpec& sel) {
+std::vector<RunSpec> SelectionRuns(const std::vector<std::string>& sensors,
+                                   const SelectionSpec& sel) {
   std::vector<RunSpec> runs;
   for (double w : sel.window_s) {
     for (const auto& s : sensors) runs.push_back({{s}, w});
     if (sel.max_sensors >= 2)
       for (size_t i = 0; i < sensors.size(); ++i)
-        for (size_t j = i + 1; j < sensors.size(); ++j) runs.push_back({{sensors[i], sensors[j]}, w});
+        for (size_t j = i + 1; j < sensors.size(); ++j)
+          runs.push_back({{sensors[i], sensors[j]}, w});
   }
   return runs;
 }
 
-SelectionResult RunSelection(const std::vector<const LocaleData*>& train, const LocaleData& validation,
-                             const ExperimentSuite& suite, const RunProgress& progress, int threads) {
+SelectionResult RunSelection(const std::vector<const LocaleData*>& train,
+                             const LocaleData& validation, const ExperimentSuite& suite,
+                             const RunProgress& progress, int threads) {
   if (train.empty()) throw std::invalid_argument("sensor selection: no train locale");
   std::vector<const LocaleData*> all = train;
   all.push_back(&validation);
@@ -183,7 +200,8 @@ SelectionResult RunSelection(const std::vector<const LocaleData*>& train, const 
   const auto runs = SelectionRuns(sensors, suite.selection);
   const FeatureSet set = SetOf(suite.pipeline);
   const SensorCombination comb = CombinationOf(suite.pipeline);
-  const TrainOptions opt = MakeTrainOptions(suite.classifier, suite.seed, suite.selection.holdout_fraction, 1);
+  const TrainOptions opt =
+      MakeTrainOptions(suite.classifier, suite.seed, suite.selection.holdout_fraction, 1);
   // Features first (parallel over sensors inside each cache), so the runs only train.
   for (const LocaleData* l : all) l->cache->Precompute(sensors, suite.selection.window_s, set);
   const auto t0 = std::chrono::steady_clock::now();
@@ -191,7 +209,8 @@ SelectionResult RunSelection(const std::vector<const LocaleData*>& train, const 
   std::atomic<int> done{0};
   std::mutex progress_mu;
   results[0] = RunOne(train, validation, runs[0], set, comb, opt, 1);
-  const double first_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double first_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++done;
   if (progress) progress(1, static_cast<int>(runs.size()));
   threads = core::ResolveThreads(threads);
@@ -226,13 +245,17 @@ SelectionResult RunSelection(const std::vector<const LocaleData*>& train, const 
 
 std::string SelectionTableMarkdown(const SelectionResult& r, int top) {
   std::ostringstream o;
-  o << "| rank | sensor signal | window length (s) | min of min | min recall | min normalized precision |\n"
+  o << "| rank | sensor signal | window length (s) | min of min | min recall | min normalized "
+       "precision |\n"
        "|---|---|---|---|---|---|\n";
   auto row = [&](size_t i) {
     const auto& m = r.runs[i].metrics;
-    o << "| " << i + 1 << " | " << r.runs[i].spec.SensorLabel() << " | " << core::Fixed(r.runs[i].spec.window_s, 2)
-      << " | " << core::Fixed(m.min_of_min, 2) << " | " << core::Fixed(m.min_recall, 2) << " | "
-      << (m.min_normalised_precision ? core::Fixed(*m.min_normalised_precision, 2) : std::string("NA")) << " |\n";
+    o << "| " << i + 1 << " | " << r.runs[i].spec.SensorLabel() << " | "
+      << core::Fixed(r.runs[i].spec.window_s, 2) << " | " << core::Fixed(m.min_of_min, 2) << " | "
+      << core::Fixed(m.min_recall, 2) << " | "
+      << (m.min_normalised_precision ? core::Fixed(*m.min_normalised_precision, 2)
+                                     : std::string("NA"))
+      << " |\n";
   };
   const size_t n = std::min(r.runs.size(), static_cast<size_t>(std::max(0, top)));
   for (size_t i = 0; i < n; ++i) row(i);
@@ -247,19 +270,21 @@ std::string SelectionTableCsv(const SelectionResult& r) {
   for (size_t i = 0; i < r.runs.size(); ++i) {
     const auto& m = r.runs[i].metrics;
     std::string sensors;
-    for (size_t k = 0; k < r.runs[i].spec.sensors.size(); ++k) sensors += (k ? "+" : "") + r.runs[i].spec.sensors[k];
+    for (size_t k = 0; k < r.runs[i].spec.sensors.size(); ++k)
+      sensors += (k ? "+" : "") + r.runs[i].spec.sensors[k];
     o << i + 1 << "," << sensors << "," << core::Full(r.runs[i].spec.window_s) << ","
       << core::Full(m.min_of_min) << "," << core::Full(m.min_recall) << ","
-      << (m.min_normalised_precision ? core::Full(*m.min_normalised_precision) : std::string("NA")) << ","
-      << core::Full(m.mean_recall) << ","
-      << (m.mean_normalised_precision ? core::Full(*m.mean_normalised_precision) : std::string("NA")) << ","
-      << r.runs[i].test_points << "\n";
+      << (m.min_normalised_precision ? core::Full(*m.min_normalised_precision) : std::string("NA"))
+      << "," << core::Full(m.mean_recall) << ","
+      << (m.mean_normalised_precision ? core::Full(*m.mean_normalised_precision)
+                                      : std::string("NA"))
+      << "," << r.runs[i].test_points << "\n";
   }
   return o.str();
 }
 
-ProprioResult RunProprio(const std::vector<const LocaleData*>& train, const LocaleData& test, const RunSpec& spec,
-                         const ExperimentSuite& suite) {
+ProprioResult RunProprio(const std::vector<const LocaleData*>& train, const LocaleData& test,
+                         const RunSpec& spec, const ExperimentSuite& suite) {
   ProprioResult r;
   const FeatureSet set = SetOf(suite.pipeline);
   const SensorCombination comb = CombinationOf(suite.pipeline);
@@ -280,10 +305,12 @@ ProprioResult RunProprio(const std::vector<const LocaleData*>& train, const Loca
     Points p = MakePredictionPoints(d, comb);
     std::vector<int> seq_of_window;
     for (const auto& w : d.windows->prediction) seq_of_window.push_back(w.sequence);
-    const Predicted pr = PredictAndFilter(*r.model, std::move(p), seq_of_window, ppw, suite.proprio.mode_filter);
+    const Predicted pr =
+        PredictAndFilter(*r.model, std::move(p), seq_of_window, ppw, suite.proprio.mode_filter);
     for (size_t i = 0; i < pr.raw.size(); ++i) {
       const auto& w = d.windows->prediction[pr.window[i]];
-      r.path_predictions.push_back({w.move_index, w.constant_velocity, w.t0_s, w.t1_s, pr.raw[i], pr.filtered[i]});
+      r.path_predictions.push_back(
+          {w.move_index, w.constant_velocity, w.t0_s, w.t1_s, pr.raw[i], pr.filtered[i]});
     }
   }
   return r;
@@ -304,7 +331,8 @@ std::string DataPointTableMarkdown(const std::vector<const LocaleData*>& locales
   }
   for (int k = 0; k < triallog::kNumClasses; ++k) {
     o << "| " << triallog::ClassName(static_cast<TerrainClass>(k)) << " |";
-    for (const auto& c : counts) o << " " << (c[k] ? std::to_string(c[k]) : std::string("NA")) << " |";
+    for (const auto& c : counts)
+      o << " " << (c[k] ? std::to_string(c[k]) : std::string("NA")) << " |";
     o << "\n";
   }
   return o.str();

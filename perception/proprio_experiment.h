@@ -28,8 +28,8 @@
 #include "perception/classifier.h"
 #include "perception/clock_sync.h"
 #include "perception/dataset.h"
-#include "perception/metrics.h"
 #include "perception/experiment_suite.h"
+#include "perception/metrics.h"
 
 namespace lagr::perception {
 
@@ -49,8 +49,8 @@ LocaleData LoadLocale(const std::string& name, const std::string& role, const st
 
 /// The classifier options of a suite: `holdout_fraction` > 0 overrides the folds (sensor
 /// selection). Throws std::invalid_argument for an unknown kernel.
-TrainOptions MakeTrainOptions(const ClassifierSpec& c, uint64_t seed,
-                              double holdout_fraction = 0, int threads = 1);
+TrainOptions MakeTrainOptions(const ClassifierSpec& c, uint64_t seed, double holdout_fraction = 0,
+                              int threads = 1);
 
 /// One run: a sensor set and a window length.
 struct RunSpec {
@@ -70,9 +70,11 @@ struct RunResult {
 };
 
 /// The training points of `spec`: every train locale's labelled windows, combined across its
-/// sensors. Throws TrialLogError when a locale lacks a sensor.
-perception::LabelledPoints TrainingPoints(const std::vector<const LocaleData*>& train, const RunSpec& spec,
-                                          FeatureSet set, SensorCombination combination);
+/// sensors, with their source windows and labelled sequences (LabelledPoints::source, sequence).
+/// Throws TrialLogError when a locale lacks a sensor.
+perception::LabelledPoints TrainingPoints(const std::vector<const LocaleData*>& train,
+                                          const RunSpec& spec, FeatureSet set,
+                                          SensorCombination combination);
 
 /// Trains on `train`, predicts the labelled windows of `eval`, smooths each labelled sequence
 /// with a mode filter of `mode_filter` predictions (1: none) and scores them. With
@@ -107,9 +109,9 @@ struct SelectionResult {
 /// on `threads` workers (0: hardware concurrency). The first run is run alone first and timed
 /// (the reference of the benchmark: its time x the number of runs is what a serial selection
 /// would take). Throws what the runs throw.
-SelectionResult RunSelection(const std::vector<const LocaleData*>& train, const LocaleData& validation,
-                             const ExperimentSuite& suite, const RunProgress& progress = nullptr,
-                             int threads = 0);
+SelectionResult RunSelection(const std::vector<const LocaleData*>& train,
+                             const LocaleData& validation, const ExperimentSuite& suite,
+                             const RunProgress& progress = nullptr, int threads = 0);
 
 /// The ranked table like Table 5.9: "| sensor signal | window length | min of min |", the
 /// first `top` runs, then the baseline row (when not among them already, as the thesis's

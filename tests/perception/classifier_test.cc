@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -20,6 +23,7 @@ constexpr TerrainClass kGrass = TerrainClass::kGrass, kLeaves = TerrainClass::kG
                        kPavement = TerrainClass::kPavement, kVegSoft = TerrainClass::kVegSoft,
                        kBramble = TerrainClass::kBramble, kBush = TerrainClass::kBush,
                        kTree = TerrainClass::kTreeBig;
+constexpr int kNumClassesForTest = triallog::kNumClasses;
 
 // Isotropic Gaussian blobs, one per class, centres on a scaled simplex-like layout: centre of
 // class c has coordinate `sep` in dimension c % dim (and -sep in dimension (c + 1) % dim for
@@ -291,6 +295,88 @@ TEST(GridSearchTest, HoldoutSplitAndSignConventionWhenTheSecondClassComesFirst) 
   EXPECT_THROW(TrainNode(d, kBramble, kGrass, TrainOptions{}), std::invalid_argument);
 }
 
+// ---- splitting before balancing ----
+
+// `sequences` labelled sequences of `windows` windows of class `cls`, two points per window
+// (double-data), ids continuing from the points already in `d`.
+void AddSequences(LabelledPoints& d, TerrainClass cls, int sequences, int windows, Rng& rng) {
+  const int64_t base = d.HasSources() ? d.source.back() + 1 : 0;
+  const int64_t seq0 = d.HasSources() ? d.sequence.back() + 1 : 0;
+  for (int s = 0; s < sequences; ++s)
+    for (int w = 0; w < windows; ++w)
+      for (int k = 0; k < 2; ++k)
+        d.Add({rng.Normal() + 3 * static_cast<int>(cls), rng.Normal()}, cls, seq0 + s,
+              base + s * windows + w);
+}
+
+TEST(SplitTest, WholeWindowsInContiguousBlocksOfEachSequence) {
+  LabelledPoints d;
+  Rng rng(3, "test.split");
+  AddSequences(d, kGrass, 4, 50, rng);  // 200 windows: blocks of 200 / (4 * 5) = 10
+  AddSequences(d, kTree, 1, 3, rng);    // 3 windows: blocks of 1
+  const std::vector<int> f = SplitBySourceWindow(d, 5, 0, 9);
+  ASSERT_EQ(f.size(), d.size());
+  std::map<int64_t, int> fold_of_window;
+  std::array<std::array<int, 5>, kNumClassesForTest> per_fold{};
+  for (size_t i = 0; i < d.size(); ++i) {
+    ASSERT_GE(f[i], 0);
+    ASSERT_LT(f[i], 5);
+    const auto [it, fresh] = fold_of_window.emplace(d.source[i], f[i]);
+    EXPECT_EQ(it->second, f[i]) << "the points of window " << d.source[i] << " are split";
+    if (fresh) ++per_fold[static_cast<int>(d.y[i])][f[i]];
+  }
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(per_fold[0][k], 40) << k;
+  // Grass: every block of 10 consecutive windows of a sequence lies in one fold.
+  for (int64_t w = 0; w < 200; w += 10)
+    for (int64_t v = w; v < w + 10; ++v) EXPECT_EQ(fold_of_window[v], fold_of_window[w]) << v;
+  // treeBig's 3 windows go to 3 different folds.
+  std::set<int> tree_folds;
+  for (int64_t v = 200; v < 203; ++v) tree_folds.insert(fold_of_window[v]);
+  EXPECT_EQ(tree_folds.size(), 3u);
+  // Holdout: half of each class's windows held out (split 0), whole blocks.
+  const std::vector<int> h = SplitBySourceWindow(d, 5, 0.5, 9);
+  std::array<int, 2> grass{}, tree{};
+  std::map<int64_t, int> seen;
+  for (size_t i = 0; i < d.size(); ++i)
+    if (seen.emplace(d.source[i], h[i]).second) ++(d.y[i] == kGrass ? grass : tree)[h[i]];
+  EXPECT_EQ(grass[0], 100);
+  EXPECT_EQ(tree[0], 2);  // round(1.5)
+  EXPECT_EQ(tree[1], 1);
+  EXPECT_EQ(SplitBySourceWindow(d, 5, 0.5, 9), h);  // deterministic
+  EXPECT_NE(SplitBySourceWindow(d, 5, 0.5, 10), h);
+  EXPECT_THROW(SplitBySourceWindow(d, 1, 0, 9), std::invalid_argument);
+}
+
+TEST(SplitTest, HeldOutWindowsAreNeverBalancedCopies) {
+  // treeBig has 2 windows against 60 of grass: the old order (balance, then split) repeated it
+  // to 60 copies and held out 30 of them, each also trained on. Now one window is held out,
+  // once, and the training part repeats only the other.
+  LabelledPoints d;
+  Rng rng(4, "test.split");
+  AddSequences(d, kGrass, 2, 30, rng);
+  AddSequences(d, kTree, 1, 2, rng);
+  TrainOptions o = Fast();
+  o.holdout_fraction = 0.5;
+  std::vector<NodeReport> reps;
+  TrainDag(d, o, {}, &reps);
+  ASSERT_EQ(reps.size(), 1u);
+  const std::vector<int> split = SplitBySourceWindow(d, o.folds, o.holdout_fraction, o.seed);
+  int64_t held_grass = 0;
+  for (size_t i = 0; i < d.size(); ++i) held_grass += d.y[i] == kGrass && split[i] == 0;
+  EXPECT_GE(held_grass, 60);  // at least 30 grass windows, 2 points each
+  EXPECT_EQ(reps[0].held_out_first, held_grass);
+  EXPECT_EQ(reps[0].held_out_second, 2);  // 1 treeBig window, 2 points
+  // The final model balances all the data: 120 points each.
+  EXPECT_EQ(reps[0].first_points, 120);
+  EXPECT_EQ(reps[0].second_points, 120);
+  // 5-fold: every point held out exactly once.
+  o.holdout_fraction = 0;
+  o.folds = 5;
+  TrainDag(d, o, {}, &reps);
+  EXPECT_EQ(reps[0].held_out_first, 120);
+  EXPECT_EQ(reps[0].held_out_second, 4);
+}
+
 TEST(KnnNodeTest, InverseDistanceWeightsAndExactDuplicates) {
   // Whitening of dimension 1 that is the identity.
   const Whitening id({0.0}, {1.0}, 1);
@@ -409,25 +495,37 @@ TEST(DagTest, BadInputsThrowClearMessages) {
     EXPECT_STREQ(e.what(), "TrainDag: needs at least 2 classes, got 1 (grass)");
   }
   EXPECT_THROW(TrainDag(LabelledPoints{}, Fast()), std::invalid_argument);
-  // treeBig has 2 points; balancing to the smallest class keeps 2 per class: too few for 3 folds.
+  // treeBig has 2 source windows: one to train on and one to hold out, for any balancing (the
+  // split is drawn before it); a single window cannot be both.
   LabelledPoints few = Blobs({kGrass, kBramble}, 20, 3, 8, 51);
   few.Add({0, 0, 0}, kTree);
   few.Add({1, 0, 0}, kTree);
   TrainOptions o = Fast();
-  o.balance = BalanceRule::kSmallestClass;
+  for (BalanceRule r :
+       {BalanceRule::kSmallestClass, BalanceRule::kSmallestGround, BalanceRule::kNone}) {
+    o.balance = r;
+    EXPECT_NO_THROW(TrainDag(few, o)) << BalanceRuleName(r);
+  }
+  LabelledPoints single = few;
+  single.x.pop_back();
+  single.y.pop_back();
   try {
-    TrainDag(few, o);
+    TrainDag(single, o);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "classifier: class grass has 2 points after balancing, fewer than the 3 "
-                 "cross-validation folds");
+                 "classifier: class treeBig has 1 source window, fewer than the 2 a training "
+                 "and a held-out part need");
   }
-  // The thesis's rule repeats treeBig up to the ground class's 20 points: trainable.
-  o.balance = BalanceRule::kSmallestGround;
-  EXPECT_NO_THROW(TrainDag(few, o));
-  o.balance = BalanceRule::kNone;
-  EXPECT_THROW(TrainDag(few, o), std::invalid_argument);
+  // Two points of one window are one window.
+  LabelledPoints same = Blobs({kGrass, kBramble}, 20, 3, 8, 51);
+  for (size_t i = 0; i < same.size(); ++i) {
+    same.sequence.push_back(static_cast<int64_t>(i));
+    same.source.push_back(static_cast<int64_t>(i));
+  }
+  same.Add({0, 0, 0}, kTree, 100, 100);
+  same.Add({1, 0, 0}, kTree, 100, 100);
+  EXPECT_THROW(TrainDag(same, o), std::invalid_argument);
   o.holdout_fraction = 0.5;
   EXPECT_NO_THROW(TrainDag(few, o));
   LabelledPoints nan = few;
