@@ -36,6 +36,7 @@
 //
 // Depends on libsvm and yaml-cpp only (DESIGN.md boundary 1).
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -200,6 +201,9 @@ class Whitening {
   const std::vector<double>& mean() const { return mean_; }
   /// W, row-major (out_dim() rows of in_dim() values).
   const std::vector<double>& matrix() const { return matrix_; }
+  /// The input dimensions Fit dropped as constant (an all-zero column of W), ascending; every
+  /// dimension when out_dim() is 0.
+  std::vector<int> DroppedDimensions() const;
 
   /// z = W (x - mean) into z (out_dim() values); x has in_dim() values (not checked).
   void Apply(const double* x, double* z) const;
@@ -318,20 +322,34 @@ class KnnNode final : public BinaryNode {
 
 // ---- training ----
 
+/// The one default grid of the SVM nodes' search (TrainOptions and the experiment suites'
+/// classifier.log2_c, log2_gamma): log2(C) = -1, 1, ..., 9 and log2(g) = -7, -5, ..., 1 (the
+/// thesis gives no values).
+inline constexpr std::array<double, 6> kDefaultLog2C = {-1, 1, 3, 5, 7, 9};
+inline constexpr std::array<double, 5> kDefaultLog2Gamma = {-7, -5, -3, -1, 1};
+/// 2^e of each e.
+template <size_t N>
+std::vector<double> Exp2Grid(const std::array<double, N>& log2) {
+  std::vector<double> g;
+  for (double e : log2) g.push_back(std::exp2(e));
+  return g;
+}
+
 /// Training parameters. The defaults are the thesis's proprioceptive classifier (§5.6.1) with
 /// 5-fold cross-validation; sensor selection sets holdout_fraction = 0.5.
 struct TrainOptions {
   NodeKernel kernel = NodeKernel::kRbf;
   BalanceRule balance = BalanceRule::kSmallestGround;
   /// SVM slack penalties C tried by the grid search; strictly increasing, > 0.
-  /// Default 2^-3, 2^-1, ..., 2^11 (8 values).
-  std::vector<double> c_grid = {0.125, 0.5, 2, 8, 32, 128, 512, 2048};
+  /// Default 2^kDefaultLog2C: 2^-1, 2^1, ..., 2^9 (6 values).
+  std::vector<double> c_grid = Exp2Grid(kDefaultLog2C);
   /// RBF widths tried, as multiples of 1 / d where d = the node's whitened dimension
   /// (gamma = g / d; libsvm's default gamma is 1 / d): on whitened data the mean squared
   /// distance between two points is 2 d, so g sets the kernel's reach independently of the
   /// feature count (from almost linear at g = 2^-7 to a few neighbours at g = 8). Strictly
-  /// increasing, > 0; ignored by linear and k-NN nodes. Default 2^-7, 2^-5, ..., 2^3 (6 values).
-  std::vector<double> gamma_grid = {0.0078125, 0.03125, 0.125, 0.5, 2, 8};
+  /// increasing, > 0; ignored by linear and k-NN nodes. Default 2^kDefaultLog2Gamma: 2^-7,
+  /// 2^-5, ..., 2^1 (5 values).
+  std::vector<double> gamma_grid = Exp2Grid(kDefaultLog2Gamma);
   /// Stratified cross-validation folds (>= 2) when holdout_fraction is 0.
   int folds = 5;
   /// In (0, 1): instead of k-fold, one split holding out round(fraction * n) of each class's n
@@ -445,7 +463,7 @@ class DagClassifier {
   ///   options:                         # TrainOptions without threads
   ///     kernel: rbf                    # rbf | linear | knn
   ///     balance: smallest-ground       # none | smallest-ground | smallest-class
-  ///     c_grid: [0.125, 0.5, ...]
+  ///     c_grid: [0.5, 2, ...]
   ///     gamma_grid: [0.0078125, ...]
   ///     folds: 5
   ///     holdout_fraction: 0

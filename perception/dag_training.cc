@@ -238,6 +238,11 @@ void PrepareNode(NodeJob& job, const LabelledPoints& data, const SplitPlan& plan
   for (int64_t i : plan.final_points)
     if (local[i] >= 0) fit.push_back(data.x[i]);
   job.whitening = Whitening::Fit(fit, o.eigen_floor);
+  if (job.whitening.out_dim() == 0)
+    throw std::invalid_argument("classifier: node " + Name(job.first) + "/" + Name(job.second) +
+                                ": every one of its " + std::to_string(job.whitening.in_dim()) +
+                                " feature dimensions is constant over its training points; "
+                                "nothing to classify by");
   job.pts.n = static_cast<int>(job.labels.size());
   job.pts.k = job.whitening.out_dim();
   job.pts.z.resize(static_cast<size_t>(job.pts.n) * job.pts.k);

@@ -53,9 +53,11 @@ struct ClassifierSpec {
   /// Fraction of each node's training data held out to score the grid (used when folds = 0;
   /// the sensor selection holds out half, SPEC.md §7).
   double holdout_fraction = 0.5;
-  std::vector<double> log2_c = {-1, 1, 3, 5, 7, 9};     ///< grid of log2(C)
-  std::vector<double> log2_gamma = {-7, -5, -3, -1, 1};  ///< grid of log2(gamma), whitened data
-  int knn_k = 10;                                        ///< k of the k-NN baseline
+  /// grid of log2(C) (default: classifier.h kDefaultLog2C, the one default)
+  std::vector<double> log2_c{kDefaultLog2C.begin(), kDefaultLog2C.end()};
+  /// grid of log2(gamma), whitened data (default: classifier.h kDefaultLog2Gamma)
+  std::vector<double> log2_gamma{kDefaultLog2Gamma.begin(), kDefaultLog2Gamma.end()};
+  int knn_k = 10;  ///< k of the k-NN baseline
   template <class V>
   void Visit(V& v) {
     v.Field("kernel", kernel, {"binary classifier of each DAG node: rbf, linear or knn"});

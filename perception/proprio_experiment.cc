@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -138,28 +139,54 @@ Predicted PredictAndFilter(const DagClassifier& model, Points p,
 
 }  // namespace
 
-RunResult RunOne(const std::vector<const LocaleData*>& train, const LocaleData& eval,
-                 const RunSpec& spec, FeatureSet set, SensorCombination combination,
-                 const TrainOptions& options, int mode_filter,
-                 std::unique_ptr<DagClassifier>* model_out) {
+std::vector<std::string> ModelWarnings(const DagClassifier& model) {
+  std::vector<std::string> w;
+  for (int i = 0; i < model.num_nodes(); ++i) {
+    const BinaryNode& n = model.node(i);
+    const std::vector<int> dropped = n.whitening().DroppedDimensions();
+    if (dropped.empty()) continue;
+    std::string dims;
+    for (int d : dropped) dims += (dims.empty() ? "" : ", ") + std::to_string(d);
+    w.push_back("node " + std::string(triallog::ClassName(n.first())) + "/" +
+                std::string(triallog::ClassName(n.second())) + ": dropped " +
+                std::to_string(dropped.size()) + " of " + std::to_string(model.dim()) +
+                " feature dimensions, constant over its training points (" + dims + ")");
+  }
+  return w;
+}
+
+RunResult Evaluate(const DagClassifier& model, const LocaleData& eval, const RunSpec& spec,
+                   FeatureSet set, SensorCombination combination, int mode_filter) {
   RunResult r;
   r.spec = spec;
-  const perception::LabelledPoints pts = TrainingPoints(train, spec, set, combination);
-  // The balanced counts (TrainDag balances the same way with the same seed).
-  const perception::LabelledPoints balanced = Balance(pts, options.balance, options.seed);
-  r.train_counts = balanced.CountByClass();
-  auto model = std::make_unique<DagClassifier>(TrainDag(pts, options));
   const Dataset d = eval.cache->Get(spec.sensors, spec.window_s, set);
   Points p = MakeLabelledPoints(d, combination);
   std::vector<int> seq_of_window;
   for (const auto& w : d.windows->labelled) seq_of_window.push_back(w.sequence);
   const std::vector<TerrainClass> actual = p.cls;
-  const Predicted pr = PredictAndFilter(
-      *model, std::move(p), seq_of_window,
-      PointsPerWindow(combination, static_cast<int>(spec.sensors.size())), mode_filter);
+  const int ppw = PointsPerWindow(combination, static_cast<int>(spec.sensors.size()));
+  const Predicted pr = PredictAndFilter(model, std::move(p), seq_of_window, ppw, mode_filter);
   r.confusion = MakeConfusionMatrix(actual, pr.filtered);
   r.test_points = static_cast<int64_t>(actual.size());
   r.metrics = ComputeMetrics(r.confusion);
+  r.warnings = ModelWarnings(model);
+  return r;
+}
+
+std::array<int64_t, triallog::kNumClasses> BalancedCounts(const LabelledPoints& pts,
+                                                          const TrainOptions& o) {
+  return Balance(pts, o.balance, o.seed).CountByClass();
+}
+
+RunResult RunOne(const std::vector<const LocaleData*>& train, const LocaleData& eval,
+                 const RunSpec& spec, FeatureSet set, SensorCombination combination,
+                 const TrainOptions& options, int mode_filter,
+                 std::unique_ptr<DagClassifier>* model_out) {
+  const perception::LabelledPoints pts = TrainingPoints(train, spec, set, combination);
+  auto model = std::make_unique<DagClassifier>(TrainDag(pts, options));
+  RunResult r = Evaluate(*model, eval, spec, set, combination, mode_filter);
+  // The final model's balanced counts (TrainDag balances all the data the same way).
+  r.train_counts = BalancedCounts(pts, options);
   if (model_out) *model_out = std::move(model);
   return r;
 }
@@ -207,8 +234,21 @@ SelectionResult RunSelection(const std::vector<const LocaleData*>& train,
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<RunResult> results(runs.size());
   std::atomic<int> done{0};
-  std::mutex progress_mu;
-  results[0] = RunOne(train, validation, runs[0], set, comb, opt, 1);
+  std::mutex progress_mu, best_mu;
+  // The winner's model (the ranking's first: highest min of min, then the first run), kept so
+  // the proprio experiment tests this very model (thesis §5.6.2).
+  std::unique_ptr<DagClassifier> best;
+  size_t best_index = 0;
+  auto keep = [&](size_t i, std::unique_ptr<DagClassifier> m) {
+    std::lock_guard<std::mutex> lock(best_mu);
+    const double s = results[i].metrics.min_of_min, b = results[best_index].metrics.min_of_min;
+    if (!best || s > b || (s == b && i < best_index)) best = std::move(m), best_index = i;
+  };
+  {
+    std::unique_ptr<DagClassifier> m;
+    results[0] = RunOne(train, validation, runs[0], set, comb, opt, 1, &m);
+    keep(0, std::move(m));
+  }
   const double first_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++done;
@@ -216,7 +256,13 @@ SelectionResult RunSelection(const std::vector<const LocaleData*>& train,
   threads = core::ResolveThreads(threads);
   core::ParallelFor(static_cast<int64_t>(runs.size()) - 1, threads, [&](int64_t j, int) {
     const auto i = static_cast<size_t>(j + 1);
-    results[i] = RunOne(train, validation, runs[i], set, comb, opt, 1);
+    std::unique_ptr<DagClassifier> m;
+    RunResult res = RunOne(train, validation, runs[i], set, comb, opt, 1, &m);
+    {
+      std::lock_guard<std::mutex> lock(best_mu);
+      results[i] = std::move(res);
+    }
+    keep(i, std::move(m));
     const int d = ++done;
     if (progress) {
       std::lock_guard<std::mutex> lock(progress_mu);
@@ -233,6 +279,7 @@ SelectionResult RunSelection(const std::vector<const LocaleData*>& train,
     return results[a].metrics.min_of_min > results[b].metrics.min_of_min;
   });
   for (int i : order) r.runs.push_back(std::move(results[i]));
+  r.winner_model = std::move(best);
   if (!suite.selection.baseline.empty() && !suite.selection.window_s.empty())
     for (size_t i = 0; i < r.runs.size(); ++i)
       if (r.runs[i].spec.sensors == std::vector<std::string>{suite.selection.baseline} &&
@@ -283,36 +330,76 @@ std::string SelectionTableCsv(const SelectionResult& r) {
   return o.str();
 }
 
+namespace {
+
+// The label of each prediction window: the class of the labelled sequence that contains it
+// (robot time), nullopt for a window that no labelled interval covers whole.
+std::vector<std::optional<TerrainClass>> LabelsOfPredictionWindows(const WindowTable& w) {
+  std::vector<std::optional<TerrainClass>> out(w.prediction.size());
+  constexpr double kEps = 1e-9;
+  for (size_t i = 0; i < w.prediction.size(); ++i)
+    for (const LabelledSequence& s : w.labelled_sequences)
+      if (w.prediction[i].t0_s >= s.t_start_s - kEps && w.prediction[i].t1_s <= s.t_end_s + kEps) {
+        out[i] = s.cls;
+        break;
+      }
+  return out;
+}
+
+// Every prediction window of the test trial, mode-filtered within its moving interval, and the
+// score of those that lie inside a labelled interval.
+void PredictPath(ProprioResult& r, const Dataset& d, SensorCombination comb, int ppw,
+                 int mode_filter) {
+  Points p = MakePredictionPoints(d, comb);
+  std::vector<int> seq_of_window;
+  for (const auto& w : d.windows->prediction) seq_of_window.push_back(w.sequence);
+  const Predicted pr = PredictAndFilter(*r.model, std::move(p), seq_of_window, ppw, mode_filter);
+  const auto labels = LabelsOfPredictionWindows(*d.windows);
+  std::vector<TerrainClass> actual, predicted;
+  for (size_t i = 0; i < pr.raw.size(); ++i) {
+    const auto& w = d.windows->prediction[pr.window[i]];
+    r.path_predictions.push_back(
+        {w.move_index, w.constant_velocity, w.t0_s, w.t1_s, pr.raw[i], pr.filtered[i]});
+    if (labels[pr.window[i]]) {
+      actual.push_back(*labels[pr.window[i]]);
+      predicted.push_back(pr.filtered[i]);
+    }
+  }
+  r.by_move = r.filtered;
+  r.by_move.confusion = MakeConfusionMatrix(actual, predicted);
+  r.by_move.metrics = ComputeMetrics(r.by_move.confusion);
+  r.by_move.test_points = static_cast<int64_t>(actual.size());
+}
+
+}  // namespace
+
 ProprioResult RunProprio(const std::vector<const LocaleData*>& train, const LocaleData& test,
-                         const RunSpec& spec, const ExperimentSuite& suite) {
+                         const RunSpec& spec, const ExperimentSuite& suite,
+                         std::shared_ptr<const DagClassifier> model) {
   ProprioResult r;
   const FeatureSet set = SetOf(suite.pipeline);
   const SensorCombination comb = CombinationOf(suite.pipeline);
-  const TrainOptions opt = MakeTrainOptions(suite.classifier, suite.seed, 0, 0);
-  r.filtered = RunOne(train, test, spec, set, comb, opt, suite.proprio.mode_filter, &r.model);
-  // The unsmoothed result of the same model.
+  const perception::LabelledPoints pts = TrainingPoints(train, spec, set, comb);
+  if (model) {
+    // The selection's own model (thesis §5.6.2: "the same trained model").
+    if (model->dim() != pts.dim())
+      throw std::invalid_argument("proprio experiment: the selection's model takes " +
+                                  std::to_string(model->dim()) + " features, but (" +
+                                  spec.SensorLabel() + ") with the suite's pipeline gives " +
+                                  std::to_string(pts.dim()));
+    r.model = std::move(model);
+    r.reused_model = true;
+  } else {
+    const TrainOptions opt = MakeTrainOptions(suite.classifier, suite.seed, 0, 0);
+    r.model = std::make_shared<const DagClassifier>(TrainDag(pts, opt));
+  }
+  r.filtered = Evaluate(*r.model, test, spec, set, comb, suite.proprio.mode_filter);
+  r.filtered.train_counts = BalancedCounts(pts, r.model->options());
+  r.raw = Evaluate(*r.model, test, spec, set, comb, 1);
+  r.raw.train_counts = r.filtered.train_counts;
   const Dataset d = test.cache->Get(spec.sensors, spec.window_s, set);
-  const int ppw = PointsPerWindow(comb, static_cast<int>(spec.sensors.size()));
-  {
-    Points p = MakeLabelledPoints(d, comb);
-    const auto actual = p.cls;
-    const auto pred = r.model->Predict(p.x, 0);
-    r.raw = r.filtered;
-    r.raw.confusion = MakeConfusionMatrix(actual, pred);
-    r.raw.metrics = ComputeMetrics(r.raw.confusion);
-  }
-  {
-    Points p = MakePredictionPoints(d, comb);
-    std::vector<int> seq_of_window;
-    for (const auto& w : d.windows->prediction) seq_of_window.push_back(w.sequence);
-    const Predicted pr =
-        PredictAndFilter(*r.model, std::move(p), seq_of_window, ppw, suite.proprio.mode_filter);
-    for (size_t i = 0; i < pr.raw.size(); ++i) {
-      const auto& w = d.windows->prediction[pr.window[i]];
-      r.path_predictions.push_back(
-          {w.move_index, w.constant_velocity, w.t0_s, w.t1_s, pr.raw[i], pr.filtered[i]});
-    }
-  }
+  PredictPath(r, d, comb, PointsPerWindow(comb, static_cast<int>(spec.sensors.size())),
+              suite.proprio.mode_filter);
   return r;
 }
 

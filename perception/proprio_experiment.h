@@ -67,7 +67,19 @@ struct RunResult {
   /// Training points per class after balancing, indexed by TerrainClass.
   std::array<int64_t, triallog::kNumClasses> train_counts{};
   int64_t test_points = 0;
+  /// The model's nodes that dropped constant feature dimensions (Whitening), one line each.
+  std::vector<std::string> warnings;
 };
+
+/// One line per node of `model` whose whitening dropped feature dimensions constant over its
+/// training points: "node grass/bramble: dropped 2 of 18 feature dimensions, constant over its
+/// training points (0, 9)".
+std::vector<std::string> ModelWarnings(const DagClassifier& model);
+
+/// Predicts the labelled windows of `eval` with `model`, mode-filters each labelled sequence
+/// with `mode_filter` predictions (1: none) and scores them (train_counts left 0).
+RunResult Evaluate(const DagClassifier& model, const LocaleData& eval, const RunSpec& spec,
+                   FeatureSet set, SensorCombination combination, int mode_filter);
 
 /// The training points of `spec`: every train locale's labelled windows, combined across its
 /// sensors, with their source windows and labelled sequences (LabelledPoints::source, sequence).
@@ -103,6 +115,9 @@ struct SelectionResult {
   int threads = 1;              ///< workers the runs used
   /// Index in `runs` of the baseline sensor alone at the first window length; -1 if absent.
   int baseline = -1;
+  /// The model of runs[0], the winner, as trained by its run (saved with the selection and
+  /// tested by the proprio experiment).
+  std::shared_ptr<const DagClassifier> winner_model;
 };
 
 /// Runs every selection run, trained on `train` and scored on `validation` without smoothing,
@@ -124,8 +139,14 @@ std::string SelectionTableCsv(const SelectionResult& r);
 /// The proprio experiment's outputs.
 struct ProprioResult {
   RunResult raw;       ///< unsmoothed predictions of the test locale's labelled windows
-  RunResult filtered;  ///< mode-filtered (the experiment's result)
-  std::unique_ptr<DagClassifier> model;
+  RunResult filtered;  ///< mode-filtered within each labelled sequence (the experiment's result)
+  /// The prediction windows of the moving intervals that lie inside a labelled interval, with
+  /// the predictions mode-filtered within each moving interval (what self-supervision uses),
+  /// scored against that interval's class.
+  RunResult by_move;
+  std::shared_ptr<const DagClassifier> model;
+  /// True when `model` is the selection's winner passed in, false when trained here.
+  bool reused_model = false;
   /// Every prediction window of the test trial (dataset.h WindowTable::prediction): its time,
   /// the raw prediction and the mode-filtered one (filtered within each moving interval).
   struct Prediction {
@@ -137,10 +158,14 @@ struct ProprioResult {
   std::vector<Prediction> path_predictions;
 };
 
-/// Trains on `train` with `spec`, tests on `test` (labelled windows, mode-filtered with the
-/// suite's width) and predicts every moving interval of the test trial.
+/// Tests `model` (the selection's winner, thesis §5.6.2 "the same trained model"; when null,
+/// a model trained here on `train` with the suite's classifier and 5-fold CV) on `test`:
+/// labelled windows unsmoothed and mode-filtered per labelled sequence with the suite's width,
+/// and every moving interval of the test trial, mode-filtered per moving interval. Throws
+/// std::invalid_argument when the model's input dimension does not fit `spec`.
 ProprioResult RunProprio(const std::vector<const LocaleData*>& train, const LocaleData& test,
-                         const RunSpec& spec, const ExperimentSuite& suite);
+                         const RunSpec& spec, const ExperimentSuite& suite,
+                         std::shared_ptr<const DagClassifier> model = nullptr);
 
 /// Labelled-window counts per class and locale as Markdown (like Tables 5.6, 5.13).
 std::string DataPointTableMarkdown(const std::vector<const LocaleData*>& locales, double window_s);

@@ -153,3 +153,18 @@ std::vector<double> Whitening::Apply(std::span<const double> x) const {
 }
 
 }  // namespace lagr::perception
+
+namespace lagr::perception {
+
+std::vector<int> Whitening::DroppedDimensions() const {
+  std::vector<int> out;
+  const int n = in_dim();
+  for (int j = 0; j < n; ++j) {
+    bool zero = true;
+    for (int r = 0; r < out_dim_ && zero; ++r) zero = matrix_[static_cast<size_t>(r) * n + j] == 0;
+    if (zero) out.push_back(j);
+  }
+  return out;
+}
+
+}  // namespace lagr::perception

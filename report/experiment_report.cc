@@ -4,10 +4,10 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
-#include "core/format.h"
-#include "report/confusion_figure.h"
 #include "core/config_io.h"
+#include "core/format.h"
 #include "perception/experiment_suite.h"
+#include "report/confusion_figure.h"
 
 namespace lagr::report {
 
@@ -90,6 +90,17 @@ void WriteSelection(const fs::path& dir, const perception::SelectionResult& r,
   win << "]\nwindow_s: " << Full(r.runs[0].spec.window_s)
       << "\nmin_of_min: " << Full(r.runs[0].metrics.min_of_min) << "\n";
   core::WriteFileAtomic(dir / "winner.yaml", win.str());
+  if (r.winner_model) r.winner_model->Save((dir / "winner_model.yaml").string());
+}
+
+std::shared_ptr<const perception::DagClassifier> LoadWinnerModel(const std::string& selection_dir) {
+  const fs::path p = fs::path(selection_dir) / "winner_model.yaml";
+  if (!fs::exists(p))
+    throw std::runtime_error(p.string() +
+                             ": not found (a selection folder written by lagrsim select-sensors "
+                             "saves its winner's model there)");
+  return std::make_shared<const perception::DagClassifier>(
+      perception::DagClassifier::Load(p.string()));
 }
 
 perception::RunSpec ReadWinner(const std::string& selection_dir) {
@@ -123,6 +134,10 @@ std::string WriteProprio(const fs::path& dir, const perception::ProprioResult& r
       "Proprio experiment " + what + ", mode filter " + std::to_string(suite.proprio.mode_filter),
       r.filtered);
   WriteRun(dir, "proprio_unfiltered", "Proprio experiment " + what + ", unsmoothed", r.raw);
+  WriteRun(dir, "proprio_by_move",
+           "Proprio experiment " + what + ", mode filter " +
+               std::to_string(suite.proprio.mode_filter) + " per moving interval",
+           r.by_move);
   r.model->Save((dir / "model.yaml").string());
   std::ostringstream pc;
   pc << "move,constant_velocity,t0,t1,predicted,filtered\n";
@@ -137,12 +152,22 @@ std::string WriteProprio(const fs::path& dir, const perception::ProprioResult& r
      << "human time labels); tested on " << test.name << " inside the path; sensors "
      << spec.SensorLabel() << ", " << Fixed(spec.window_s, 2) << " s windows, mode filter "
      << suite.proprio.mode_filter
-     << ". Training points per class after balancing: " << TrainCounts(r.filtered) << ".\n\n";
+     << ". Training points per class after balancing: " << TrainCounts(r.filtered) << ".\n\n"
+     << (r.reused_model
+             ? "The model is the sensor selection's own winner (trained with its holdout grid "
+               "search), tested unchanged as the thesis does (§5.6.2).\n\n"
+             : "The model was trained here (no selection model given), with the suite's "
+               "classifier folds.\n\n");
+  for (const auto& w : r.filtered.warnings) md << "- warning: " << w << "\n";
+  if (!r.filtered.warnings.empty()) md << "\n";
   std::vector<const LocaleData*> all = train;
   all.push_back(&test);
   md << "Labelled windows per class (before balancing):\n\n"
      << perception::DataPointTableMarkdown(all, spec.window_s) << "\nMode-filtered:\n\n";
   perception::WriteMetricsMarkdown(md, r.filtered.metrics);
+  md << "\nMode-filtered per moving interval (the predictions self-supervision uses; the "
+     << r.by_move.test_points << " prediction windows that lie inside a labelled interval):\n\n";
+  perception::WriteMetricsMarkdown(md, r.by_move.metrics);
   md << "\nUnsmoothed:\n\n";
   perception::WriteMetricsMarkdown(md, r.raw.metrics);
   core::WriteFileAtomic(dir / "report.md", md.str());

@@ -3,6 +3,7 @@
 // tables (Markdown, CSV), confusion matrices (PNG), the winner and the model, written into a
 // folder the caller renames into place when complete (core::AtomicDir).
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,7 @@ void WriteRun(const std::filesystem::path& dir, const std::string& stem, const s
 
 /// The sensor selection of `suite` trained on `train` and validated on `validation`:
 /// selection.csv, selection.md, winner.* and baseline.* (WriteRun), winner.yaml (read by
-/// ReadWinner).
+/// ReadWinner) and the winner's model winner_model.yaml (LoadWinnerModel).
 void WriteSelection(const std::filesystem::path& dir, const perception::SelectionResult& r,
                     const perception::ExperimentSuite& suite,
                     const std::vector<const perception::LocaleData*>& train,
@@ -27,7 +28,12 @@ void WriteSelection(const std::filesystem::path& dir, const perception::Selectio
 /// the file.
 perception::RunSpec ReadWinner(const std::string& selection_dir);
 
-/// The proprio experiment with `spec`: proprio.* and proprio_unfiltered.* (WriteRun), model.yaml,
+/// The winner's model saved by WriteSelection (winner_model.yaml); throws std::runtime_error
+/// when it is missing, perception::ClassifierFileError naming the file when it is bad.
+std::shared_ptr<const perception::DagClassifier> LoadWinnerModel(const std::string& selection_dir);
+
+/// The proprio experiment with `spec`: proprio.*, proprio_by_move.* and proprio_unfiltered.*
+/// (WriteRun), model.yaml,
 /// path_predictions.csv and report.md. Returns report.md's text.
 std::string WriteProprio(const std::filesystem::path& dir, const perception::ProprioResult& r,
                          const perception::RunSpec& spec, const perception::ExperimentSuite& suite,

@@ -67,6 +67,15 @@ int SelectSensors(const ExperimentArgs& a) {
   const auto r = perception::RunSelection(
       train, val, l.suite, [&](int d, int t) { prog.Update(d, t); }, a.threads);
   prog.Done();
+  int with_warnings = 0;
+  for (const auto& run : r.runs) with_warnings += !run.warnings.empty();
+  for (const auto& w : r.runs[0].warnings)
+    std::fprintf(stderr, "[select-sensors] winner: warning: %s\n", w.c_str());
+  if (with_warnings > 0)
+    std::fprintf(stderr,
+                 "[select-sensors] warning: %d of %zu runs dropped constant feature dimensions "
+                 "in some node\n",
+                 with_warnings, r.runs.size());
   report::WriteSelection(out.path(), r, l.suite, train, val);
   out.Commit();
   std::printf("%s", perception::SelectionTableMarkdown(r, l.suite.selection.top).c_str());
@@ -86,13 +95,20 @@ int ExperimentProprio(const ExperimentArgs& a) {
   const auto train = l.With("train");
   const LocaleData& test = *l.With("test")[0];
   perception::RunSpec spec{l.suite.proprio.sensors, l.suite.proprio.window_s};
-  if (!a.selection_dir.empty()) spec = report::ReadWinner(a.selection_dir);
+  std::shared_ptr<const perception::DagClassifier> model;
+  if (!a.selection_dir.empty()) {
+    spec = report::ReadWinner(a.selection_dir);
+    model = report::LoadWinnerModel(a.selection_dir);
+  }
   if (spec.sensors.empty())
     throw std::runtime_error(a.suite_file +
                              ": proprio.sensors is empty: give sensors or --selection DIR");
-  std::fprintf(stderr, "[experiment proprio] training on %s with (%s) at %.2f s\n",
+  std::fprintf(stderr, "[experiment proprio] %s %s with (%s) at %.2f s\n",
+               model ? "testing the selection's model, trained on" : "training on",
                report::LocaleNames(train).c_str(), spec.SensorLabel().c_str(), spec.window_s);
-  const auto r = perception::RunProprio(train, test, spec, l.suite);
+  const auto r = perception::RunProprio(train, test, spec, l.suite, model);
+  for (const auto& w : r.filtered.warnings)
+    std::fprintf(stderr, "[experiment proprio] warning: %s\n", w.c_str());
   const std::string md = report::WriteProprio(out.path(), r, spec, l.suite, train, test);
   out.Commit();
   std::printf("%s", md.c_str());

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "core/rng.h"
+#include "perception/experiment_suite.h"
+#include "perception/proprio_experiment.h"
 
 namespace lagr::perception {
 namespace {
@@ -213,9 +215,11 @@ TEST(WhiteningTest, ConstantDimensionsAreDroppedAndCollinearOnesDoNotBlowUp) {
   for (const auto& p : pts)
     for (double v : w.Apply(p)) max_abs = std::max(max_abs, std::abs(v));
   EXPECT_LT(max_abs, 10);  // rounding noise along the floored direction is not magnified
+  EXPECT_EQ(w.DroppedDimensions(), (std::vector<int>{1, 4}));
   // A single point, or all points equal: everything is constant.
   const Whitening one = Whitening::Fit(std::vector<std::vector<double>>{{1, 2}});
   EXPECT_EQ(one.out_dim(), 0);
+  EXPECT_EQ(one.DroppedDimensions(), (std::vector<int>{0, 1}));
   EXPECT_THROW(Whitening::Fit(std::vector<std::vector<double>>{}), std::invalid_argument);
   EXPECT_THROW(Whitening::Fit(pts, 0), std::invalid_argument);
 }
@@ -293,6 +297,45 @@ TEST(GridSearchTest, HoldoutSplitAndSignConventionWhenTheSecondClassComesFirst) 
     }
   }
   EXPECT_THROW(TrainNode(d, kBramble, kGrass, TrainOptions{}), std::invalid_argument);
+}
+
+TEST(DagTest, ANodeWithEveryDimensionConstantIsRefusedAndDroppedOnesAreListed) {
+  // grass and bramble differ only in dimension 0; treeBig and bush are the same constant point.
+  LabelledPoints d;
+  Rng rng(8, "test.constant");
+  for (int i = 0; i < 20; ++i) {
+    d.Add({rng.Normal() - 3, 5.0}, kGrass);
+    d.Add({rng.Normal() + 3, 5.0}, kBramble);
+  }
+  TrainOptions o = Fast();
+  const DagClassifier dag = TrainDag(d, o);
+  const std::vector<std::string> w = ModelWarnings(dag);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0],
+            "node grass/bramble: dropped 1 of 2 feature dimensions, constant over its training "
+            "points (1)");
+  for (int i = 0; i < 3; ++i) {
+    d.Add({1.0, 5.0}, kTree);
+    d.Add({1.0, 5.0}, kBush);
+  }
+  try {
+    TrainDag(d, o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "classifier: node bush/treeBig: every one of its 2 feature dimensions is "
+                 "constant over its training points; nothing to classify by");
+  }
+}
+
+TEST(DagTest, OneGridDefault) {
+  // TrainOptions and the experiment suites' classifier share one default grid.
+  const TrainOptions o;
+  const TrainOptions s = MakeTrainOptions(ClassifierSpec{}, 1);
+  EXPECT_EQ(o.c_grid, s.c_grid);
+  EXPECT_EQ(o.gamma_grid, s.gamma_grid);
+  EXPECT_EQ(o.c_grid.front(), 0.5);
+  EXPECT_EQ(o.gamma_grid.back(), 2.0);
 }
 
 // ---- splitting before balancing ----

@@ -16,6 +16,8 @@
 #include <map>
 #include <set>
 
+#include "perception/proprio_experiment.h"
+
 namespace lagr::perception {
 namespace {
 
@@ -397,6 +399,53 @@ TEST(BadLogCorpusTest, EveryExpectedFileHasAnEdit) {
   std::set<std::string> edits;
   for (const auto& [name, edit] : Edits()) edits.insert(name);
   EXPECT_EQ(files, edits);
+}
+
+}  // namespace
+}  // namespace lagr::perception
+
+namespace lagr::perception {
+namespace {
+
+TEST_F(DatasetTest, ProprioTestsTheGivenModelAndScoresPerMovingInterval) {
+  LocaleData l;
+  l.name = "synth-2";
+  l.role = "train";
+  l.dir = dir_.string();
+  DatasetOptions opt;
+  opt.threads = 1;
+  l.cache = std::make_shared<FeatureCache>(ReadTrialLog(dir_.string()), ReadProprio(dir_.string()),
+                                           TrueClockList(dir_), opt);
+  const std::vector<const LocaleData*> train = {&l};
+  ExperimentSuite suite;
+  suite.proprio.mode_filter = 3;
+  const RunSpec spec{{"acc-b"}, 0.2};
+  // A model trained elsewhere (here: k-NN, which the suite's rbf classifier would not train).
+  TrainOptions o;
+  o.kernel = NodeKernel::kKnn;
+  auto model = std::make_shared<const DagClassifier>(TrainDag(
+      TrainingPoints(train, spec, FeatureSet::kGiannaShape, SensorCombination::kConcatenate), o));
+  const ProprioResult r = RunProprio(train, l, spec, suite, model);
+  EXPECT_TRUE(r.reused_model);
+  EXPECT_EQ(r.model.get(), model.get());
+  EXPECT_EQ(r.model->options().kernel, NodeKernel::kKnn);
+  EXPECT_EQ(r.filtered.test_points, 18);
+  // Per moving interval: the prediction windows inside a labelled interval, 9 of grass in
+  // moving interval 0 and 9 of pavement in 1; the rest of the 27 are unlabelled.
+  EXPECT_EQ(r.path_predictions.size(), 27u);
+  EXPECT_EQ(r.by_move.test_points, 18);
+  int64_t total = 0;
+  for (int a = 0; a < triallog::kNumClasses; ++a)
+    for (int b = 0; b < triallog::kNumClasses; ++b)
+      total += r.by_move.confusion.At(static_cast<TerrainClass>(a), static_cast<TerrainClass>(b));
+  EXPECT_EQ(total, 18);
+  // Without a model the experiment trains its own.
+  const ProprioResult own = RunProprio(train, l, spec, suite);
+  EXPECT_FALSE(own.reused_model);
+  EXPECT_EQ(own.model->options().kernel, NodeKernel::kRbf);
+  // A model of another input dimension is refused.
+  const RunSpec two{{"acc-b", "mic-a"}, 0.2};
+  EXPECT_THROW(RunProprio(train, l, two, suite, model), std::invalid_argument);
 }
 
 }  // namespace
