@@ -248,14 +248,18 @@ std::vector<int> SplitBySourceWindow(const LabelledPoints& data, int folds, doub
     }
     const int n = static_cast<int>(window_sequence.size());
     if (n == 0) continue;
+    if (n == 1) {  // a single window cannot be held out: it is trained on in every split
+      for (size_t i = 0; i < data.size(); ++i)
+        if (point_window[i] >= 0) split[i] = kAlwaysTrain;
+      continue;
+    }
     std::vector<std::vector<int>> blocks = Blocks(window_sequence, std::max(1, n / (4 * parts)));
     Rng rng(seed, "perception.classifier.blocks", static_cast<uint64_t>(c));
     for (size_t i = 0; i + 1 < blocks.size(); ++i)
       std::swap(blocks[i], blocks[i + rng.Below(blocks.size() - i)]);
     std::vector<int> window_split(n, holdout ? 1 : 0);
     std::vector<int> filled(parts, 0);
-    const int target =
-        n < 2 ? n : std::clamp(static_cast<int>(std::llround(holdout_fraction * n)), 1, n - 1);
+    const int target = std::clamp(static_cast<int>(std::llround(holdout_fraction * n)), 1, n - 1);
     for (const auto& b : blocks) {
       int part = 0;
       if (holdout) {

@@ -101,9 +101,12 @@ struct LabelledPoints {
 ///    of the class so far (ties: the lowest fold); holdout: blocks go to the held-out part
 ///    (split 0) until it holds at least clamp(round(fraction * n_c), 1, n_c - 1) windows, the
 ///    rest to the training part (1).
+/// A class with a single window cannot be held out: its points get kAlwaysTrain (trained on in
+/// every split; the grid search then scores its nodes by the other class's recall alone).
 /// Returns per point its fold (k-fold: 0..folds-1, the held-out part of split f is fold f) or
-/// 0 / 1 (holdout). Every point of a window gets its window's split. Throws
+/// 0 / 1 (holdout), or kAlwaysTrain. Every point of a window gets its window's split. Throws
 /// std::invalid_argument for an invalid `data`, folds < 2, or a fraction outside [0, 1).
+inline constexpr int kAlwaysTrain = -1;
 std::vector<int> SplitBySourceWindow(const LabelledPoints& data, int folds, double holdout_fraction,
                                      uint64_t seed);
 
@@ -379,7 +382,9 @@ struct GridCell {
   double c = 0;
   double gamma_d = 0;  ///< the gamma_grid value (0 for linear)
   double gamma = 0;    ///< gamma_d / d, the gamma used (0 for linear)
-  double score = 0;    ///< mean recall of the two classes over the held-out points, pooled
+  /// Mean recall of the two classes over the held-out points, pooled (of the one class with
+  /// held-out points when the other has a single window; 0 when neither has).
+  double score = 0;
   /// True when the cell was not trained: a smaller C of the same gamma left every support
   /// vector below its bound in every split, so the dual solution (and the score) is the same
   /// for any larger C. Such a cell never wins: ties go to the smaller C.
@@ -404,8 +409,8 @@ struct NodeReport {
 
 /// Trains the binary node between first < second on the points of `data` of those two classes
 /// (other points are ignored; no balancing; split by SplitBySourceWindow). Throws
-/// std::invalid_argument for invalid options or data, first >= second, or a class with too few
-/// source windows: SVM nodes need 2 (a training and a held-out part), k-NN 1.
+/// std::invalid_argument for invalid options or data, first >= second, or a class without
+/// points.
 std::unique_ptr<BinaryNode> TrainNode(const LabelledPoints& data, triallog::TerrainClass first,
                                       triallog::TerrainClass second, const TrainOptions& options,
                                       NodeReport* report = nullptr);

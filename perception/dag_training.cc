@@ -129,9 +129,14 @@ void GridColumn(NodeJob& job, int g, const TrainOptions& o, Scratch& scratch) {
         if (job.y[j] < 0 && dec < 0) ++ok_second;
       }
     }
-    job.keys[ci * num_g + g] = ok_first * job.test_second + ok_second * job.test_first;
-    cell.score = 0.5 * (static_cast<double>(ok_first) / job.test_first +
-                        static_cast<double>(ok_second) / job.test_second);
+    // Mean recall as an exact integer key (a class without held-out points: the other's).
+    const int64_t tf = job.test_first, ts = job.test_second;
+    job.keys[ci * num_g + g] = tf && ts ? ok_first * ts + ok_second * tf : ok_first + ok_second;
+    cell.score =
+        tf && ts ? 0.5 * (static_cast<double>(ok_first) / tf + static_cast<double>(ok_second) / ts)
+        : tf     ? static_cast<double>(ok_first) / tf
+        : ts     ? static_cast<double>(ok_second) / ts
+                 : 0.0;
     same_for_larger_c = !any_bounded;
   }
 }
@@ -180,7 +185,7 @@ SplitPlan MakePlan(const LabelledPoints& data, const TrainOptions& o, bool balan
   for (int s = 0; s < splits; ++s) {
     std::vector<int64_t> train, test;
     for (int64_t i : all) {
-      const bool held = holdout ? split[i] == 0 : split[i] == s;
+      const bool held = split[i] != kAlwaysTrain && (holdout ? split[i] == 0 : split[i] == s);
       (held ? test : train).push_back(i);
     }
     plan.train.push_back(BalancedPart(data, std::move(train), o, balance, s));
@@ -189,26 +194,14 @@ SplitPlan MakePlan(const LabelledPoints& data, const TrainOptions& o, bool balan
   return plan;
 }
 
-// Refuses pairs whose classes have too few source windows for the chosen validation: an SVM
-// node needs 2 (one to train on, one to hold out), a k-NN node 1.
+// Refuses pairs with a class without points.
 void CheckClassSizes(const LabelledPoints& data,
-                     const std::vector<std::pair<TerrainClass, TerrainClass>>& pairs,
-                     const TrainOptions& o) {
-  std::array<std::set<int64_t>, kNumClasses> windows;
-  for (size_t i = 0; i < data.size(); ++i)
-    windows[Idx(data.y[i])].insert(data.HasSources() ? data.source[i] : -1 - int64_t(i));
+                     const std::vector<std::pair<TerrainClass, TerrainClass>>& pairs) {
+  const auto counts = data.CountByClass();
   for (const auto& [a, b] : pairs)
-    for (TerrainClass c : {a, b}) {
-      const int64_t n = static_cast<int64_t>(windows[Idx(c)].size());
-      const std::string has = "class " + Name(c) + " has " + std::to_string(n) +
-                              (n == 1 ? " source window" : " source windows");
-      if (o.kernel == NodeKernel::kKnn) {
-        if (n < 1) throw std::invalid_argument("classifier: " + has);
-      } else if (n < 2) {
-        throw std::invalid_argument("classifier: " + has +
-                                    ", fewer than the 2 a training and a held-out part need");
-      }
-    }
+    for (TerrainClass c : {a, b})
+      if (counts[Idx(c)] < 1)
+        throw std::invalid_argument("classifier: class " + Name(c) + " has no points");
 }
 
 // `idx` (indices into the data) as indices among the node's points (`local`, -1: not the node's).
@@ -305,7 +298,7 @@ std::vector<std::unique_ptr<BinaryNode>> TrainNodes(
     const TrainOptions& o, bool balance, std::vector<NodeReport>* reports) {
   SilenceLibsvm();
   const int threads = core::ResolveThreads(o.threads);
-  CheckClassSizes(data, pairs, o);
+  CheckClassSizes(data, pairs);
   const SplitPlan plan = MakePlan(data, o, balance);
   std::vector<NodeJob> jobs(pairs.size());
   const int num_g = o.kernel == NodeKernel::kRbf ? static_cast<int>(o.gamma_grid.size()) : 1;

@@ -539,7 +539,8 @@ TEST(DagTest, BadInputsThrowClearMessages) {
   }
   EXPECT_THROW(TrainDag(LabelledPoints{}, Fast()), std::invalid_argument);
   // treeBig has 2 source windows: one to train on and one to hold out, for any balancing (the
-  // split is drawn before it); a single window cannot be both.
+  // split is drawn before it); a single window is trained on in every split and its nodes are
+  // scored by the other class's recall.
   LabelledPoints few = Blobs({kGrass, kBramble}, 20, 3, 8, 51);
   few.Add({0, 0, 0}, kTree);
   few.Add({1, 0, 0}, kTree);
@@ -552,23 +553,13 @@ TEST(DagTest, BadInputsThrowClearMessages) {
   LabelledPoints single = few;
   single.x.pop_back();
   single.y.pop_back();
-  try {
-    TrainDag(single, o);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(),
-                 "classifier: class treeBig has 1 source window, fewer than the 2 a training "
-                 "and a held-out part need");
-  }
-  // Two points of one window are one window.
-  LabelledPoints same = Blobs({kGrass, kBramble}, 20, 3, 8, 51);
-  for (size_t i = 0; i < same.size(); ++i) {
-    same.sequence.push_back(static_cast<int64_t>(i));
-    same.source.push_back(static_cast<int64_t>(i));
-  }
-  same.Add({0, 0, 0}, kTree, 100, 100);
-  same.Add({1, 0, 0}, kTree, 100, 100);
-  EXPECT_THROW(TrainDag(same, o), std::invalid_argument);
+  std::vector<NodeReport> reps;
+  TrainDag(single, o, {}, &reps);
+  ASSERT_EQ(reps.size(), 3u);
+  EXPECT_EQ(reps[1].second, kTree);
+  EXPECT_EQ(reps[1].held_out_second, 0);
+  EXPECT_EQ(reps[1].held_out_first, 20);
+  EXPECT_EQ(SplitBySourceWindow(single, 3, 0, 1).back(), kAlwaysTrain);
   o.holdout_fraction = 0.5;
   EXPECT_NO_THROW(TrainDag(few, o));
   LabelledPoints nan = few;
