@@ -83,8 +83,9 @@ struct ProprioPipelineSpec {
   std::string features = "gianna+shape";     ///< gianna, shape, gianna+shape, raw400, logbins
   std::string combination = "concatenate";   ///< concatenate, average or double-data
   double overlap = 0.5;                      ///< window overlap fraction
-  /// Subtract each window's mean before scaling to [-1, 1] (see perception/features.h).
-  bool subtract_mean = false;
+  /// Subtract each window's mean before scaling to [-1, 1] (see perception/features.h; the
+  /// DC offset of the DC-coupled ADXLs).
+  bool subtract_mean = true;
   template <class V>
   void Visit(V& v) {
     v.Field("features", features, {"feature set: gianna, shape, gianna+shape, raw400 or logbins"});

@@ -65,11 +65,16 @@ struct FeatureOptions {
   /// audio band) keeps the lowest bands at least a few DFT bins wide for 200 ms windows at
   /// rates up to 51.2 kHz. Spectrum mass below it (DC included) is added to the first band.
   double log_low_hz = 20;
-  /// Subtract the window's mean before scaling. The thesis only says "normalize the amplitude
-  /// to range between [-1, 1]", so the default is off (x / max|x|). DC-coupled accelerometers
-  /// (gravity, bias) then give a ZCR near 0 and a spectrum dominated by the DC bin; turning this
-  /// on removes that offset first.
-  bool subtract_mean = false;
+  /// Subtract the window's mean before scaling (default on). The thesis says "normalize the
+  /// amplitude to range between [-1, 1]" so that the features are "blind to volume" (§5.3).
+  /// Without it (x / max|x|), a DC-coupled accelerometer (the ADXLs keep gravity and bias)
+  /// spans [0.9, 1] rather than [-1, 1], its ZCR is near 0 and its spectrum is dominated by the
+  /// DC bin, whose share encodes the vibration's amplitude relative to 1 g: the opposite of
+  /// blind to volume. Measured on the main job's logs (the 380-run selection, validated on
+  /// veg2-1): removing it raised the mean min of min of the 140 runs with an ADXL from 0.415
+  /// to 0.435 and left the 156 runs without a DC-coupled sensor at 0.639; the top rows tie
+  /// (0.95). Off (the suite's pipeline.subtract_mean: false) reproduces the plain scaling.
+  bool subtract_mean = true;
 
   /// Throws std::invalid_argument listing every bad field (entropy_subframes >= 1,
   /// 0 < rolloff_fraction <= 1, raw_max_hz > 0, log_bins >= 1, log_low_hz > 0).

@@ -122,35 +122,40 @@ TEST(FeaturesTest, SpectrumMatchesDirectDft) {
       ref[k] = std::hypot(re, im);
       sum += ref[k];
     }
-    const Spectrum s = NormalisedSpectrum(std::span<const double>(x), 1000);
+    FeatureOptions plain;  // x / max|x|, no mean removed (as the reference)
+    plain.subtract_mean = false;
+    const Spectrum s = NormalisedSpectrum(std::span<const double>(x), 1000, plain);
     ASSERT_EQ(s.p.size(), ref.size());
     for (size_t k = 0; k < ref.size(); ++k) EXPECT_NEAR(s.p[k], ref[k] / sum, 1e-12) << k;
   }
 }
 
 TEST(FeaturesTest, EnergyEntropy) {
+  // The plain scaling (no mean removed: an impulse keeps all its energy in one subframe).
+  FeatureOptions plain;
+  plain.subtract_mean = false;
   // An impulse: all energy in one subframe.
   std::vector<double> impulse(kN, 0.0);
   impulse[777] = 0.3;
-  const WindowFeatures w = Analyse(impulse);
+  const WindowFeatures w = Analyse(impulse, kRate, nullptr, plain);
   EXPECT_EQ(w.entropy_bits, 0.0);
   EXPECT_DOUBLE_EQ(w.ste, 1.0);
   // Constant-amplitude noise (random signs): every subframe holds a tenth of the energy.
   std::mt19937 gen(5);
   std::vector<double> signs(kN);
   for (double& v : signs) v = (gen() & 1) ? 1 : -1;
-  EXPECT_NEAR(Analyse(signs).entropy_bits, std::log2(10.0), 1e-12);
+  EXPECT_NEAR(Analyse(signs, kRate, nullptr, plain).entropy_bits, std::log2(10.0), 1e-12);
   // Gaussian noise: close to log2(10).
-  EXPECT_NEAR(Analyse(Noise(kN, 11)).entropy_bits, std::log2(10.0), 0.02);
+  EXPECT_NEAR(Analyse(Noise(kN, 11), kRate, nullptr, plain).entropy_bits, std::log2(10.0), 0.02);
   // Energy in two of the ten subframes, equally: 1 bit.
   std::vector<double> two(kN, 0.0);
   two[10] = 1;
   two[kN - 10] = -1;
-  EXPECT_NEAR(Analyse(two).entropy_bits, 1.0, 1e-12);
+  EXPECT_NEAR(Analyse(two, kRate, nullptr, plain).entropy_bits, 1.0, 1e-12);
   // N not divisible by k: subframes of floor(jN/k) boundaries, still log2(10) for flat energy.
   std::vector<double> flat(1003, 1.0);
   for (size_t i = 0; i < flat.size(); i += 2) flat[i] = -1;
-  EXPECT_NEAR(Analyse(flat, 5015).entropy_bits, std::log2(10.0), 1e-4);
+  EXPECT_NEAR(Analyse(flat, 5015, nullptr, plain).entropy_bits, std::log2(10.0), 1e-4);
 }
 
 TEST(FeaturesTest, ShortTimeEnergyOfSquareWave) {
@@ -371,14 +376,16 @@ TEST(FeaturesTest, SilentWindow) {
 
 TEST(FeaturesTest, SubtractMean) {
   // A sine riding on a large offset (gravity on a DC-coupled accelerometer).
+  // The default removes the offset (the features are blind to volume, thesis §5.3).
   std::vector<double> x = Sine(40, kN, kRate, 0.05);
   for (double& v : x) v += 1.0;
-  EXPECT_EQ(Analyse(x).zcr_hz, 0.0);
-  FeatureOptions opt;
-  opt.subtract_mean = true;
-  const WindowFeatures w = Analyse(x, kRate, nullptr, opt);
+  EXPECT_TRUE(FeatureOptions{}.subtract_mean);
+  const WindowFeatures w = Analyse(x);
   EXPECT_NEAR(w.zcr_hz, 80, kRate / kN);
   EXPECT_NEAR(w.centroid_hz, 40, 2 * kRate / kN);
+  FeatureOptions keep;
+  keep.subtract_mean = false;
+  EXPECT_EQ(Analyse(x, kRate, nullptr, keep).zcr_hz, 0.0);
 }
 
 TEST(FeaturesTest, Names) {
