@@ -35,9 +35,10 @@ YAML
   || fail "select-sensors (1 thread)"
 "$bin" select-sensors "$work/suite.yaml" --out "$work/sel2" --threads 2 > /dev/null 2>&1 || fail "select-sensors (2 threads)"
 for f in selection.csv selection.md winner.yaml winner_confusion.csv winner_metrics.csv winner.md \
-         winner_confusion.png baseline_confusion.csv baseline_confusion.png; do
+         winner_confusion.png baseline_confusion.csv baseline_confusion.png winner_model.yaml; do
   [ -s "$work/sel1/$f" ] || fail "select-sensors did not write $f"
 done
+cmp -s "$work/sel1/winner_model.yaml" "$work/sel2/winner_model.yaml" || fail "winner model differs between thread counts"
 cmp -s "$work/sel1/selection.csv" "$work/sel2/selection.csv" || fail "selection differs between 1 and 2 threads"
 cmp -s "$work/sel1/winner_confusion.png" "$work/sel2/winner_confusion.png" || fail "winner figure differs between thread counts"
 # 19 single sensors, ranked by min of min (descending), every value in [0, 1].
@@ -51,9 +52,11 @@ if "$bin" select-sensors "$work/suite.yaml" --out "$work/sel1" > /dev/null 2>&1;
 "$bin" experiment proprio "$work/suite.yaml" --out "$work/prop" --selection "$work/sel1" > /dev/null 2>&1 \
   || fail "experiment proprio"
 for f in report.md proprio_confusion.csv proprio_metrics.csv proprio_confusion.png proprio_unfiltered_metrics.csv \
-         model.yaml path_predictions.csv; do
+         model.yaml path_predictions.csv proprio_by_move_metrics.csv; do
   [ -s "$work/prop/$f" ] || fail "experiment proprio did not write $f"
 done
+# The experiment tests the selection's own model (thesis §5.6.2), it does not retrain.
+cmp -s "$work/prop/model.yaml" "$work/sel1/winner_model.yaml" || fail "proprio did not test the selection's model"
 grep -q "^format: lagrsim-dag-classifier" "$work/prop/model.yaml" || fail "model.yaml is not a classifier"
 # The test locale's classes inside the path are evaluated: grass-leaves, pavement, bramble.
 for c in grass-leaves pavement bramble; do
