@@ -216,6 +216,27 @@ std::vector<RunSpec> SelectionRuns(const std::vector<std::string>& sensors,
   return runs;
 }
 
+namespace {
+
+// The runs ranked by min of min (descending, ties in run order) into r.runs, and the baseline.
+void RankRuns(SelectionResult& r, std::vector<RunResult> results, const SelectionSpec& sel) {
+  std::vector<int> order(results.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return results[a].metrics.min_of_min > results[b].metrics.min_of_min;
+  });
+  for (int i : order) r.runs.push_back(std::move(results[i]));
+  if (sel.baseline.empty() || sel.window_s.empty()) return;
+  for (size_t i = 0; i < r.runs.size(); ++i)
+    if (r.runs[i].spec.sensors == std::vector<std::string>{sel.baseline} &&
+        r.runs[i].spec.window_s == sel.window_s[0]) {
+      r.baseline = static_cast<int>(i);
+      return;
+    }
+}
+
+}  // namespace
+
 SelectionResult RunSelection(const std::vector<const LocaleData*>& train,
                              const LocaleData& validation, const ExperimentSuite& suite,
                              const RunProgress& progress, int threads) {
@@ -273,20 +294,8 @@ SelectionResult RunSelection(const std::vector<const LocaleData*>& train,
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.first_run_s = first_s;
   r.threads = threads;
-  std::vector<int> order(results.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return results[a].metrics.min_of_min > results[b].metrics.min_of_min;
-  });
-  for (int i : order) r.runs.push_back(std::move(results[i]));
+  RankRuns(r, std::move(results), suite.selection);
   r.winner_model = std::move(best);
-  if (!suite.selection.baseline.empty() && !suite.selection.window_s.empty())
-    for (size_t i = 0; i < r.runs.size(); ++i)
-      if (r.runs[i].spec.sensors == std::vector<std::string>{suite.selection.baseline} &&
-          r.runs[i].spec.window_s == suite.selection.window_s[0]) {
-        r.baseline = static_cast<int>(i);
-        break;
-      }
   return r;
 }
 
