@@ -9,9 +9,10 @@
 //      hamming(N)), DFT (cv::dft, no zero padding), magnitude of the one-sided bins k = 0..N/2
 //      at f_k = k * rate_hz / N, phase dropped;
 //   4. magnitudes normalised to sum 1: p_k, a distribution over frequency;
-//   5. spectral features of p: centroid, standard deviation, skewness, kurtosis, rolloff, flux
-//      (flux against the previous window of the same sequence), and the two baselines (raw
-//      bins below 400 Hz, 65 log-spaced bins).
+//   5. spectral features of p: centroid, standard deviation, skewness, kurtosis, rolloff (on
+//      the power p_k^2), flux (against the window one hop earlier in the recording, also for a
+//      sequence's first window), and the two baselines (raw bins below 400 Hz, 65 log-spaced
+//      bins).
 // Every feature is invariant to the amplitude of the input (step 1).
 //
 // The spectrum is of magnitudes, not power, so leakage weighs heavily: a tone on a bin centre
@@ -64,11 +65,16 @@ struct FeatureOptions {
   /// audio band) keeps the lowest bands at least a few DFT bins wide for 200 ms windows at
   /// rates up to 51.2 kHz. Spectrum mass below it (DC included) is added to the first band.
   double log_low_hz = 20;
-  /// Subtract the window's mean before scaling. The thesis only says "normalize the amplitude
-  /// to range between [-1, 1]", so the default is off (x / max|x|). DC-coupled accelerometers
-  /// (gravity, bias) then give a ZCR near 0 and a spectrum dominated by the DC bin; turning this
-  /// on removes that offset first.
-  bool subtract_mean = false;
+  /// Subtract the window's mean before scaling (default on). The thesis says "normalize the
+  /// amplitude to range between [-1, 1]" so that the features are "blind to volume" (§5.3).
+  /// Without it (x / max|x|), a DC-coupled accelerometer (the ADXLs keep gravity and bias)
+  /// spans [0.9, 1] rather than [-1, 1], its ZCR is near 0 and its spectrum is dominated by the
+  /// DC bin, whose share encodes the vibration's amplitude relative to 1 g: the opposite of
+  /// blind to volume. Measured on the main job's logs (the 380-run selection, validated on
+  /// veg2-1): removing it raised the mean min of min of the 140 runs with an ADXL from 0.415
+  /// to 0.435 and left the 156 runs without a DC-coupled sensor at 0.639; the top rows tie
+  /// (0.95). Off (the suite's pipeline.subtract_mean: false) reproduces the plain scaling.
+  bool subtract_mean = true;
 
   /// Throws std::invalid_argument listing every bad field (entropy_subframes >= 1,
   /// 0 < rolloff_fraction <= 1, raw_max_hz > 0, log_bins >= 1, log_low_hz > 0).
@@ -113,11 +119,12 @@ struct WindowFeatures {
   /// Spectral kurtosis sum (f_k - mu)^4 p_k / sigma^4 (unit-less, not excess: 3 for a Gaussian,
   /// 1.8 for a flat spectrum; Peeters 2004). 0 when sigma = 0.
   double kurtosis = 0;
-  /// Spectral rolloff: the smallest f_k with sum_{i <= k} p_i >= rolloff_fraction, Hz. 0 for an
-  /// all-zero window.
+  /// Spectral rolloff on power (thesis §5.3: "the frequency value under which a certain
+  /// percentage of the total power lies"): the smallest f_k with
+  /// sum_{i <= k} p_i^2 >= rolloff_fraction * sum_i p_i^2, Hz. 0 for an all-zero window.
   double rolloff_hz = 0;
-  /// Spectral flux sum_k (p_k - p_prev_k)^2 against the previous window of the same sequence
-  /// (unit-less); 0 for the first window of a sequence.
+  /// Spectral flux sum_k (p_k - p_prev_k)^2 against the window one hop earlier (unit-less); 0
+  /// when there is none (AnalyseWindow without `prev`, SequenceFeatures without a lead).
   double flux = 0;
   Spectrum spectrum;  ///< the window's normalised spectrum
 };
@@ -175,15 +182,21 @@ std::vector<SampleRange> CutWindows(SampleRange interval, double rate_hz, double
 
 /// Feature vectors of `set` for consecutive windows of one sequence of `signal` (sampled at
 /// rate_hz; windows index into it and must lie inside it, all of the same length, e.g. from
-/// CutWindows). The flux of each window is taken against the window before it in `windows`,
-/// and is 0 for the first: call once per labelled sequence. Throws std::invalid_argument as
-/// AnalyseWindow does, and for windows outside the signal or of differing lengths.
-std::vector<std::vector<double>> SequenceFeatures(std::span<const float> signal, double rate_hz,
-                                                  const std::vector<SampleRange>& windows,
-                                                  FeatureSet set, const FeatureOptions& opt = {});
-std::vector<std::vector<double>> SequenceFeatures(std::span<const double> signal, double rate_hz,
-                                                  const std::vector<SampleRange>& windows,
-                                                  FeatureSet set, const FeatureOptions& opt = {});
+/// CutWindows). The flux of each window is taken against the window before it in `windows`;
+/// that of the first against `lead`, the window one hop before it in the recording (same
+/// length, inside the signal), and 0 when no lead is given: call once per labelled sequence.
+/// Without the lead, the first window of every sequence would carry a flux of 0 that no other
+/// window has (for a class of 3 windows per sequence, a third of its points). Throws
+/// std::invalid_argument as AnalyseWindow does, and for windows (or a lead) outside the signal
+/// or of differing lengths.
+std::vector<std::vector<double>> SequenceFeatures(
+    std::span<const float> signal, double rate_hz, const std::vector<SampleRange>& windows,
+    FeatureSet set, const FeatureOptions& opt = {},
+    const std::optional<SampleRange>& lead = std::nullopt);
+std::vector<std::vector<double>> SequenceFeatures(
+    std::span<const double> signal, double rate_hz, const std::vector<SampleRange>& windows,
+    FeatureSet set, const FeatureOptions& opt = {},
+    const std::optional<SampleRange>& lead = std::nullopt);
 
 /// How the vectors of several sensors' windows become data points (thesis §5.5, Fig. 5.3).
 enum class SensorCombination {

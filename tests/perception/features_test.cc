@@ -122,35 +122,40 @@ TEST(FeaturesTest, SpectrumMatchesDirectDft) {
       ref[k] = std::hypot(re, im);
       sum += ref[k];
     }
-    const Spectrum s = NormalisedSpectrum(std::span<const double>(x), 1000);
+    FeatureOptions plain;  // x / max|x|, no mean removed (as the reference)
+    plain.subtract_mean = false;
+    const Spectrum s = NormalisedSpectrum(std::span<const double>(x), 1000, plain);
     ASSERT_EQ(s.p.size(), ref.size());
     for (size_t k = 0; k < ref.size(); ++k) EXPECT_NEAR(s.p[k], ref[k] / sum, 1e-12) << k;
   }
 }
 
 TEST(FeaturesTest, EnergyEntropy) {
+  // The plain scaling (no mean removed: an impulse keeps all its energy in one subframe).
+  FeatureOptions plain;
+  plain.subtract_mean = false;
   // An impulse: all energy in one subframe.
   std::vector<double> impulse(kN, 0.0);
   impulse[777] = 0.3;
-  const WindowFeatures w = Analyse(impulse);
+  const WindowFeatures w = Analyse(impulse, kRate, nullptr, plain);
   EXPECT_EQ(w.entropy_bits, 0.0);
   EXPECT_DOUBLE_EQ(w.ste, 1.0);
   // Constant-amplitude noise (random signs): every subframe holds a tenth of the energy.
   std::mt19937 gen(5);
   std::vector<double> signs(kN);
   for (double& v : signs) v = (gen() & 1) ? 1 : -1;
-  EXPECT_NEAR(Analyse(signs).entropy_bits, std::log2(10.0), 1e-12);
+  EXPECT_NEAR(Analyse(signs, kRate, nullptr, plain).entropy_bits, std::log2(10.0), 1e-12);
   // Gaussian noise: close to log2(10).
-  EXPECT_NEAR(Analyse(Noise(kN, 11)).entropy_bits, std::log2(10.0), 0.02);
+  EXPECT_NEAR(Analyse(Noise(kN, 11), kRate, nullptr, plain).entropy_bits, std::log2(10.0), 0.02);
   // Energy in two of the ten subframes, equally: 1 bit.
   std::vector<double> two(kN, 0.0);
   two[10] = 1;
   two[kN - 10] = -1;
-  EXPECT_NEAR(Analyse(two).entropy_bits, 1.0, 1e-12);
+  EXPECT_NEAR(Analyse(two, kRate, nullptr, plain).entropy_bits, 1.0, 1e-12);
   // N not divisible by k: subframes of floor(jN/k) boundaries, still log2(10) for flat energy.
   std::vector<double> flat(1003, 1.0);
   for (size_t i = 0; i < flat.size(); i += 2) flat[i] = -1;
-  EXPECT_NEAR(Analyse(flat, 5015).entropy_bits, std::log2(10.0), 1e-4);
+  EXPECT_NEAR(Analyse(flat, 5015, nullptr, plain).entropy_bits, std::log2(10.0), 1e-4);
 }
 
 TEST(FeaturesTest, ShortTimeEnergyOfSquareWave) {
@@ -188,6 +193,54 @@ TEST(FeaturesTest, Flux) {
   // The previous window must have the same shape.
   const WindowFeatures other = Analyse(Sine(100, 1000));
   EXPECT_THROW(Analyse(Sine(1000), kRate, &other.spectrum), std::invalid_argument);
+}
+
+TEST(FeaturesTest, FluxOfTheFirstWindowAgainstTheLead) {
+  // The lead window (one hop before the first) gives the first window a flux like every other.
+  const std::vector<double> sig = Noise(6 * kN, 33);
+  const auto windows = CutWindows({kN, static_cast<int64_t>(sig.size())}, kRate, 0.2);
+  const std::span<const double> x(sig);
+  const auto without = SequenceFeatures(x, kRate, windows, FeatureSet::kGianna);
+  const SampleRange lead{kN / 2, kN / 2 + kN};
+  const auto with = SequenceFeatures(x, kRate, windows, FeatureSet::kGianna, {}, lead);
+  ASSERT_EQ(with.size(), without.size());
+  EXPECT_EQ(without[0][5], 0.0);
+  const WindowFeatures l =
+      Analyse(std::vector<double>(sig.begin() + lead.begin, sig.begin() + lead.end));
+  const WindowFeatures first =
+      Analyse(std::vector<double>(sig.begin() + kN, sig.begin() + 2 * kN), kRate, &l.spectrum);
+  EXPECT_GT(with[0][5], 0.0);
+  EXPECT_EQ(with[0][5], first.flux);
+  // The other windows and components do not change.
+  for (size_t i = 1; i < with.size(); ++i) EXPECT_EQ(with[i], without[i]) << i;
+  for (int c = 0; c < 5; ++c) EXPECT_EQ(with[0][c], without[0][c]) << c;
+  // A lead outside the signal or of another length is refused.
+  try {
+    SequenceFeatures(x, kRate, windows, FeatureSet::kGianna, {}, SampleRange{-1, kN - 1});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "features: the lead window [-1, 1999) is not a window of 2000 samples inside "
+                 "the signal of 12000 samples");
+  }
+  EXPECT_THROW(SequenceFeatures(x, kRate, windows, FeatureSet::kGianna, {}, SampleRange{0, 10}),
+               std::invalid_argument);
+}
+
+TEST(FeaturesTest, RolloffIsOnPower) {
+  // Two on-bin tones, 500 Hz at amplitude 1 and 3000 Hz at 0.4: the magnitudes put 1 / 1.4 =
+  // 71 % of the spectrum at 500 Hz (below 80 %, so a rolloff on magnitudes would be at 3000 Hz),
+  // the power 1 / 1.16 = 86 %: the rolloff is at the 500 Hz tone's main lobe (its upper bin,
+  // 505 Hz, where the power's cumulative sum crosses 80 %).
+  std::vector<double> x = Sine(500);
+  const std::vector<double> b = Sine(3000, kN, kRate, 0.4, 1.1);
+  for (int i = 0; i < kN; ++i) x[i] += b[i];
+  const WindowFeatures w = Analyse(x);
+  EXPECT_NEAR(w.rolloff_hz, 505, 1e-9);
+  double mag = 0;
+  size_t k = 0;
+  for (; k < w.spectrum.p.size() && mag < 0.8; ++k) mag += w.spectrum.p[k];
+  EXPECT_NEAR(w.spectrum.FrequencyHz(static_cast<int>(k - 1)), 3000, 10);
 }
 
 TEST(FeaturesTest, SkewnessSign) {
@@ -323,14 +376,16 @@ TEST(FeaturesTest, SilentWindow) {
 
 TEST(FeaturesTest, SubtractMean) {
   // A sine riding on a large offset (gravity on a DC-coupled accelerometer).
+  // The default removes the offset (the features are blind to volume, thesis §5.3).
   std::vector<double> x = Sine(40, kN, kRate, 0.05);
   for (double& v : x) v += 1.0;
-  EXPECT_EQ(Analyse(x).zcr_hz, 0.0);
-  FeatureOptions opt;
-  opt.subtract_mean = true;
-  const WindowFeatures w = Analyse(x, kRate, nullptr, opt);
+  EXPECT_TRUE(FeatureOptions{}.subtract_mean);
+  const WindowFeatures w = Analyse(x);
   EXPECT_NEAR(w.zcr_hz, 80, kRate / kN);
   EXPECT_NEAR(w.centroid_hz, 40, 2 * kRate / kN);
+  FeatureOptions keep;
+  keep.subtract_mean = false;
+  EXPECT_EQ(Analyse(x, kRate, nullptr, keep).zcr_hz, 0.0);
 }
 
 TEST(FeaturesTest, Names) {
