@@ -19,6 +19,8 @@ find_package(mujoco REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
+# libtorch 1.13 CPU (Debian libtorch-dev): the VAE of perception/vae_net.cc only.
+find_package(Torch REQUIRED)
 find_package(benchmark QUIET)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET GLOBAL sndfile)

@@ -24,6 +24,14 @@ target_sources(lagr_perception PRIVATE clock_sync.cc onset_detection.cc clock_fi
 target_sources(lagr_perception PRIVATE experiment_suite.cc)
 # Image-patch features (thesis §6.1).
 target_sources(lagr_perception PRIVATE patch_features.cc)
+# Patch features (thesis §6.1): the Gabor bank (OpenCV imgproc) and the VAE. Only vae_net.cc sees
+# libtorch, in its own library (its header is free of torch).
+target_sources(lagr_perception PRIVATE gabor.cc vae.cc)
+target_link_libraries(lagr_perception PUBLIC opencv_imgproc)
+add_library(lagr_perception_vae STATIC vae_net.cc)
+lagr_target_defaults(lagr_perception_vae)
+target_link_libraries(lagr_perception_vae PUBLIC lagr_core PRIVATE torch ${CMAKE_DL_LIBS})
+target_link_libraries(lagr_perception PUBLIC lagr_perception_vae)
 
 get_target_property(_lagr_perception_libs lagr_perception LINK_LIBRARIES)
 foreach(_lib IN LISTS _lagr_perception_libs)
@@ -31,7 +39,7 @@ foreach(_lib IN LISTS _lagr_perception_libs)
     message(FATAL_ERROR "perception/ must not link ${_lib} (DESIGN.md boundary 1)")
   endif()
   # Of ours, only the core and the TrialLog format (DESIGN.md folders).
-  if(_lib MATCHES "^lagr_" AND NOT _lib MATCHES "^lagr_(core|triallog)$")
+  if(_lib MATCHES "^lagr_" AND NOT _lib MATCHES "^lagr_(core|triallog|perception_vae)$")
     message(FATAL_ERROR "perception/ must link only lagr_core and lagr_triallog of ours, not ${_lib}")
   endif()
 endforeach()

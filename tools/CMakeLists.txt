@@ -29,3 +29,9 @@ add_executable(lagrsim_bench_lidar bench_lidar.cc)
 lagr_target_defaults(lagrsim_bench_lidar)
 target_link_libraries(lagrsim_bench_lidar PRIVATE lagr_sensors)
 target_compile_definitions(lagrsim_bench_lidar PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Training and encoding patches/s of the VAE (perception/vae_net.h) against a naive NCHW version
+# and the FLOP bound measured in the same run.
+add_executable(lagrsim_bench_vae bench_vae.cc)
+lagr_target_defaults(lagrsim_bench_vae)
+target_link_libraries(lagrsim_bench_vae PRIVATE lagr_perception_vae)

@@ -1,0 +1,336 @@
+#include "perception/vae_net.h"
+
+#include <dlfcn.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/parallel.h"
+#include "core/rng.h"
+
+namespace lagr::perception {
+
+namespace {
+
+constexpr int kConv1 = 32, kConv2 = 64, kDense = 32;  // filters of the thesis's layers
+constexpr int64_t kEncodeChunk = 128;                 // patches per encoding task
+
+// OpenBLAS (Debian's libblas.so.3 alternative) keeps its own thread pool; set it when present.
+void SetBlasThreads(int n) {
+  using Fn = void (*)(int);
+  static Fn fn = reinterpret_cast<Fn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (fn) fn(n);
+}
+
+// Torch single-threaded in the calling thread (each of our workers calls this first).
+void SerialTorch() {
+  at::set_num_threads(1);
+  at::init_num_threads();
+  SetBlasThreads(1);
+}
+
+struct Net : torch::nn::Module {
+  torch::nn::Conv2d c1{nullptr}, c2{nullptr};
+  torch::nn::Linear enc{nullptr}, dec{nullptr};
+  torch::nn::ConvTranspose2d t1{nullptr}, t2{nullptr}, t3{nullptr};
+  int q = 7, latent = 50;  // q: side after two stride-2 layers
+
+  explicit Net(const VaeConfig& c) : q(c.patch_px / 4), latent(c.latent) {
+    namespace nn = torch::nn;
+    c1 = register_module("c1", nn::Conv2d(nn::Conv2dOptions(c.channels, kConv1, 3).stride(2).padding(1)));
+    c2 = register_module("c2", nn::Conv2d(nn::Conv2dOptions(kConv1, kConv2, 3).stride(2).padding(1)));
+    enc = register_module("enc", nn::Linear(kConv2 * q * q, 2 * latent));
+    dec = register_module("dec", nn::Linear(latent, kDense * q * q));
+    auto up = [](int in, int out) {
+      return nn::ConvTranspose2d(
+          nn::ConvTranspose2dOptions(in, out, 3).stride(2).padding(1).output_padding(1));
+    };
+    t1 = register_module("t1", up(kDense, kConv2));
+    t2 = register_module("t2", up(kConv2, kConv1));
+    t3 = register_module(
+        "t3", nn::ConvTranspose2d(nn::ConvTranspose2dOptions(kConv1, c.channels, 3).padding(1)));
+  }
+  std::pair<torch::Tensor, torch::Tensor> Encode(const torch::Tensor& x) {
+    torch::Tensor h = torch::relu(c2(torch::relu(c1(x))));
+    h = enc(h.flatten(1));
+    return {h.narrow(1, 0, latent), h.narrow(1, latent, latent)};
+  }
+  torch::Tensor Decode(const torch::Tensor& z, bool channels_last) {
+    torch::Tensor h = torch::relu(dec(z)).view({-1, kDense, q, q});
+    if (channels_last) h = h.contiguous(torch::MemoryFormat::ChannelsLast);
+    return t3(torch::relu(t2(torch::relu(t1(h)))));
+  }
+};
+
+// Patches [i0, i0 + n) of `p` (or those listed in `idx`) as a float tensor in [0, 1], logical
+// NCHW; channels-last memory unless `channels_last` is false.
+torch::Tensor ToTensor(const uint8_t* bytes, int64_t n, const VaeConfig& c, bool channels_last) {
+  torch::Tensor t = torch::from_blob(const_cast<uint8_t*>(bytes),
+                                     {n, c.patch_px, c.patch_px, c.channels}, torch::kUInt8)
+                        .to(torch::kFloat)
+                        .div_(255.0f)
+                        .permute({0, 3, 1, 2});
+  return channels_last ? t.contiguous(torch::MemoryFormat::ChannelsLast) : t.contiguous();
+}
+
+// Sum over the patches of the single-sample negative ELBO (see vae_net.h).
+torch::Tensor SumLoss(Net& net, const torch::Tensor& x, const torch::Tensor& eps, bool cl) {
+  auto [mean, logvar] = net.Encode(x);
+  const torch::Tensor z = mean + eps * torch::exp(0.5 * logvar);
+  const torch::Tensor logits = net.Decode(z, cl);
+  const torch::Tensor ce = torch::binary_cross_entropy_with_logits(
+      logits, x, {}, {}, at::Reduction::None);
+  // log p(z) - log q(z|x), the 2 pi terms cancelling.
+  const torch::Tensor kl = 0.5 * (eps * eps + logvar - z * z).sum(1);
+  return ce.sum({1, 2, 3}).sum() - kl.sum();
+}
+
+torch::Tensor Eps(uint64_t seed, uint64_t index, int64_t n, int latent) {
+  core::Rng rng(seed, "vae-eps", index);
+  torch::Tensor e = torch::empty({n, latent}, torch::kFloat);
+  float* p = e.data_ptr<float>();
+  for (int64_t i = 0; i < n * latent; ++i) p[i] = static_cast<float>(rng.Normal());
+  return e;
+}
+
+void CheckPatchBytes(const PatchBytes& p, const VaeConfig& c) {
+  const int64_t per = int64_t{c.patch_px} * c.patch_px * c.channels;
+  if (p.n < 0 || static_cast<int64_t>(p.data.size()) != p.n * per)
+    throw std::invalid_argument("vae: " + std::to_string(p.data.size()) + " bytes are not " +
+                                std::to_string(p.n) + " patches of " + std::to_string(c.patch_px) +
+                                "x" + std::to_string(c.patch_px) + "x" +
+                                std::to_string(c.channels));
+}
+
+}  // namespace
+
+struct VaeNet::Impl {
+  VaeConfig config;
+  std::shared_ptr<Net> net;
+  bool channels_last = true;
+
+  void SetMemoryFormat(bool cl) {
+    torch::NoGradGuard ng;
+    for (auto& p : net->parameters())
+      if (p.dim() == 4)
+        p.set_data(cl ? p.data().contiguous(torch::MemoryFormat::ChannelsLast)
+                      : p.data().contiguous());
+    channels_last = cl;
+  }
+  int64_t PatchLen() const { return int64_t{config.patch_px} * config.patch_px * config.channels; }
+};
+
+VaeNet::VaeNet(const VaeConfig& config, uint64_t seed) : impl_(std::make_unique<Impl>()) {
+  if (config.patch_px < 4 || config.patch_px % 4 != 0 || config.channels < 1 || config.latent < 1)
+    throw std::invalid_argument("vae: patch side must be a positive multiple of 4 (got " +
+                                std::to_string(config.patch_px) + ")");
+  impl_->config = config;
+  SerialTorch();
+  torch::manual_seed(seed);
+  impl_->net = std::make_shared<Net>(config);
+  impl_->SetMemoryFormat(true);
+}
+VaeNet::~VaeNet() = default;
+VaeNet::VaeNet(VaeNet&&) noexcept = default;
+VaeNet& VaeNet::operator=(VaeNet&&) noexcept = default;
+
+const VaeConfig& VaeNet::config() const { return impl_->config; }
+
+std::vector<double> VaeNet::Train(const PatchBytes& patches, const VaeTrainOptions& opt) {
+  const VaeConfig& c = impl_->config;
+  CheckPatchBytes(patches, c);
+  if (opt.batch < 1 || patches.n < opt.batch)
+    throw std::invalid_argument("vae: " + std::to_string(patches.n) +
+                                " training patches, fewer than one batch of " +
+                                std::to_string(opt.batch));
+  if (opt.grad_chunks < 1 || opt.grad_chunks > opt.batch)
+    throw std::invalid_argument("vae: grad_chunks must be in [1, batch]");
+  impl_->SetMemoryFormat(opt.channels_last);
+  const int threads = core::ResolveThreads(opt.threads);
+  if (opt.chunked) {
+    SerialTorch();
+  } else {
+    at::set_num_threads(threads);
+    SetBlasThreads(threads);
+  }
+  Net& net = *impl_->net;
+  std::vector<torch::Tensor> params = net.parameters();
+  torch::optim::Adam adam(params, torch::optim::AdamOptions(opt.learning_rate));
+  const int64_t nb = patches.n / opt.batch, len = impl_->PatchLen();
+  const int k = opt.chunked ? opt.grad_chunks : 1;
+  std::vector<uint8_t> buf(static_cast<size_t>(opt.batch * len));
+  std::vector<double> epoch_loss;
+  for (int e = 0; e < opt.epochs; ++e) {
+    // Fisher-Yates order of this epoch (the remainder past the last full batch is skipped).
+    std::vector<int64_t> order(patches.n);
+    for (int64_t i = 0; i < patches.n; ++i) order[i] = i;
+    core::Rng rng(opt.seed, "vae-order", e);
+    for (int64_t i = patches.n - 1; i > 0; --i) std::swap(order[i], order[rng.Below(i + 1)]);
+    double sum = 0;
+    for (int64_t b = 0; b < nb; ++b) {
+      for (int i = 0; i < opt.batch; ++i)
+        std::memcpy(&buf[i * len], &patches.data[order[b * opt.batch + i] * len], len);
+      const torch::Tensor eps = Eps(opt.seed, uint64_t(e) * nb + b, opt.batch, c.latent);
+      std::vector<std::vector<torch::Tensor>> grads(k);
+      std::vector<double> losses(k);
+      core::ParallelFor(k, opt.chunked ? threads : 1, [&](int64_t j, int) {
+        if (opt.chunked) SerialTorch();
+        const int64_t i0 = j * opt.batch / k, i1 = (j + 1) * opt.batch / k;
+        const torch::Tensor x = ToTensor(&buf[i0 * len], i1 - i0, c, opt.channels_last);
+        const torch::Tensor loss =
+            SumLoss(net, x, eps.narrow(0, i0, i1 - i0), opt.channels_last) / opt.batch;
+        grads[j] = torch::autograd::grad({loss}, params);
+        losses[j] = loss.item<double>();
+      });
+      torch::NoGradGuard ng;
+      for (size_t p = 0; p < params.size(); ++p) {
+        torch::Tensor g = grads[0][p];
+        for (int j = 1; j < k; ++j) g = g + grads[j][p];
+        params[p].mutable_grad() = g;
+      }
+      adam.step();
+      double l = 0;
+      for (double x : losses) l += x;
+      sum += l;
+      if (opt.on_batch) opt.on_batch(int64_t(e) * nb + b + 1, int64_t(opt.epochs) * nb, l);
+    }
+    epoch_loss.push_back(sum / nb);
+  }
+  SerialTorch();
+  return epoch_loss;
+}
+
+std::vector<float> VaeNet::Encode(const PatchBytes& patches, int threads) const {
+  const VaeConfig& c = impl_->config;
+  CheckPatchBytes(patches, c);
+  std::vector<float> out(static_cast<size_t>(patches.n * c.latent));
+  const int64_t tasks = (patches.n + kEncodeChunk - 1) / kEncodeChunk, len = impl_->PatchLen();
+  core::ParallelFor(tasks, threads, [&](int64_t t, int) {
+    SerialTorch();
+    torch::NoGradGuard ng;
+    const int64_t i0 = t * kEncodeChunk, n = std::min(kEncodeChunk, patches.n - i0);
+    const torch::Tensor x = ToTensor(&patches.data[i0 * len], n, c, impl_->channels_last);
+    const torch::Tensor mean = impl_->net->Encode(x).first.contiguous();
+    std::memcpy(&out[i0 * c.latent], mean.data_ptr<float>(), n * c.latent * sizeof(float));
+  });
+  return out;
+}
+
+PatchBytes VaeNet::Reconstruct(const PatchBytes& patches, int threads) const {
+  const VaeConfig& c = impl_->config;
+  const std::vector<float> z = Encode(patches, threads);
+  PatchBytes r{patches.n, std::vector<uint8_t>(patches.data.size())};
+  SerialTorch();
+  torch::NoGradGuard ng;
+  if (patches.n == 0) return r;
+  const torch::Tensor zt =
+      torch::from_blob(const_cast<float*>(z.data()), {patches.n, c.latent}, torch::kFloat);
+  const torch::Tensor img = torch::sigmoid(impl_->net->Decode(zt, impl_->channels_last))
+                                .mul(255.0f)
+                                .round()
+                                .permute({0, 2, 3, 1})
+                                .contiguous()
+                                .to(torch::kUInt8);
+  std::memcpy(r.data.data(), img.data_ptr<uint8_t>(), r.data.size());
+  return r;
+}
+
+double VaeNet::Loss(const PatchBytes& patches, uint64_t seed, int threads) const {
+  const VaeConfig& c = impl_->config;
+  CheckPatchBytes(patches, c);
+  const int64_t tasks = (patches.n + kEncodeChunk - 1) / kEncodeChunk, len = impl_->PatchLen();
+  std::vector<double> sums(tasks);
+  core::ParallelFor(tasks, threads, [&](int64_t t, int) {
+    SerialTorch();
+    torch::NoGradGuard ng;
+    const int64_t i0 = t * kEncodeChunk, n = std::min(kEncodeChunk, patches.n - i0);
+    const torch::Tensor x = ToTensor(&patches.data[i0 * len], n, c, impl_->channels_last);
+    sums[t] = SumLoss(*impl_->net, x, Eps(seed, t, n, c.latent), impl_->channels_last)
+                  .item<double>();
+  });
+  double s = 0;
+  for (double v : sums) s += v;
+  return patches.n ? s / patches.n : 0.0;
+}
+
+std::string VaeNet::SerializeParameters() const {
+  std::vector<torch::Tensor> t;
+  for (const auto& p : impl_->net->parameters()) t.push_back(p.detach().contiguous());
+  std::ostringstream os;
+  torch::save(t, os);
+  return os.str();
+}
+
+void VaeNet::DeserializeParameters(const std::string& bytes) {
+  std::vector<torch::Tensor> t;
+  try {
+    std::istringstream is(bytes);
+    torch::load(t, is);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(std::string("not a torch parameter archive (") +
+                             e.what_without_backtrace() + ")");
+  }
+  std::vector<torch::Tensor> params = impl_->net->parameters();
+  if (t.size() != params.size())
+    throw std::runtime_error("the archive holds " + std::to_string(t.size()) +
+                             " tensors; the architecture has " + std::to_string(params.size()));
+  torch::NoGradGuard ng;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i].sizes() != params[i].sizes() || t[i].scalar_type() != torch::kFloat)
+      throw std::runtime_error("tensor " + std::to_string(i) + " has the wrong shape or type");
+    params[i].copy_(t[i]);
+  }
+}
+
+std::string VaeNet::ParameterBytes() const {
+  std::string s;
+  for (const auto& p : impl_->net->parameters()) {
+    const torch::Tensor c = p.detach().contiguous();
+    s.append(static_cast<const char*>(c.data_ptr()), c.numel() * c.element_size());
+  }
+  return s;
+}
+
+double VaeNet::EncodeFlopsPerPatch() const {
+  const VaeConfig& c = impl_->config;
+  const double h = c.patch_px / 2, q = c.patch_px / 4;
+  return 2 * (h * h * kConv1 * 9 * c.channels + q * q * kConv2 * 9 * kConv1 +
+              kConv2 * q * q * 2 * c.latent);
+}
+
+double VaeNet::TrainFlopsPerPatch() const {
+  const VaeConfig& c = impl_->config;
+  const double p = c.patch_px, h = p / 2, q = p / 4;
+  const double decode = 2 * (c.latent * kDense * q * q + q * q * kDense * kConv2 * 9 +
+                             h * h * kConv2 * kConv1 * 9 + p * p * kConv1 * c.channels * 9);
+  const double forward = EncodeFlopsPerPatch() + decode;
+  // Backward: the gradients of the weights and of the inputs, each as costly as the forward
+  // product, except the input gradient of the first layer (the patches need none).
+  const double conv1 = 2 * h * h * kConv1 * 9 * c.channels;
+  return 3 * forward - conv1;
+}
+
+double MeasureGemmGflops(int n, int threads, double min_seconds) {
+  at::set_num_threads(threads);
+  SetBlasThreads(threads);
+  torch::NoGradGuard ng;
+  torch::manual_seed(0);
+  const torch::Tensor a = torch::rand({n, n}), b = torch::rand({n, n});
+  torch::Tensor r = torch::mm(a, b);  // warm-up
+  const auto t0 = std::chrono::steady_clock::now();
+  int reps = 0;
+  double s = 0;
+  do {
+    r = torch::mm(a, b);
+    ++reps;
+    s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } while (s < min_seconds);
+  SerialTorch();
+  return 2.0 * n * n * double(n) * reps / s / 1e9;
+}
+
+}  // namespace lagr::perception
