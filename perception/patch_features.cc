@@ -3,6 +3,8 @@
 #include <stdexcept>
 
 #include "core/parallel.h"
+#include "perception/gabor.h"
+#include "perception/vae.h"
 
 namespace lagr::perception {
 
@@ -65,6 +67,30 @@ class MeanRgb final : public PatchFeatures {
 
 std::unique_ptr<PatchFeatures> MakeMeanRgb(int patch_px) {
   return std::make_unique<MeanRgb>(patch_px);
+}
+
+const std::vector<std::string>& PatchFeatureNames() {
+  static const std::vector<std::string> names = {"rgb", "gabor", "gabor_rgb", "vae"};
+  return names;
+}
+
+std::unique_ptr<PatchFeatures> MakePatchFeatures(const std::string& name,
+                                                 const PatchFeatureOptions& opt) {
+  if (name == "rgb") return MakeMeanRgb(opt.patch_px);
+  if (name == "gabor" || name == "gabor_rgb") return MakeGabor(opt.patch_px, name == "gabor_rgb");
+  if (name == "vae") {
+    if (opt.vae_model.empty())
+      throw std::invalid_argument("patch features 'vae': no model file given (lagrsim train-vae)");
+    auto f = MakeVaeFeatures(opt.vae_model);
+    if (f->PatchSize() != opt.patch_px)
+      throw std::invalid_argument(opt.vae_model + ": error: the VAE takes " +
+                                  std::to_string(f->PatchSize()) + " px patches, not " +
+                                  std::to_string(opt.patch_px));
+    return f;
+  }
+  std::string valid;
+  for (const auto& n : PatchFeatureNames()) valid += (valid.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown patch features '" + name + "'; valid: " + valid);
 }
 
 }  // namespace lagr::perception

@@ -5,8 +5,9 @@
 // than after it). Every extractor maps one patch to one fixed-length row; rows are in the order
 // of the centres given and do not depend on the thread count.
 //
-// Extractors: "rgb" (mean R, G, B in [0, 1], 3-D; here), and the ones of the VAE / Gabor work
-// (perception/vae*, perception/gabor*), all reached through MakePatchFeatures.
+// Extractors, all reached through MakePatchFeatures: "rgb" (mean R, G, B in [0, 1], 3-D; here),
+// "gabor" (144-D) and "gabor_rgb" (147-D) of perception/gabor.h, "vae" (the latent mean, 50-D)
+// of perception/vae.h.
 #include <memory>
 #include <opencv2/core.hpp>
 #include <span>
@@ -43,5 +44,18 @@ void CheckPatches(const cv::Mat& image, std::span<const cv::Point> centres, int 
 
 /// Mean of R, G and B over the patch, each in [0, 1] (the thesis's colour baseline).
 std::unique_ptr<PatchFeatures> MakeMeanRgb(int patch_px = 28);
+
+struct PatchFeatureOptions {
+  int patch_px = 28;      ///< patch side (rgb, gabor, gabor_rgb; the VAE's is its model's)
+  std::string vae_model;  ///< "vae": the model file (lagrsim train-vae)
+};
+
+/// The names MakePatchFeatures accepts: rgb, gabor, gabor_rgb, vae.
+const std::vector<std::string>& PatchFeatureNames();
+/// The extractor called `name`. Throws std::invalid_argument listing the valid names for an
+/// unknown one, or for "vae" without opt.vae_model or with a patch_px other than the model's;
+/// a model file that cannot be read throws as LoadVaeModel does.
+std::unique_ptr<PatchFeatures> MakePatchFeatures(const std::string& name,
+                                                 const PatchFeatureOptions& opt = {});
 
 }  // namespace lagr::perception

@@ -41,8 +41,10 @@ struct Net : torch::nn::Module {
 
   explicit Net(const VaeConfig& c) : q(c.patch_px / 4), latent(c.latent) {
     namespace nn = torch::nn;
-    c1 = register_module("c1", nn::Conv2d(nn::Conv2dOptions(c.channels, kConv1, 3).stride(2).padding(1)));
-    c2 = register_module("c2", nn::Conv2d(nn::Conv2dOptions(kConv1, kConv2, 3).stride(2).padding(1)));
+    c1 = register_module("c1",
+                         nn::Conv2d(nn::Conv2dOptions(c.channels, kConv1, 3).stride(2).padding(1)));
+    c2 = register_module("c2",
+                         nn::Conv2d(nn::Conv2dOptions(kConv1, kConv2, 3).stride(2).padding(1)));
     enc = register_module("enc", nn::Linear(kConv2 * q * q, 2 * latent));
     dec = register_module("dec", nn::Linear(latent, kDense * q * q));
     auto up = [](int in, int out) {
@@ -82,8 +84,8 @@ torch::Tensor SumLoss(Net& net, const torch::Tensor& x, const torch::Tensor& eps
   auto [mean, logvar] = net.Encode(x);
   const torch::Tensor z = mean + eps * torch::exp(0.5 * logvar);
   const torch::Tensor logits = net.Decode(z, cl);
-  const torch::Tensor ce = torch::binary_cross_entropy_with_logits(
-      logits, x, {}, {}, at::Reduction::None);
+  const torch::Tensor ce =
+      torch::binary_cross_entropy_with_logits(logits, x, {}, {}, at::Reduction::None);
   // log p(z) - log q(z|x), the 2 pi terms cancelling.
   const torch::Tensor kl = 0.5 * (eps * eps + logvar - z * z).sum(1);
   return ce.sum({1, 2, 3}).sum() - kl.sum();
@@ -249,8 +251,8 @@ double VaeNet::Loss(const PatchBytes& patches, uint64_t seed, int threads) const
     torch::NoGradGuard ng;
     const int64_t i0 = t * kEncodeChunk, n = std::min(kEncodeChunk, patches.n - i0);
     const torch::Tensor x = ToTensor(&patches.data[i0 * len], n, c, impl_->channels_last);
-    sums[t] = SumLoss(*impl_->net, x, Eps(seed, t, n, c.latent), impl_->channels_last)
-                  .item<double>();
+    sums[t] =
+        SumLoss(*impl_->net, x, Eps(seed, t, n, c.latent), impl_->channels_last).item<double>();
   });
   double s = 0;
   for (double v : sums) s += v;

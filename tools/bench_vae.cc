@@ -58,9 +58,12 @@ int main(int argc, char** argv) {
   int threads = 2, epochs = 1;
   int64_t patches = 3000;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--patches")) patches = std::atoll(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--epochs")) epochs = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--threads"))
+      threads = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--patches"))
+      patches = std::atoll(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--epochs"))
+      epochs = std::atoi(argv[i + 1]);
     else {
       std::fprintf(stderr, "usage: %s [--threads N] [--patches N] [--epochs N]\n", argv[0]);
       return 2;
@@ -95,8 +98,8 @@ int main(int argc, char** argv) {
   std::printf("GEMM 512x512 (torch::mm): %.1f GFLOP/s\n", gemm);
   std::printf("FLOPs per patch: train (forward + backward) %.2f M, encode %.2f M\n",
               train_flops / 1e6, enc_flops / 1e6);
-  std::printf("training, ours (channels-last, chunked):   %8.0f patches/s (%.1f GFLOP/s)\n",
-              r_ours, r_ours * train_flops / 1e9);
+  std::printf("training, ours (channels-last, chunked):   %8.0f patches/s (%.1f GFLOP/s)\n", r_ours,
+              r_ours * train_flops / 1e9);
   std::printf("training, naive (NCHW, one backward):       %8.0f patches/s (%.1f GFLOP/s)\n",
               r_naive, r_naive * train_flops / 1e9);
   std::printf("training, FLOP bound at the GEMM rate:      %8.0f patches/s\n", bound);

@@ -31,3 +31,9 @@ if(TARGET lagrsim)
   set_tests_properties(perception_sync_locale PROPERTIES LABELS "perception;scenario;slow"
                        TIMEOUT 900 ENVIRONMENT "${LAGR_MESA_LSAN}")
 endif()
+
+# Patch features of thesis §6.1: the Gabor bank and the VAE (libtorch, via lagr_perception).
+add_executable(perception_vae_test gabor_test.cc vae_test.cc)
+lagr_target_defaults(perception_vae_test)
+target_link_libraries(perception_vae_test PRIVATE lagr_perception opencv_imgcodecs GTest::gtest_main)
+lagr_gtest(perception_vae_test LABELS perception TIMEOUT 600)
