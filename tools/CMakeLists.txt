@@ -2,6 +2,8 @@ add_executable(lagrsim lagrsim_main.cc experiment_commands.cc extero_truth.cc)
 lagr_target_defaults(lagrsim)
 target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_pipeline lagr_report
                       opencv_imgcodecs Threads::Threads)
+# `lagrsim train-vae` (tools/vae_commands.h).
+target_sources(lagrsim PRIVATE vae_commands.cc)
 
 add_executable(lagrsim_bench bench_physics.cc)
 lagr_target_defaults(lagrsim_bench)

@@ -29,6 +29,7 @@
 #include "pipeline/batch.h"
 #include "pipeline/simulate.h"
 #include "tools/experiment_commands.h"
+#include "tools/vae_commands.h"
 #include "report/extero_figures.h"
 #include "tools/extero_truth.h"
 #include "report/proprio_figures.h"
@@ -310,7 +311,10 @@ int main(int argc, char** argv) {
   exp_proprio->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
   exp_proprio->add_flag("--force", exp_args.force, "replace an existing output folder");
 
+  const auto train_vae = lagr::tools::AddTrainVaeCommand(app);
+
   CLI11_PARSE(app, argc, argv);
+  if (*train_vae.sub) return Guarded([&] { return lagr::tools::TrainVae(*train_vae.args); });
   if (*project) return Project(proj_log, proj_stop, proj_camera, proj_colour, proj_mask, proj_out, proj_check);
   if (*select) return Guarded([&] { return lagr::tools::SelectSensors(sel_args); });
   if (*exp_proprio) return Guarded([&] { return lagr::tools::ExperimentProprio(exp_args); });
