@@ -33,6 +33,47 @@ void SerialTorch() {
   SetBlasThreads(1);
 }
 
+// A 3x3, stride-2, padding-1, output-padding-1 transposed convolution computed as an ordinary
+// 2x2 convolution to 4x the channels followed by a pixel shuffle (sub-pixel form): torch 1.13
+// runs ConvTranspose2d on a slow im2col path without channels-last, the ordinary convolution
+// on oneDNN. Per axis, output 2m = x[m] w[1] and 2m+1 = x[m] w[2] + x[m+1] w[0]: phase 0 has
+// taps (w1, 0), phase 1 (w2, w0) over (x[m], x[m+1]). Same weights, same values up to rounding.
+torch::Tensor UpConv(const torch::nn::ConvTranspose2dImpl& t, const torch::Tensor& x) {
+  const int64_t cin = t.weight.size(0), cout = t.weight.size(1);
+  // [cout, cin, 4, 4] with index 3 = zero, then taps (phase, tap) -> kernel index 1, 3 | 2, 0.
+  const torch::Tensor w = torch::constant_pad_nd(t.weight.transpose(0, 1), {0, 1, 0, 1});
+  const torch::Tensor idx = torch::tensor({1, 3, 2, 0}, torch::kLong);
+  // Output channels ordered (py, px, co) so that the shuffle below moves blocks of cout floats.
+  const torch::Tensor w4 = w.index_select(2, idx)
+                               .index_select(3, idx)
+                               .view({cout, cin, 2, 2, 2, 2})  // co, ci, py, a, px, b
+                               .permute({2, 4, 0, 1, 3, 5})    // py, px, co, ci, a, b
+                               .reshape({4 * cout, cin, 2, 2})
+                               .contiguous(torch::MemoryFormat::ChannelsLast);
+  // Input padded by one zero row and column after its end: y is [B, 4C, H, W] (padding by
+  // hand, not slicing the output: slicing's backward zero-fills a whole gradient).
+  const torch::Tensor xp =
+      torch::constant_pad_nd(x, {0, 1, 0, 1}).contiguous(torch::MemoryFormat::ChannelsLast);
+  const torch::Tensor y = torch::conv2d(xp, w4, t.bias.repeat({4}));
+  const int64_t b = x.size(0), h = x.size(2), wd = x.size(3);
+  // Channels-last memory: y.permute is [B, H, W, 4C] without a copy; output pixel
+  // (2m + py, 2n + px) is input window (m, n), phase (py, px).
+  return y.permute({0, 2, 3, 1})
+      .view({b, h, wd, 2, 2, cout})
+      .permute({0, 1, 3, 2, 4, 5})  // b, m, py, n, px, co
+      .contiguous()
+      .view({b, 2 * h, 2 * wd, cout})
+      .permute({0, 3, 1, 2});
+}
+
+// A 3x3, stride-1, padding-1 transposed convolution = the ordinary one with the kernel flipped
+// and its in / out channels swapped.
+torch::Tensor SameConv(const torch::nn::ConvTranspose2dImpl& t, const torch::Tensor& x) {
+  const torch::Tensor w =
+      t.weight.flip({2, 3}).transpose(0, 1).contiguous(torch::MemoryFormat::ChannelsLast);
+  return torch::conv2d(x, w, t.bias, 1, 1);
+}
+
 struct Net : torch::nn::Module {
   torch::nn::Conv2d c1{nullptr}, c2{nullptr};
   torch::nn::Linear enc{nullptr}, dec{nullptr};
@@ -61,10 +102,13 @@ struct Net : torch::nn::Module {
     h = enc(h.flatten(1));
     return {h.narrow(1, 0, latent), h.narrow(1, latent, latent)};
   }
-  torch::Tensor Decode(const torch::Tensor& z, bool channels_last) {
+  /// `fast`: channels-last with the transposed convolutions as ordinary ones (UpConv, SameConv);
+  /// otherwise torch's ConvTranspose2d on contiguous NCHW (the naive reference).
+  torch::Tensor Decode(const torch::Tensor& z, bool fast) {
     torch::Tensor h = torch::relu(dec(z)).view({-1, kDense, q, q});
-    if (channels_last) h = h.contiguous(torch::MemoryFormat::ChannelsLast);
-    return t3(torch::relu(t2(torch::relu(t1(h)))));
+    if (!fast) return t3(torch::relu(t2(torch::relu(t1(h)))));
+    h = h.contiguous(torch::MemoryFormat::ChannelsLast);
+    return SameConv(*t3, torch::relu(UpConv(*t2, torch::relu(UpConv(*t1, h)))));
   }
 };
 
@@ -314,6 +358,15 @@ double VaeNet::TrainFlopsPerPatch() const {
   // product, except the input gradient of the first layer (the patches need none).
   const double conv1 = 2 * h * h * kConv1 * 9 * c.channels;
   return 3 * forward - conv1;
+}
+
+double DecoderFormsMaxDifference(uint64_t seed) {
+  SerialTorch();
+  torch::manual_seed(seed);
+  Net net(VaeConfig{});
+  torch::NoGradGuard ng;
+  const torch::Tensor z = torch::randn({7, 50});
+  return (net.Decode(z, true) - net.Decode(z, false)).abs().max().item<double>();
 }
 
 double MeasureGemmGflops(int n, int threads, double min_seconds) {

@@ -96,6 +96,11 @@ class VaeNet {
   std::unique_ptr<Impl> impl_;
 };
 
+/// For tests: the largest absolute difference between the decoder's channels-last form (its
+/// transposed convolutions computed as ordinary ones) and torch's ConvTranspose2d, on random
+/// latents through a fresh net of `seed`.
+double DecoderFormsMaxDifference(uint64_t seed);
+
 /// Measured GEMM rate of this machine through torch (float matrix product of n x n, `threads`
 /// intra-op threads), GFLOP/s.
 double MeasureGemmGflops(int n, int threads, double min_seconds);

@@ -22,6 +22,7 @@ fi
 ./build/release/tools/lagrsim_bench_lidar
 ./build/release/tools/lagrsim_bench_camera
 ./build/release/tools/lagrsim_bench_classifier
+./build/release/tools/lagrsim_bench_vae
 # The 380-run sensor selection on the simulated thesis locales (proprioception only): its
 # "benchmark:" line gives the whole selection against one run alone x 380.
 bench=build/release/bench

@@ -73,6 +73,12 @@ double EntropyPerPatch(const PatchBytes& p) {
   return h / p.n;
 }
 
+TEST(Vae, ChannelsLastDecoderEqualsTorchsTransposedConvolutions) {
+  const double d = DecoderFormsMaxDifference(4);
+  EXPECT_LT(d, 1e-4);
+  EXPECT_GE(d, 0.0);
+}
+
 TEST(Vae, LossDecreasesOnATinySet) {
   VaeNet net(VaeConfig{}, 5);
   const PatchBytes p = Patches(300);
