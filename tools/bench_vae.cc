@@ -6,6 +6,7 @@
 // encoding >= 20,000 patches/s.
 //
 // Usage: lagrsim_bench_vae [--threads N] [--patches N] [--epochs N]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -82,7 +83,10 @@ int main(int argc, char** argv) {
   VaeTrainOptions naive = ours;
   naive.channels_last = false;
   naive.chunked = false;
-  const double r_ours = TrainRate(p, ours), r_naive = TrainRate(p, naive);
+  // The naive version is an order of magnitude slower: timed on its first 300 patches.
+  PatchBytes few{std::min<int64_t>(p.n, 300), {}};
+  few.data.assign(p.data.begin(), p.data.begin() + few.n * 28 * 28 * 3);
+  const double r_ours = TrainRate(p, ours), r_naive = TrainRate(few, naive);
   const double bound = gemm * 1e9 / train_flops;
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -93,6 +97,7 @@ int main(int argc, char** argv) {
   } while (Seconds(t0) < 1.0);
   const double r_enc = double(p.n) * reps / Seconds(t0);
 
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::printf("VAE benchmark, %d threads, %lld patches x %d epoch(s), batch 100\n", threads,
               static_cast<long long>(p.n), epochs);
   std::printf("GEMM 512x512 (torch::mm): %.1f GFLOP/s\n", gemm);
