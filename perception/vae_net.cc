@@ -186,6 +186,48 @@ VaeNet& VaeNet::operator=(VaeNet&&) noexcept = default;
 
 const VaeConfig& VaeNet::config() const { return impl_->config; }
 
+namespace {
+
+// Fisher-Yates order of epoch `e` (the remainder past the last full batch is skipped).
+std::vector<int64_t> EpochOrder(int64_t n, uint64_t seed, int e) {
+  std::vector<int64_t> order(n);
+  for (int64_t i = 0; i < n; ++i) order[i] = i;
+  core::Rng rng(seed, "vae-order", e);
+  for (int64_t i = n - 1; i > 0; --i) std::swap(order[i], order[rng.Below(i + 1)]);
+  return order;
+}
+
+// Sets the parameters' gradients of the mean loss of the batch in `buf` (see vae_net.h: fixed
+// chunks, one worker each, summed in chunk order); returns that loss.
+double BatchGradients(Net& net, std::vector<torch::Tensor>& params, const uint8_t* buf,
+                      const torch::Tensor& eps, const VaeConfig& c, const VaeTrainOptions& opt,
+                      int threads) {
+  const int k = opt.chunked ? opt.grad_chunks : 1;
+  const int64_t len = int64_t{c.patch_px} * c.patch_px * c.channels;
+  std::vector<std::vector<torch::Tensor>> grads(k);
+  std::vector<double> losses(k);
+  core::ParallelFor(k, opt.chunked ? threads : 1, [&](int64_t j, int) {
+    if (opt.chunked) SerialTorch();
+    const int64_t i0 = j * opt.batch / k, i1 = (j + 1) * opt.batch / k;
+    const torch::Tensor x = ToTensor(buf + i0 * len, i1 - i0, c, opt.channels_last);
+    const torch::Tensor loss =
+        SumLoss(net, x, eps.narrow(0, i0, i1 - i0), opt.channels_last) / opt.batch;
+    grads[j] = torch::autograd::grad({loss}, params);
+    losses[j] = loss.item<double>();
+  });
+  torch::NoGradGuard ng;
+  for (size_t p = 0; p < params.size(); ++p) {
+    torch::Tensor g = grads[0][p];
+    for (int j = 1; j < k; ++j) g = g + grads[j][p];
+    params[p].mutable_grad() = g;
+  }
+  double l = 0;
+  for (double x : losses) l += x;
+  return l;
+}
+
+}  // namespace
+
 std::vector<double> VaeNet::Train(const PatchBytes& patches, const VaeTrainOptions& opt) {
   const VaeConfig& c = impl_->config;
   CheckPatchBytes(patches, c);
@@ -203,44 +245,20 @@ std::vector<double> VaeNet::Train(const PatchBytes& patches, const VaeTrainOptio
     at::set_num_threads(threads);
     SetBlasThreads(threads);
   }
-  Net& net = *impl_->net;
-  std::vector<torch::Tensor> params = net.parameters();
+  std::vector<torch::Tensor> params = impl_->net->parameters();
   torch::optim::Adam adam(params, torch::optim::AdamOptions(opt.learning_rate));
   const int64_t nb = patches.n / opt.batch, len = impl_->PatchLen();
-  const int k = opt.chunked ? opt.grad_chunks : 1;
   std::vector<uint8_t> buf(static_cast<size_t>(opt.batch * len));
   std::vector<double> epoch_loss;
   for (int e = 0; e < opt.epochs; ++e) {
-    // Fisher-Yates order of this epoch (the remainder past the last full batch is skipped).
-    std::vector<int64_t> order(patches.n);
-    for (int64_t i = 0; i < patches.n; ++i) order[i] = i;
-    core::Rng rng(opt.seed, "vae-order", e);
-    for (int64_t i = patches.n - 1; i > 0; --i) std::swap(order[i], order[rng.Below(i + 1)]);
+    const std::vector<int64_t> order = EpochOrder(patches.n, opt.seed, e);
     double sum = 0;
     for (int64_t b = 0; b < nb; ++b) {
       for (int i = 0; i < opt.batch; ++i)
         std::memcpy(&buf[i * len], &patches.data[order[b * opt.batch + i] * len], len);
       const torch::Tensor eps = Eps(opt.seed, uint64_t(e) * nb + b, opt.batch, c.latent);
-      std::vector<std::vector<torch::Tensor>> grads(k);
-      std::vector<double> losses(k);
-      core::ParallelFor(k, opt.chunked ? threads : 1, [&](int64_t j, int) {
-        if (opt.chunked) SerialTorch();
-        const int64_t i0 = j * opt.batch / k, i1 = (j + 1) * opt.batch / k;
-        const torch::Tensor x = ToTensor(&buf[i0 * len], i1 - i0, c, opt.channels_last);
-        const torch::Tensor loss =
-            SumLoss(net, x, eps.narrow(0, i0, i1 - i0), opt.channels_last) / opt.batch;
-        grads[j] = torch::autograd::grad({loss}, params);
-        losses[j] = loss.item<double>();
-      });
-      torch::NoGradGuard ng;
-      for (size_t p = 0; p < params.size(); ++p) {
-        torch::Tensor g = grads[0][p];
-        for (int j = 1; j < k; ++j) g = g + grads[j][p];
-        params[p].mutable_grad() = g;
-      }
+      const double l = BatchGradients(*impl_->net, params, buf.data(), eps, c, opt, threads);
       adam.step();
-      double l = 0;
-      for (double x : losses) l += x;
       sum += l;
       if (opt.on_batch) opt.on_batch(int64_t(e) * nb + b + 1, int64_t(opt.epochs) * nb, l);
     }
