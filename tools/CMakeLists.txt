@@ -4,6 +4,8 @@ lagr_target_defaults(lagrsim)
 target_sources(lagrsim PRIVATE registration_quality.cc)
 target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_pipeline lagr_report lagr_importers
                       opencv_imgcodecs Threads::Threads)
+# `lagrsim train-vae` (tools/vae_commands.h).
+target_sources(lagrsim PRIVATE vae_commands.cc)
 
 add_executable(lagrsim_bench bench_physics.cc)
 lagr_target_defaults(lagrsim_bench)
@@ -37,3 +39,9 @@ add_executable(lagrsim_bench_lidar bench_lidar.cc)
 lagr_target_defaults(lagrsim_bench_lidar)
 target_link_libraries(lagrsim_bench_lidar PRIVATE lagr_sensors lagr_sim)
 target_compile_definitions(lagrsim_bench_lidar PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Training and encoding patches/s of the VAE (perception/vae_net.h) against a naive NCHW version
+# and the FLOP bound measured in the same run.
+add_executable(lagrsim_bench_vae bench_vae.cc)
+lagr_target_defaults(lagrsim_bench_vae)
+target_link_libraries(lagrsim_bench_vae PRIVATE lagr_perception_vae)

@@ -30,6 +30,7 @@
 #include "pipeline/simulate.h"
 #include "tools/experiment_commands.h"
 #include "tools/import_commands.h"
+#include "tools/vae_commands.h"
 #include "report/extero_figures.h"
 #include "tools/extero_truth.h"
 #include "report/proprio_figures.h"
@@ -363,7 +364,10 @@ int main(int argc, char** argv) {
   mapq->add_option("--suite", mapq_args.suite_file, "take the vision and window settings from this experiment suite");
   mapq->add_option("--threads", mapq_args.threads, "worker threads (default: all cores)");
 
+  const auto train_vae = lagr::tools::AddTrainVaeCommand(app);
+
   CLI11_PARSE(app, argc, argv);
+  if (*train_vae.sub) return Guarded([&] { return lagr::tools::TrainVae(*train_vae.args); });
   if (*imp_boreal) return Guarded([&] { return lagr::tools::ImportBorealTc(imp_args); });
   if (*mapq) return Guarded([&] { return lagr::tools::TerrainMapQualityCommand(mapq_args); });
   for (auto* e : exp_vision)
