@@ -42,7 +42,7 @@ endfunction()
 set(LAGR_MESA_LSAN "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sensors/mesa_lsan.supp")
 
 # Each test folder adds its sources to one test binary per library.
-foreach(dir core scenarios scenes sim sensors triallog importers pipeline perception report tools)
+foreach(dir core scenarios scenes sim sensors triallog importers pipeline regress perception report tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

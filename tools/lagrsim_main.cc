@@ -30,6 +30,7 @@
 #include "pipeline/simulate.h"
 #include "tools/experiment_commands.h"
 #include "tools/import_commands.h"
+#include "tools/regress_commands.h"
 #include "report/extero_figures.h"
 #include "tools/extero_truth.h"
 #include "report/proprio_figures.h"
@@ -363,7 +364,14 @@ int main(int argc, char** argv) {
   mapq->add_option("--suite", mapq_args.suite_file, "take the vision and window settings from this experiment suite");
   mapq->add_option("--threads", mapq_args.threads, "worker threads (default: all cores)");
 
+  lagr::tools::RegressArgs rg_args;
+  auto* rg = app.add_subcommand("regress", "run regression suites (docs/regression.md): expected vs measured, report.md, junit.xml; exit 1 on any failure");
+  rg->add_option("suites", rg_args.suites, "regression suite YAML files")->required();
+  rg->add_option("--out", rg_args.out_dir, "output folder")->required();
+  rg->add_option("--threads", rg_args.threads, "runs in parallel (default: all cores)");
+
   CLI11_PARSE(app, argc, argv);
+  if (*rg) return Guarded([&] { return lagr::tools::Regress(rg_args); });
   if (*imp_boreal) return Guarded([&] { return lagr::tools::ImportBorealTc(imp_args); });
   if (*mapq) return Guarded([&] { return lagr::tools::TerrainMapQualityCommand(mapq_args); });
   for (auto* e : exp_vision)

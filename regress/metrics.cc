@@ -1,0 +1,144 @@
+#include "regress/metrics.h"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "core/format.h"
+#include "triallog/camera_io.h"
+#include "triallog/lidar_io.h"
+#include "triallog/proprio_io.h"
+#include "triallog/trial_log.h"
+
+namespace lagr::regress {
+namespace {
+
+Measured Num(double v) {
+  Measured m;
+  m.ok = true;
+  m.value = v;
+  return m;
+}
+
+Measured Text(const std::string& s) {
+  Measured m;
+  m.ok = true;
+  m.text = true;
+  m.str = s;
+  return m;
+}
+
+Measured Fail(const std::string& why) {
+  Measured m;
+  m.error = why;
+  return m;
+}
+
+double PoseFinalDrive(const triallog::TrialLog& log) {
+  if (log.stops.empty() || log.pose.empty()) return 0;
+  const auto& s = log.stops.back();
+  const auto& p = log.pose.back();
+  return std::hypot(p.x - s.x, p.y - s.y);
+}
+
+Measured TrialFact(const triallog::TrialLog& log, const std::string& m,
+                   const std::optional<SimFacts>& sim) {
+  if (m == "stops") return Num(static_cast<double>(log.stops.size()));
+  if (m == "end_reason") return Text(log.end_reason);
+  if (m == "stall") return Num(log.end_reason == "stall" ? 1 : 0);
+  if (m == "duration_s") return Num(log.duration_s);
+  if (m == "final_drive_m") return Num(sim ? sim->final_drive_m : PoseFinalDrive(log));
+  std::set<std::string> classes;
+  for (const auto& l : log.labels) classes.insert(triallog::ClassLabel(log.classes, l.cls));
+  if (m == "classes_labelled") return Num(static_cast<double>(classes.size()));
+  if (m.rfind("labelled.", 0) == 0) return Num(classes.count(m.substr(9)) ? 1 : 0);
+  if (m == "extero_stops") return Num(static_cast<double>(log.extero.size()));
+  return Fail("not a trial fact");
+}
+
+// signal.<name>.<what> -> {name, what}.
+std::pair<std::string, std::string> SplitSignal(const std::string& m) {
+  const size_t dot = m.rfind('.');
+  return {m.substr(7, dot - 7), m.substr(dot + 1)};
+}
+
+Measured SignalFact(const triallog::ProprioLog& proprio, const std::string& name,
+                    const std::string& what) {
+  if (!proprio.FindSensor(name)) return Fail("the log has no signal '" + name + "'");
+  const triallog::Signal s = triallog::LoadSignal(proprio, name);
+  if (s.samples.empty()) return Fail("signal '" + name + "' has no samples");
+  double sum2 = 0, peak = 0;
+  size_t clipped = 0;
+  for (float v : s.samples) {
+    const double a = std::fabs(static_cast<double>(v));
+    sum2 += a * a;
+    peak = std::max(peak, a);
+    if (a >= 1.0 - 1e-6) ++clipped;
+  }
+  const double n = static_cast<double>(s.samples.size());
+  if (what == "rms") return Num(std::sqrt(sum2 / n));
+  if (what == "peak") return Num(peak);
+  return Num(static_cast<double>(clipped) / n);
+}
+
+Measured LidarFact(const triallog::TrialLog& log, const std::string& m) {
+  double lo = 0, sum = 0;
+  int n = 0;
+  for (const auto& e : log.extero) {
+    if (e.lidar.empty()) continue;
+    const auto pts = triallog::ReadLidarPly((std::filesystem::path(log.dir) / e.lidar).string());
+    const double k = static_cast<double>(pts.size());
+    lo = n == 0 ? k : std::min(lo, k);
+    sum += k;
+    ++n;
+  }
+  if (n == 0) return Fail("the log has no lidar stops");
+  return Num(m == "lidar.points_per_stop_min" ? lo : sum / n);
+}
+
+Measured CameraFact(const triallog::TrialLog& log) {
+  if (log.extero.empty()) return Num(0);
+  int present = 0;
+  for (const auto& e : log.extero) {
+    try {
+      const bool l = !triallog::ReadStopImage(log, e.stop, "left").empty();
+      const bool r = !triallog::ReadStopImage(log, e.stop, "right").empty();
+      present += l && r;
+    } catch (const triallog::TrialLogError&) {
+    }
+  }
+  return Num(static_cast<double>(present) / static_cast<double>(log.extero.size()));
+}
+
+}  // namespace
+
+std::string Measured::Show() const {
+  if (!ok) return "error: " + error;
+  if (text) return str;
+  return core::General(value, 6);
+}
+
+std::map<std::string, Measured> MeasureLog(const std::string& dir,
+                                           const std::vector<std::string>& metrics,
+                                           const std::optional<SimFacts>& sim) {
+  const triallog::TrialLog log = triallog::ReadTrialLog(dir);
+  std::optional<triallog::ProprioLog> proprio;
+  std::map<std::string, Measured> out;
+  for (const auto& m : metrics) {
+    if (out.count(m)) continue;
+    if (m.rfind("signal.", 0) == 0) {
+      if (!proprio) proprio = triallog::ReadProprio(dir);
+      const auto [name, what] = SplitSignal(m);
+      out[m] = SignalFact(*proprio, name, what);
+    } else if (m.rfind("lidar.", 0) == 0) {
+      out[m] = LidarFact(log, m);
+    } else if (m == "camera.images_present") {
+      out[m] = CameraFact(log);
+    } else {
+      out[m] = TrialFact(log, m, sim);
+    }
+  }
+  return out;
+}
+
+}  // namespace lagr::regress
