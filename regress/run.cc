@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <optional>
 
@@ -107,12 +107,24 @@ std::string XmlEscape(const std::string& s) {
   std::string o;
   for (char ch : s) {
     switch (ch) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
-      case '\n': o += "&#10;"; break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&apos;";
+        break;
+      case '\n':
+        o += "&#10;";
+        break;
       default:
         if (static_cast<unsigned char>(ch) >= 0x20 || ch == '\t') o += ch;
     }
@@ -177,8 +189,8 @@ std::string ChecksTable(const RegressResult& r) {
       "| suite | case | seed | metric | expected | measured | result |\n"
       "|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.checks)
-    s += "| " + c.suite + " | " + c.case_name + " | " + std::to_string(c.seed) + " | " +
-         c.metric + " | " + Cell(c.expected) + " | " + Cell(c.measured) + " | " +
+    s += "| " + c.suite + " | " + c.case_name + " | " + std::to_string(c.seed) + " | " + c.metric +
+         " | " + Cell(c.expected) + " | " + Cell(c.measured) + " | " +
          (c.pass ? "PASS" : "**FAIL**") + " |\n";
   return s;
 }
@@ -202,17 +214,17 @@ std::string JUnitXml(const RegressResult& r) {
   std::vector<std::string> order;
   for (const auto& c : r.checks)
     if (std::find(order.begin(), order.end(), c.suite) == order.end()) order.push_back(c.suite);
-  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"lagrsim regress\" tests=\"" +
-                  std::to_string(r.checks.size()) + "\" failures=\"" +
-                  std::to_string(r.Failures()) + "\">\n";
+  std::string x =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"lagrsim regress\" tests=\"" +
+      std::to_string(r.checks.size()) + "\" failures=\"" + std::to_string(r.Failures()) + "\">\n";
   for (const auto& suite : order) {
     std::string body;
     int n = 0, f = 0;
     for (const auto& c : r.checks) {
       if (c.suite != suite) continue;
       ++n;
-      body += "    <testcase classname=\"" + XmlEscape(c.suite + "." + c.case_name) +
-              "\" name=\"" + XmlEscape("seed " + std::to_string(c.seed) + ": " + c.metric) + "\"";
+      body += "    <testcase classname=\"" + XmlEscape(c.suite + "." + c.case_name) + "\" name=\"" +
+              XmlEscape("seed " + std::to_string(c.seed) + ": " + c.metric) + "\"";
       if (c.pass) {
         body += "/>\n";
         continue;

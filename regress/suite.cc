@@ -10,10 +10,16 @@
 namespace lagr::regress {
 namespace {
 
-const char* const kPlainMetrics[] = {
-    "stops",        "end_reason",       "final_drive_m",   "duration_s",
-    "stall",        "classes_labelled", "extero_stops",    "lidar.points_per_stop_min",
-    "lidar.points_per_stop_mean",       "camera.images_present"};
+const char* const kPlainMetrics[] = {"stops",
+                                     "end_reason",
+                                     "final_drive_m",
+                                     "duration_s",
+                                     "stall",
+                                     "classes_labelled",
+                                     "extero_stops",
+                                     "lidar.points_per_stop_min",
+                                     "lidar.points_per_stop_mean",
+                                     "camera.images_present"};
 
 bool StartsWith(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
 
@@ -34,8 +40,7 @@ bool SignalMetric(const std::string& m) {
 bool KnownMetric(const std::string& metric) {
   for (const char* m : kPlainMetrics)
     if (metric == m) return true;
-  if (StartsWith(metric, "labelled."))
-    return triallog::ParseClass(metric.substr(9)).has_value();
+  if (StartsWith(metric, "labelled.")) return triallog::ParseClass(metric.substr(9)).has_value();
   return SignalMetric(metric);
 }
 
@@ -44,8 +49,9 @@ bool TextMetric(const std::string& metric) { return metric == "end_reason"; }
 std::string MetricNamesHelp() {
   std::string s;
   for (const char* m : kPlainMetrics) s += std::string(m) + ", ";
-  return s + "labelled.<class>, signal.<name>.rms, signal.<name>.clip_fraction, "
-             "signal.<name>.peak";
+  return s +
+         "labelled.<class>, signal.<name>.rms, signal.<name>.clip_fraction, "
+         "signal.<name>.peak";
 }
 
 bool Expectation::IsNumber(const std::string& s) {
@@ -62,7 +68,8 @@ std::string Expectation::Describe() const {
     return s + "}";
   }
   if (has_equals) return "= " + equals;
-  if (has_min && has_max) return "in [" + core::FormatNumber(min) + ", " + core::FormatNumber(max) + "]";
+  if (has_min && has_max)
+    return "in [" + core::FormatNumber(min) + ", " + core::FormatNumber(max) + "]";
   if (has_min) return ">= " + core::FormatNumber(min);
   return "<= " + core::FormatNumber(max);
 }

@@ -95,7 +95,8 @@ struct Case {
               "a scenario case needs an explicit list of seeds");
     v.Require(log.empty() || !no_extero, "no_extero", "only for scenario cases");
     v.Require(!expect.empty(), "expect", "must list at least one bound");
-    v.Require(ValidName(name), "name", "must be letters, digits, '.', '_' or '-'; got '" + name + "'");
+    v.Require(ValidName(name), "name",
+              "must be letters, digits, '.', '_' or '-'; got '" + name + "'");
   }
   static bool ValidName(const std::string& s);
 };
@@ -123,7 +124,6 @@ struct RegressionSuite {
 /// Loads and validates a suite; throws core::ConfigError listing every problem. Scenario and
 /// log paths are resolved against the file's folder and must exist.
 RegressionSuite LoadRegressionSuite(const std::string& path);
-
 
 template <class V>
 void RegressionSuite::CheckCases(V& v) {

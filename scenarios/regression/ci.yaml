@@ -1,0 +1,39 @@
+# The reduced regression suite of CI (ctest -L scenario; docs/regression.md): the two shortest
+# thesis locales, one ending soft (bramble: stall or the final 4 m) and one hard (a hedge of bush:
+# the bumper), simulated without lidar and cameras, so only trial and signal facts are bounded.
+# Bounds follow the procedure as in thesis.yaml (not measured values). The up accelerometer
+# carries 1 g of gravity on its 3 g range: RMS about 0.33 of full scale.
+name: ci
+cases:
+  - name: wood1-8
+    scenario: ../locales/wood1-8.yaml
+    no_extero: true
+    seeds: [108, 109]
+    expect:
+      - {metric: stops, min: 5, max: 6}
+      - {metric: end_reason, one_of: [stall, distance]}
+      - {metric: final_drive_m, min: 0.5, max: 4.1}
+      - {metric: duration_s, min: 45, max: 92}
+      - {metric: classes_labelled, min: 2}
+      - {metric: labelled.bramble, equals: 1}
+      - {metric: extero_stops, equals: 0}
+      - {metric: signal.vt500-bumper.rms, min: 1.0e-4, max: 0.5}
+      - {metric: signal.vt500-bumper.clip_fraction, max: 0.01}
+      - {metric: signal.adxl-axle-up.rms, min: 0.2, max: 0.5}
+      - {metric: signal.adxl-axle-up.clip_fraction, max: 0.01}
+  - name: bush4-1
+    scenario: ../locales/bush4-1.yaml
+    no_extero: true
+    seeds: [401]
+    expect:
+      - {metric: stops, min: 6, max: 7}
+      - {metric: end_reason, equals: bumper}
+      - {metric: final_drive_m, min: 0, max: 1.5}
+      - {metric: duration_s, min: 52.5, max: 104}
+      - {metric: classes_labelled, min: 2}
+      - {metric: labelled.bush, equals: 1}
+      - {metric: stall, equals: 0}
+      - {metric: signal.vt500-bumper.rms, min: 1.0e-4, max: 0.5}
+      - {metric: signal.vt500-bumper.clip_fraction, max: 0.01}
+      - {metric: signal.adxl-axle-up.rms, min: 0.2, max: 0.5}
+      - {metric: signal.adxl-axle-up.clip_fraction, max: 0.01}

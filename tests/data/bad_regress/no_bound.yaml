@@ -1,0 +1,6 @@
+name: bad
+cases:
+  - name: handmade
+    log: ../triallog_min
+    expect:
+      - {metric: stops}

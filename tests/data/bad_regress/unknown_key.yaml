@@ -1,0 +1,7 @@
+name: bad
+cases:
+  - name: handmade
+    log: ../triallog_min
+    expect:
+      - {metric: stops, min: 1}
+    repeat: 3
