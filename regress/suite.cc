@@ -82,6 +82,13 @@ bool Case::ValidName(const std::string& s) {
   return s != "." && s != "..";
 }
 
+bool Case::DistinctSeeds(const std::vector<uint64_t>& seeds) {
+  for (size_t i = 0; i < seeds.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (seeds[i] == seeds[j]) return false;
+  return true;
+}
+
 RegressionSuite LoadRegressionSuite(const std::string& path) {
   RegressionSuite s;
   s.file = path;

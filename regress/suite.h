@@ -91,6 +91,7 @@ struct Case {
     v.Require(log.empty() || !v.Given("seeds"), "seeds",
               "a log case is measured as it is; its seed is the log's (drop 'seeds')");
     v.Require(!v.Given("seeds") || !seeds.empty(), "seeds", "must list at least one seed");
+    v.Require(DistinctSeeds(seeds), "seeds", "lists a seed twice");
     v.Require(scenario.empty() || v.Given("seeds"), "seeds",
               "a scenario case needs an explicit list of seeds");
     v.Require(log.empty() || !no_extero, "no_extero", "only for scenario cases");
@@ -99,6 +100,7 @@ struct Case {
               "must be letters, digits, '.', '_' or '-'; got '" + name + "'");
   }
   static bool ValidName(const std::string& s);
+  static bool DistinctSeeds(const std::vector<uint64_t>& seeds);
 };
 
 struct RegressionSuite {

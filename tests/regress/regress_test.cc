@@ -280,3 +280,24 @@ TEST(RegressRun, SameResultsAtOneAndTwoThreads) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RegressRun, ABadScenarioFileStopsTheRunBeforeAnythingIsWritten) {
+  const fs::path dir = TempDir("bad_scenario");
+  const fs::path p = dir / "suite.yaml";
+  std::ofstream(p) << "name: s\ncases:\n  - name: c\n    scenario: " +
+                          (kData / "bad" / "above_max.yaml").string() +
+                          "\n    seeds: [1]\n    expect:\n      - {metric: stops, min: 1}\n";
+  const auto suite = LoadRegressionSuite(p.string());
+  std::string what;
+  try {
+    RunSuites({suite}, (dir / "out").string(), 1, false);
+  } catch (const lagr::core::ConfigError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("above_max.yaml:"), std::string::npos) << what;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace
