@@ -81,7 +81,13 @@ Measured SignalFact(const triallog::ProprioLog& proprio, const std::string& name
   return Num(static_cast<double>(clipped) / n);
 }
 
-Measured LidarFact(const triallog::TrialLog& log, const std::string& m) {
+// Points per lidar stop: {min, mean}; n == 0 when the log has no lidar stops.
+struct LidarCounts {
+  double lo = 0, sum = 0;
+  int n = 0;
+};
+
+LidarCounts CountLidar(const triallog::TrialLog& log) {
   double lo = 0, sum = 0;
   int n = 0;
   for (const auto& e : log.extero) {
@@ -92,8 +98,12 @@ Measured LidarFact(const triallog::TrialLog& log, const std::string& m) {
     sum += k;
     ++n;
   }
-  if (n == 0) return Fail("the log has no lidar stops");
-  return Num(m == "lidar.points_per_stop_min" ? lo : sum / n);
+  return {lo, sum, n};
+}
+
+Measured LidarFact(const LidarCounts& c, const std::string& m) {
+  if (c.n == 0) return Fail("the log has no lidar stops");
+  return Num(m == "lidar.points_per_stop_min" ? c.lo : c.sum / c.n);
 }
 
 Measured CameraFact(const triallog::TrialLog& log) {
@@ -123,6 +133,7 @@ std::map<std::string, Measured> MeasureLog(const std::string& dir,
                                            const std::optional<SimFacts>& sim) {
   const triallog::TrialLog log = triallog::ReadTrialLog(dir);
   std::optional<triallog::ProprioLog> proprio;
+  std::optional<LidarCounts> lidar;
   std::map<std::string, Measured> out;
   for (const auto& m : metrics) {
     if (out.count(m)) continue;
@@ -131,7 +142,8 @@ std::map<std::string, Measured> MeasureLog(const std::string& dir,
       const auto [name, what] = SplitSignal(m);
       out[m] = SignalFact(*proprio, name, what);
     } else if (m.rfind("lidar.", 0) == 0) {
-      out[m] = LidarFact(log, m);
+      if (!lidar) lidar = CountLidar(log);
+      out[m] = LidarFact(*lidar, m);
     } else if (m == "camera.images_present") {
       out[m] = CameraFact(log);
     } else {

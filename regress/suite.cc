@@ -54,6 +54,13 @@ std::string MetricNamesHelp() {
          "signal.<name>.peak";
 }
 
+std::string UnknownMetricMessage(const std::string& metric) {
+  if (StartsWith(metric, "labelled."))
+    return "unknown class '" + metric.substr(9) + "' in '" + metric +
+           "' (expected one of: " + triallog::AllClassNames() + ")";
+  return "unknown metric '" + metric + "' (known: " + MetricNamesHelp() + ")";
+}
+
 bool Expectation::IsNumber(const std::string& s) {
   if (s.empty()) return false;
   char* end = nullptr;

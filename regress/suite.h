@@ -29,6 +29,8 @@ bool KnownMetric(const std::string& metric);
 bool TextMetric(const std::string& metric);
 /// The metric names and patterns, for messages and docs.
 std::string MetricNamesHelp();
+/// Why `metric` is not known: an unknown class of labelled.<class>, else the list of names.
+std::string UnknownMetricMessage(const std::string& metric);
 
 /// One bound: min and/or max (numbers), or equals (a number, or the text of a text metric), or
 /// one_of (texts of a text metric).
@@ -51,8 +53,7 @@ struct Expectation {
     has_max = v.Given("max");
     has_equals = v.Given("equals");
     has_one_of = v.Given("one_of");
-    v.Require(KnownMetric(metric), "metric",
-              "unknown metric '" + metric + "' (known: " + MetricNamesHelp() + ")");
+    v.Require(KnownMetric(metric), "metric", UnknownMetricMessage(metric));
     v.Require(has_min || has_max || has_equals || has_one_of, "metric",
               "needs a bound: min, max, equals or one_of");
     v.Require(!((has_min || has_max) && (has_equals || has_one_of)), "metric",
