@@ -26,6 +26,8 @@ ExperimentSuite LoadExperimentSuite(const std::string& path) {
     l.log = ResolveRelative(s.base_dir, l.log);
   }
   s.cache_dir = ResolveRelative(s.base_dir, s.cache_dir);
+  if (!s.vision.vae_model.empty())
+    s.vision.vae_model = ResolveRelative(s.base_dir, s.vision.vae_model);
   return s;
 }
 

@@ -161,6 +161,7 @@ struct ProprioExperimentSpec {
 /// at most max_train_per_class training patches per class, 3-fold grid search.
 struct VisionSpec {
   std::string features = "rgb";                ///< patch features (perception/patch_features.h)
+  std::string vae_model;  ///< features: vae — the model file (lagrsim train-vae)
   int patch_px = 28;                           ///< patch side, px
   std::string camera = "left";                 ///< the camera used (the thesis: left only)
   double min_range_m = 0.8, max_range_m = 50;  ///< lidar points used, m
@@ -188,7 +189,11 @@ struct VisionSpec {
   }();
   template <class V>
   void Visit(V& v) {
-    v.Field("features", features, {"patch features: rgb (mean R, G, B)"});
+    v.Field("features", features,
+            {"patch features: rgb (mean R, G, B), gabor (144-D bank), gabor_rgb (147-D) or vae "
+             "(50-D latent mean of vae_model)"});
+    v.Field("vae_model", vae_model,
+            {"features: vae — the model file written by lagrsim train-vae (relative to this file)"});
     v.Field("patch_px", patch_px, {"patch side", "px", core::Between(2, 200)});
     v.Field("camera", camera, {"camera of the patches: left or right"});
     v.Field("min_range_m", min_range_m, {"nearest lidar point used", "m", core::Between(0, 100)});
@@ -213,8 +218,12 @@ struct VisionSpec {
     v.Field("map_resolution_m", map_resolution_m,
             {"cell size of the semantic terrain map", "m", core::Between(0.01, 10)});
     v.Field("classifier", classifier, {"the binary classifiers of the vision DAGs"});
-    // One line per extractor when the VAE and Gabor features arrive (MakePatchFeatures).
-    v.Require(features == "rgb", "features", "must be rgb; got '" + features + "'");
+    // The names of perception/patch_features.h MakePatchFeatures (PatchFeatureNames).
+    v.Require(features == "rgb" || features == "gabor" || features == "gabor_rgb" ||
+                  features == "vae",
+              "features", "must be rgb, gabor, gabor_rgb or vae; got '" + features + "'");
+    v.Require(features != "vae" || !vae_model.empty(), "vae_model",
+              "features: vae needs the model file (lagrsim train-vae writes one)");
     v.Require(camera == "left" || camera == "right", "camera",
               "must be left or right; got '" + camera + "'");
     v.Require(hard_extension_from == "axle" || hard_extension_from == "bumper",
@@ -264,6 +273,9 @@ struct ExperimentSuite {
                   (what == "log" ? "TrialLog directory '" : "scenario file '") + p + "' not found" +
                       (full == p ? std::string() : " relative to the suite file's folder"));
       }
+    if (!base_dir.empty() && !vision.vae_model.empty())
+      v.Require(PathExists(ResolveRelative(base_dir, vision.vae_model)), "vision.vae_model",
+                "model file '" + vision.vae_model + "' not found");
     for (size_t i = 0; i < locales.size(); ++i)
       for (size_t j = 0; j < i; ++j)
         if (locales[i].name == locales[j].name) {

@@ -19,10 +19,11 @@ using triallog::TerrainClass;
 using triallog::TrialLogError;
 
 std::unique_ptr<PatchFeatures> MakeSuitePatchFeatures(const VisionSpec& spec) {
-  // The one place a suite's feature name becomes an extractor (vae, gabor, gabor+rgb: here).
-  if (spec.features == "rgb") return MakeMeanRgb(spec.patch_px);
-  throw std::invalid_argument("vision.features: unknown patch features '" + spec.features +
-                              "' (known: rgb)");
+  // The one place a suite's feature name becomes an extractor.
+  PatchFeatureOptions opt;
+  opt.patch_px = spec.patch_px;
+  opt.vae_model = spec.vae_model;
+  return MakePatchFeatures(spec.features, opt);
 }
 
 std::vector<LabelledSpan> HumanSpans(const triallog::TrialLog& log, double window_s,

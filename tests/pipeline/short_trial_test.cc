@@ -39,7 +39,7 @@ TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
   ASSERT_GE(r.summary.stops, 1);
 
   const auto log = triallog::ReadTrialLog(out.string());
-  EXPECT_EQ(log.version, triallog::kTrialLogVersion);
+  EXPECT_EQ(log.version, 2);  // the oldest version that holds a simulated log (triallog/writer.h)
   EXPECT_EQ(log.locale_id, "short");
   EXPECT_EQ(log.stops.size(), static_cast<size_t>(r.summary.stops));
   EXPECT_GT(log.duration_s, 4.0 / log.speed_mps);
