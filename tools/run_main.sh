@@ -5,8 +5,9 @@
 # that is also written to out/default/summary.md; draws per-class spectrograms, signal tables
 # and lidar-on-image figures into out/default/figures/; then runs the thesis's proprioceptive
 # experiments on those logs: the 380-run sensor selection (out/default/selection/) and the proprio
-# experiment with its winner (out/default/proprio/); the vision floor, ceiling and
-# self-supervision and Tables 7.14-7.16 (out/default/experiments/); the registration quality of
+# experiment with its winner (out/default/proprio/); the VAE (out/default/vae/), the vision floor,
+# ceiling and self-supervision and Tables 7.14-7.16 on its features (out/default/experiments/)
+# and on mean RGB (out/default/experiments_rgb/); the registration quality of
 # every locale (out/default/registration_quality.md) and the self-supervised terrain map's
 # accuracy (out/default/terrain_map_quality.md).
 # Extra arguments go to `lagrsim batch`.
@@ -35,8 +36,14 @@ $bin experiment proprio out/default/thesis_suite.yaml --out out/default/proprio 
 # The vision floor, ceiling and self-supervision with the proprio winner, and thesis Tables
 # 7.14-7.16 (reduced defaults: docs/registration.md), then the registration quality of every
 # locale against truth/ (evaluation of the simulated logs).
-$bin experiment all out/default/thesis_suite.yaml --out out/default/experiments --selection out/default/selection --force
+# The thesis's patch features: the VAE (§6.1) trained on left-camera patches of the suite's
+# non-test locales (reduced default, docs/vae.md), then the experiments on its latent means, and
+# the same experiments on mean RGB, the colour baseline.
+$bin train-vae out/default/thesis_suite.yaml --out out/default/vae --force
+{ cat out/default/thesis_suite.yaml; echo "vision: {features: vae, vae_model: vae/vae.model}"; } > out/default/thesis_vae_suite.yaml
+$bin experiment all out/default/thesis_vae_suite.yaml --out out/default/experiments --selection out/default/selection --force
+$bin experiment all out/default/thesis_suite.yaml --out out/default/experiments_rgb --selection out/default/selection --force
 $bin registration-quality $logs --suite out/default/thesis_suite.yaml > out/default/.registration_quality.md.tmp
 mv out/default/.registration_quality.md.tmp out/default/registration_quality.md
-$bin terrain-map-quality out/default/experiments/terrain_map/selfsup.yaml out/default/bramble1-1 --suite out/default/thesis_suite.yaml > out/default/.terrain_map_quality.md.tmp
+$bin terrain-map-quality out/default/experiments/terrain_map/selfsup.yaml out/default/bramble1-1 --suite out/default/thesis_vae_suite.yaml > out/default/.terrain_map_quality.md.tmp
 mv out/default/.terrain_map_quality.md.tmp out/default/terrain_map_quality.md
