@@ -306,13 +306,19 @@ int main(int argc, char** argv) {
   lagr::tools::ExperimentArgs exp_args;
   auto* experiment = app.add_subcommand("experiment", "run one of the thesis's experiments over an experiment suite");
   experiment->require_subcommand(1);
-  auto* exp_proprio = experiment->add_subcommand("proprio", "train on the train locales, test on the test locale inside the path (thesis §7.1)");
-  exp_proprio->add_option("suite", exp_args.suite_file, "experiment suite YAML")->required();
-  exp_proprio->add_option("--out", exp_args.out_dir, "output folder")->required();
-  exp_proprio->add_option("--selection", exp_args.selection_dir, "take the sensors from this select-sensors output");
-  exp_proprio->add_option("--cache", exp_args.cache_dir, "cache of simulated locales (default: the suite's, else OUT/../cache)");
-  exp_proprio->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
-  exp_proprio->add_flag("--force", exp_args.force, "replace an existing output folder");
+  // Every experiment subcommand takes the same arguments (one ExperimentArgs).
+  auto add_experiment = [&](const std::string& name, const std::string& help,
+                            const std::string& selection_help) {
+    auto* e = experiment->add_subcommand(name, help);
+    e->add_option("suite", exp_args.suite_file, "experiment suite YAML")->required();
+    e->add_option("--out", exp_args.out_dir, "output folder")->required();
+    e->add_option("--selection", exp_args.selection_dir, selection_help);
+    e->add_option("--cache", exp_args.cache_dir, "cache of simulated locales (default: the suite's, else OUT/../cache)");
+    e->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
+    e->add_flag("--force", exp_args.force, "replace an existing output folder");
+    return e;
+  };
+  auto* exp_proprio = add_experiment("proprio", "train on the train locales, test on the test locale inside the path (thesis §7.1)", "take the sensors from this select-sensors output");
 
   lagr::tools::ImportArgs imp_args;
   auto* import = app.add_subcommand("import", "convert a real robot dataset into TrialLogs");
@@ -323,24 +329,12 @@ int main(int argc, char** argv) {
   imp_boreal->add_option("--threads", imp_args.threads, "worker threads (default: all cores)");
   imp_boreal->add_flag("--force", imp_args.force, "replace an existing output folder");
 
-  auto* exp_all = experiment->add_subcommand("all", "the proprio experiment, the vision floor, ceiling and self-supervision, and thesis Tables 7.14-7.16");
-  exp_all->add_option("suite", exp_args.suite_file, "experiment suite YAML")->required();
-  exp_all->add_option("--out", exp_args.out_dir, "output folder")->required();
-  exp_all->add_option("--selection", exp_args.selection_dir, "take the proprio sensors from this select-sensors output");
-  exp_all->add_option("--cache", exp_args.cache_dir, "cache of simulated locales (default: the suite's, else OUT/../cache)");
-  exp_all->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
-  exp_all->add_flag("--force", exp_args.force, "replace an existing output folder");
+  auto* exp_all = add_experiment("all", "the proprio experiment, the vision floor, ceiling and self-supervision, and thesis Tables 7.14-7.16", "take the proprio sensors from this select-sensors output");
 
   std::vector<CLI::App*> exp_vision;
   for (const char* which : {"floor", "ceiling", "selfsup"}) {
-    auto* e = experiment->add_subcommand(which, std::string("one vision experiment (thesis Table 7.1): ") + which);
-    e->add_option("suite", exp_args.suite_file, "experiment suite YAML")->required();
-    e->add_option("--out", exp_args.out_dir, "output folder")->required();
-    e->add_option("--selection", exp_args.selection_dir, "take the proprio sensors from this select-sensors output (selfsup)");
-    e->add_option("--cache", exp_args.cache_dir, "cache of simulated locales (default: the suite's, else OUT/../cache)");
-    e->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
-    e->add_flag("--force", exp_args.force, "replace an existing output folder");
-    exp_vision.push_back(e);
+    exp_vision.push_back(add_experiment(which, std::string("one vision experiment (thesis Table 7.1): ") + which,
+                                        "take the proprio sensors from this select-sensors output (selfsup)"));
   }
 
   lagr::tools::RegistrationArgs reg_args;
