@@ -292,9 +292,13 @@ VisionData LoadVision(const ExperimentArgs& a, const Loaded& l, bool with_propri
   d.spec = with_proprio ? ProprioSpec(a, l)
                         : perception::RunSpec{l.suite.proprio.sensors, l.suite.proprio.window_s};
   if (with_proprio) {
-    std::fprintf(stderr, "[experiment] proprio: training on %s with (%s) at %.2f s\n",
+    // The selection's own winner model, tested unchanged (as `experiment proprio` does).
+    std::shared_ptr<const perception::DagClassifier> model;
+    if (!a.selection_dir.empty()) model = report::LoadWinnerModel(a.selection_dir);
+    std::fprintf(stderr, "[experiment] proprio: %s %s with (%s) at %.2f s\n",
+                 model ? "testing the selection's model, trained on" : "training on",
                  report::LocaleNames(train).c_str(), d.spec.SensorLabel().c_str(), d.spec.window_s);
-    d.proprio = perception::RunProprio(train, test, d.spec, l.suite);
+    d.proprio = perception::RunProprio(train, test, d.spec, l.suite, model);
   }
   if (with_train)
     for (const LocaleData* t : train) {
