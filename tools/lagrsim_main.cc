@@ -33,6 +33,7 @@
 #include "tools/vae_commands.h"
 #include "tools/regress_commands.h"
 #include "report/extero_figures.h"
+#include "report/html_report.h"
 #include "tools/extero_truth.h"
 #include "report/proprio_figures.h"
 #include "report/signal_table.h"
@@ -214,6 +215,18 @@ int Project(const std::string& log, int stop, const std::string& camera, const s
   });
 }
 
+// One self-contained HTML page for an output folder (report/html_report.h).
+int Report(const std::string& dir, std::string out, const std::string& title, int max_px) {
+  return Guarded([&] {
+    if (out.empty()) out = (std::filesystem::path(dir) / "report.html").string();
+    if (max_px < 16) throw std::runtime_error("--max-image-px must be at least 16, got " + std::to_string(max_px));
+    const std::string html = lagr::report::HtmlReport(dir, {title, max_px});
+    lagr::core::WriteFileAtomic(out, html);
+    std::printf("wrote %s (%.1f MB)\n", out.c_str(), html.size() / 1e6);
+    return 0;
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -367,7 +380,16 @@ int main(int argc, char** argv) {
   rg->add_option("--out", rg_args.out_dir, "output folder")->required();
   rg->add_option("--threads", rg_args.threads, "runs in parallel (default: all cores)");
 
+  std::string report_dir, report_out, report_title;
+  int report_px = 960;
+  auto* report = app.add_subcommand("report", "one self-contained HTML page of an output folder (a run, a suite, a sweep, the main job's out/default): every table, every figure, the scenario and seed of every log");
+  report->add_option("dir", report_dir, "the output folder")->required();
+  report->add_option("--out", report_out, "the page (default: DIR/report.html)");
+  report->add_option("--title", report_title, "the page's title (default: lagrsim report: <folder>)");
+  report->add_option("--max-image-px", report_px, "wider figures are scaled down to this width (the full file is linked)");
+
   CLI11_PARSE(app, argc, argv);
+  if (*report) return Report(report_dir, report_out, report_title, report_px);
   if (*train_vae.sub) return Guarded([&] { return lagr::tools::TrainVae(*train_vae.args); });
   if (*rg) return Guarded([&] { return lagr::tools::Regress(rg_args); });
   if (*imp_boreal) return Guarded([&] { return lagr::tools::ImportBorealTc(imp_args); });
