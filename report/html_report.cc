@@ -23,11 +23,20 @@ std::string Escape(std::string_view s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -226,7 +235,8 @@ std::string RenderList(const std::vector<std::string>& lines, size_t& i, const I
     }
     out += "<li>" + Inline(it.text, image);
   }
-  for (; !open.empty(); open.pop_back()) out += open.back()->ordered ? "</li></ol>\n" : "</li></ul>\n";
+  for (; !open.empty(); open.pop_back())
+    out += open.back()->ordered ? "</li></ol>\n" : "</li></ul>\n";
   return out;
 }
 
@@ -253,7 +263,7 @@ std::vector<std::string> SplitLines(std::string_view s) {
 
 struct Embedded {
   std::string uri;
-  int width = 0, height = 0;         ///< as shown
+  int width = 0, height = 0;            ///< as shown
   int full_width = 0, full_height = 0;  ///< of the file
 };
 
@@ -298,11 +308,10 @@ Embedded Embed(const fs::path& path, int max_px) {
 
 std::string FigureHtml(const fs::path& file, const std::string& rel, int max_px) {
   const Embedded e = Embed(file, max_px);
-  return "<figure><a href=\"" + Escape(rel) + "\"><img src=\"" + e.uri + "\" alt=\"" +
-         Escape(rel) + "\" width=\"" + std::to_string(e.width) + "\" height=\"" +
-         std::to_string(e.height) + "\"></a><figcaption>" + Escape(rel) + " (" +
-         std::to_string(e.full_width) + " &times; " + std::to_string(e.full_height) +
-         " px)</figcaption></figure>\n";
+  return "<figure><a href=\"" + Escape(rel) + "\"><img src=\"" + e.uri + "\" alt=\"" + Escape(rel) +
+         "\" width=\"" + std::to_string(e.width) + "\" height=\"" + std::to_string(e.height) +
+         "\"></a><figcaption>" + Escape(rel) + " (" + std::to_string(e.full_width) + " &times; " +
+         std::to_string(e.full_height) + " px)</figcaption></figure>\n";
 }
 
 // ---- the folder walk -------------------------------------------------------------------------
@@ -395,8 +404,9 @@ std::string JunitSummary(const fs::path& file) {
     return n;
   };
   const size_t cases = count("<testcase"), failures = count("<failure");
-  return "<p class=\"junit " + std::string(failures ? "fail" : "pass") + "\">junit.xml: " +
-         std::to_string(cases) + " test cases, " + std::to_string(failures) + " failures</p>\n";
+  return "<p class=\"junit " + std::string(failures ? "fail" : "pass") +
+         "\">junit.xml: " + std::to_string(cases) + " test cases, " + std::to_string(failures) +
+         " failures</p>\n";
 }
 
 std::string SectionId(const std::string& rel) {
@@ -405,9 +415,16 @@ std::string SectionId(const std::string& rel) {
   return id;
 }
 
+// A section's heading: its path below the folder, or the folder's own name for the top.
+std::string SectionName(const fs::path& dir, const fs::path& root) {
+  const std::string rel = Rel(dir, root);
+  return rel == "." ? root.filename().string() + " (top)" : rel;
+}
+
 std::string SectionHtml(const Section& s, const fs::path& root, int max_px) {
   const std::string rel = Rel(s.dir, root);
-  std::string out = "<section>\n<h2 id=\"" + SectionId(rel) + "\">" + Escape(rel) + "</h2>\n";
+  std::string out = "<section>\n<h2 id=\"" + SectionId(rel) + "\">" +
+                    Escape(SectionName(s.dir, root)) + "</h2>\n";
   std::set<fs::path> shown;
   for (const auto& md : s.markdown) {
     const auto image = [&](const std::string& target) -> std::string {
@@ -455,7 +472,8 @@ std::string Base64(std::string_view bytes) {
   out.reserve((bytes.size() + 2) / 3 * 4);
   size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const uint32_t v = (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8) | uint8_t(bytes[i + 2]);
+    const uint32_t v =
+        (uint8_t(bytes[i]) << 16) | (uint8_t(bytes[i + 1]) << 8) | uint8_t(bytes[i + 2]);
     for (int k = 18; k >= 0; k -= 6) out += kAlphabet[(v >> k) & 63];
   }
   if (i < bytes.size()) {
@@ -519,7 +537,8 @@ std::string HtmlReport(const fs::path& dir, const HtmlReportOptions& options) {
   if (!logs.empty()) toc += "<li><a href=\"#runs\">Runs</a></li>\n";
   for (const auto& s : sections) {
     const std::string rel = Rel(s.dir, root);
-    toc += "<li><a href=\"#" + SectionId(rel) + "\">" + Escape(rel) + "</a></li>\n";
+    toc += "<li><a href=\"#" + SectionId(rel) + "\">" + Escape(SectionName(s.dir, root)) +
+           "</a></li>\n";
     body += SectionHtml(s, root, options.max_image_px);
   }
   toc += "</ul></nav>\n";

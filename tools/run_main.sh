@@ -47,3 +47,5 @@ $bin registration-quality $logs --suite out/default/thesis_suite.yaml > out/defa
 mv out/default/.registration_quality.md.tmp out/default/registration_quality.md
 $bin terrain-map-quality out/default/experiments/terrain_map/selfsup.yaml out/default/bramble1-1 --suite out/default/thesis_vae_suite.yaml > out/default/.terrain_map_quality.md.tmp
 mv out/default/.terrain_map_quality.md.tmp out/default/terrain_map_quality.md
+# One self-contained page of everything above: every table and figure, the runs' scenario and seed.
+$bin report out/default

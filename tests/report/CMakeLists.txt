@@ -11,3 +11,10 @@ lagr_target_defaults(html_report_test)
 target_link_libraries(html_report_test PRIVATE lagr_report GTest::gtest_main opencv_imgcodecs)
 target_compile_definitions(html_report_test PRIVATE LAGR_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 lagr_gtest(html_report_test LABELS report TIMEOUT 120)
+
+# `lagrsim report` in headless Chromium: every figure decoded, every table present, a
+# screenshot; bad inputs (tests/report/report_cli.sh). Skipped only without chromium.
+add_test(NAME report_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_cli.sh $<TARGET_FILE:lagrsim>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_cli)
+set_tests_properties(report_cli PROPERTIES LABELS "report;cli" TIMEOUT 600 SKIP_RETURN_CODE 77)
