@@ -5,6 +5,9 @@ target_sources(lagrsim PRIVATE registration_quality.cc)
 # Regression suites (issue 13 item 1).
 target_sources(lagrsim PRIVATE regress_commands.cc)
 target_link_libraries(lagrsim PRIVATE lagr_regress)
+# Sweeps: the local pool and Slurm job arrays (issue 13 items 2 and 3).
+target_sources(lagrsim PRIVATE sweep_commands.cc)
+target_link_libraries(lagrsim PRIVATE lagr_sweep)
 target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_pipeline lagr_report lagr_importers
                       opencv_imgcodecs Threads::Threads)
 # `lagrsim train-vae` (tools/vae_commands.h).

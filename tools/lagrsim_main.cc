@@ -32,6 +32,7 @@
 #include "tools/import_commands.h"
 #include "tools/vae_commands.h"
 #include "tools/regress_commands.h"
+#include "tools/sweep_commands.h"
 #include "report/extero_figures.h"
 #include "tools/extero_truth.h"
 #include "report/proprio_figures.h"
@@ -367,7 +368,10 @@ int main(int argc, char** argv) {
   rg->add_option("--out", rg_args.out_dir, "output folder")->required();
   rg->add_option("--threads", rg_args.threads, "runs in parallel (default: all cores)");
 
+  const auto sweeps = lagr::tools::AddSweepCommands(app);
+
   CLI11_PARSE(app, argc, argv);
+  if (const int rc = Guarded([&] { return lagr::tools::DispatchSweep(sweeps); }); rc != -1) return rc;
   if (*train_vae.sub) return Guarded([&] { return lagr::tools::TrainVae(*train_vae.args); });
   if (*rg) return Guarded([&] { return lagr::tools::Regress(rg_args); });
   if (*imp_boreal) return Guarded([&] { return lagr::tools::ImportBorealTc(imp_args); });

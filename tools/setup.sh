@@ -8,6 +8,7 @@ PKGS=(
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libtorch-dev libopenblas0-pthread
   libsndfile1-dev libcli11-dev
   libqhull-dev  # mujoco's CMake config names /usr/include/libqhull_r
+  slurm-wlm munge  # the sweep tests start a one-node Slurm on loopback (docs/sweeps.md)
 )
 missing=()
 for p in "${PKGS[@]}"; do
