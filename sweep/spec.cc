@@ -26,6 +26,7 @@ struct RawOverride {
   YAML::Node value;
   YAML::Mark key_mark, value_mark;
   std::string spec_key;  ///< "grid.trial.speed_mps[1]", "points[0].trial.speed_mps"
+  std::string key_spec_key;  ///< the key's own: "grid.trial.speed_mps"
 };
 
 Diagnostic At(const std::string& file, const YAML::Mark& m, const std::string& key,
@@ -107,7 +108,7 @@ std::vector<std::vector<RawOverride>> ParseGrid(const std::string& file, const Y
     std::vector<RawOverride> axis;
     for (size_t i = 0; i < it->second.size(); ++i)
       axis.push_back({it->first.Scalar(), it->second[i], it->first.Mark(), it->second[i].Mark(),
-                      sk + "[" + std::to_string(i) + "]"});
+                      sk + "[" + std::to_string(i) + "]", sk});
     axes.push_back(axis);
   }
   return axes;
@@ -133,7 +134,7 @@ std::vector<std::vector<RawOverride>> ParsePoints(const std::string& file, const
       const std::string sk = pk + "." + (it->first.IsScalar() ? it->first.Scalar() : "?");
       if (!CheckKey(file, it->first, sk, diags) || SeenKey(seen, file, it->first, sk, diags))
         continue;
-      point.push_back({it->first.Scalar(), it->second, it->first.Mark(), it->second.Mark(), sk});
+      point.push_back({it->first.Scalar(), it->second, it->first.Mark(), it->second.Mark(), sk, sk});
     }
     out.push_back(point);
   }
@@ -222,20 +223,31 @@ bool Below(const std::string& k, const std::string& base) {
 
 // A problem the scenario loader found in a point, placed at the spec's override it comes from: a
 // problem at or below the override's key at its value, one above it (an unknown key on the way)
-// at its key, anything else at the point's first override.
-Diagnostic Place(const std::string& file, const Diagnostic& d,
-                 const std::vector<RawOverride>& ov, const std::string& point_id,
-                 const YAML::Mark& fallback) {
+// at its key, anything else (a check across keys) at the grid or point list, naming the point.
+// Where the grid or the point list starts (problems of a whole combination go there).
+struct Section {
+  std::string key;
+  YAML::Mark mark;
+};
+
+Diagnostic Place(const std::string& file, const Diagnostic& d, const std::vector<RawOverride>& ov,
+                 const std::string& point_id, const Section& section) {
   const std::string what = (d.key.empty() ? "" : d.key + ": ") + d.message;
+  const bool unknown = d.message.rfind("unknown key", 0) == 0;
   for (const auto& o : ov)
-    if (!d.key.empty() && Below(d.key, o.key)) return At(file, o.value_mark, o.spec_key, what);
+    if (!d.key.empty() && Below(d.key, o.key)) {
+      if (unknown && d.key == o.key) return At(file, o.key_mark, o.key_spec_key, what);
+      return At(file, o.value_mark, o.spec_key, what);
+    }
   for (const auto& o : ov)
-    if (!d.key.empty() && Below(o.key, d.key)) return At(file, o.key_mark, o.spec_key, what);
+    if (!d.key.empty() && Below(o.key, d.key)) return At(file, o.key_mark, o.key_spec_key, what);
   std::string combo;
-  for (const auto& o : ov) combo += (combo.empty() ? "" : ", ") + o.key + "=" + FlowText(o.value);
-  const YAML::Mark m = ov.empty() ? fallback : ov.front().value_mark;
-  return At(file, m, ov.empty() ? "" : ov.front().spec_key,
-            "point " + point_id + (combo.empty() ? "" : " (" + combo + ")") + ": " + what);
+  for (const auto& o : ov) {
+    combo += combo.empty() ? " (" : ", ";
+    combo += o.key + "=" + FlowText(o.value);
+  }
+  if (!combo.empty()) combo += ")";
+  return At(file, section.mark, section.key, "point " + point_id + combo + ": " + what);
 }
 
 // A temporary folder for the points' scenario files while they are checked.
@@ -335,7 +347,8 @@ void ResolveBase(const std::string& path, const YAML::Node& root, const SpecFiel
     return;
   }
   diags.push_back(At(path, root["case"]["name"].Mark(), "case.name",
-                     "no case '" + f.case_ref.name + "' in " + suite + " (cases: " + names + ")"));
+                     "no case '" + f.case_ref.name + "' in " + f.case_ref.suite + " (cases: " +
+                         names + ")"));
 }
 
 // The combinations of overrides the spec asks for (one empty combination without grid/points).
@@ -352,7 +365,8 @@ std::vector<std::vector<RawOverride>> Combinations(const std::string& path, cons
 // Builds one point's scenario text; problems go to `diags` at the spec's lines.
 std::string BuildPoint(const std::string& path, const Base& base, const std::vector<RawOverride>& ov,
                        uint64_t seed, const SweepSpec& spec, const std::string& id,
-                       const fs::path& tmp, std::vector<Diagnostic>& diags) {
+                       const Section& section, const fs::path& tmp,
+                       std::vector<Diagnostic>& diags) {
   YAML::Node root = YAML::Load(base.yaml);
   if (spec.no_extero) {
     root["lidar"]["enabled"] = false;
@@ -361,7 +375,7 @@ std::string BuildPoint(const std::string& path, const Base& base, const std::vec
   bool ok = true;
   for (const auto& o : ov)
     if (const std::string err = Apply(root, o.key, o.value); !err.empty()) {
-      diags.push_back(At(path, o.key_mark, o.spec_key, err));
+      diags.push_back(At(path, o.key_mark, o.key_spec_key, err));
       ok = false;
     }
   root["seed"] = seed;
@@ -374,7 +388,7 @@ std::string BuildPoint(const std::string& path, const Base& base, const std::vec
   try {
     scenarios::LoadScenario(file.string());
   } catch (const core::ConfigError& err) {
-    for (const auto& d : err.diagnostics()) diags.push_back(Place(path, d, ov, id, {}));
+    for (const auto& d : err.diagnostics()) diags.push_back(Place(path, d, ov, id, section));
   }
   return text;
 }
@@ -406,6 +420,9 @@ SweepSpec LoadSweepSpec(const std::string& path) {
   const size_t n = combos.size() * spec.seeds.size();
   const int width = std::max<int>(3, static_cast<int>(std::to_string(n - 1).size()));
   const TempDir tmp;
+  const Section section = grid.IsDefined()     ? Section{"grid", grid.Mark()}
+                          : points.IsDefined() ? Section{"points", points.Mark()}
+                                               : Section{"", YAML::Mark::null_mark()};
   std::set<std::string> seen;  // one diagnostic for a bad value shared by many points
   std::vector<Diagnostic> point_diags;
   for (const auto& combo : combos)
@@ -421,7 +438,7 @@ SweepSpec LoadSweepSpec(const std::string& path) {
           spec.keys.push_back(o.key);
       }
       std::vector<Diagnostic> d;
-      p.scenario_yaml = BuildPoint(path, base, combo, seed, spec, p.id, tmp.path(), d);
+      p.scenario_yaml = BuildPoint(path, base, combo, seed, spec, p.id, section, tmp.path(), d);
       for (const auto& x : d)
         if (seen.insert(x.ToString()).second) point_diags.push_back(x);
       std::string metrics;

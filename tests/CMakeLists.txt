@@ -33,6 +33,7 @@ endfunction()
 #   core config scenes sim sensors proprio lidar camera perception figures tools cli docs fuzz
 #   importers (real datasets into TrialLogs)
 #   boundary (dependency rules)  triallog e2e (a TrialLog written and read back)
+#   sweep (sweep specs, the pool and Slurm)  slurm (starts a one-node Slurm on loopback)
 #   scenario (simulates whole thesis locales)  slow (minutes; tools/run_tests.sh skips it
 #   under ASan).
 
@@ -42,7 +43,7 @@ endfunction()
 set(LAGR_MESA_LSAN "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sensors/mesa_lsan.supp")
 
 # Each test folder adds its sources to one test binary per library.
-foreach(dir core scenarios scenes sim sensors triallog importers pipeline regress perception report tools)
+foreach(dir core scenarios scenes sim sensors triallog importers pipeline regress sweep perception report tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,0 +1,6 @@
+name: bad
+scenario: ../../sweep/tiny.yaml
+grid:
+  trial.speed_mps: []
+seeds: [1]
+metrics: [stops]

@@ -1,0 +1,4 @@
+name: bad
+scenario: no_such_scenario.yaml
+seeds: [1]
+metrics: [stops]

@@ -1,0 +1,2 @@
+name: bad
+case: {suite: ../../../scenarios/regression/ci.yaml, name: wood9-9}
