@@ -118,7 +118,8 @@ PointStatus CheckPoint(const Point& p, const std::string& out_dir) {
   const std::string marker = ReadBytes(dir / "done.json", &have_marker);
   const std::string result = ReadBytes(dir / "result.txt", &have_result);
   if (!have_marker) {
-    if (fs::exists(dir / "error.txt", ec)) return {PointState::kFailed, "failed: " + PointError(p, out_dir)};
+    if (fs::exists(dir / "error.txt", ec))
+      return {PointState::kFailed, "failed: " + PointError(p, out_dir)};
     return {PointState::kIncomplete, "killed or half-written (no completion marker)"};
   }
   if (have_result && marker == Marker(p, result)) return {PointState::kDone, ""};
@@ -132,7 +133,8 @@ PointStatus CheckPoint(const Point& p, const std::string& out_dir) {
 
 void RunPoint(const SweepSpec& spec, size_t index, const std::string& out_dir, int threads) {
   if (index >= spec.points.size())
-    throw std::runtime_error("--index " + std::to_string(index) + " is out of range: the sweep has " +
+    throw std::runtime_error("--index " + std::to_string(index) +
+                             " is out of range: the sweep has " +
                              std::to_string(spec.points.size()) + " points");
   const auto t0 = std::chrono::steady_clock::now();
   const Point& p = spec.points[index];

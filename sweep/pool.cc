@@ -22,8 +22,8 @@ namespace {
 // Starts one child; its stdout and stderr go to `log`.
 pid_t Spawn(const Launch& l, size_t index, const std::string& log) {
   const std::string idx = std::to_string(index);
-  std::vector<std::string> args{l.exe, "sweep-point", l.spec_file, "--out", l.out_dir, "--index",
-                                idx};
+  std::vector<std::string> args{l.exe,     "sweep-point", l.spec_file, "--out",
+                                l.out_dir, "--index",     idx};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -64,7 +64,8 @@ PoolResult RunPool(const SweepSpec& spec, const std::vector<size_t>& todo, const
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
       const size_t i = todo[next++];
-      const std::string log = (fs::path(l.out_dir) / "logs" / (spec.points[i].id + ".txt")).string();
+      const std::string log =
+          (fs::path(l.out_dir) / "logs" / (spec.points[i].id + ".txt")).string();
       running[Spawn(l, i, log)] = i;
     }
     int status = 0;
@@ -82,7 +83,8 @@ PoolResult RunPool(const SweepSpec& spec, const std::vector<size_t>& todo, const
       const std::string err = PointError(p, l.out_dir);
       if (!err.empty()) why += ": " + err;
       failed.push_back({i, why});
-      if (verbose) std::fprintf(stderr, "\nsweep: point %s failed: %s\n", p.id.c_str(), why.c_str());
+      if (verbose)
+        std::fprintf(stderr, "\nsweep: point %s failed: %s\n", p.id.c_str(), why.c_str());
     }
     if (verbose) prog.Update(static_cast<double>(finished), static_cast<double>(todo.size()));
   }

@@ -46,7 +46,9 @@ std::string Submit(const std::string& script) {
   std::string out;
   const int rc = Run("sbatch --parsable " + Quote(script), out);
   while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  if (rc != 0) throw std::runtime_error("sbatch " + script + " failed (exit " + std::to_string(rc) + "): " + out);
+  if (rc != 0)
+    throw std::runtime_error("sbatch " + script + " failed (exit " + std::to_string(rc) +
+                             "): " + out);
   const size_t nl = out.rfind('\n');
   std::string id = nl == std::string::npos ? out : out.substr(nl + 1);
   id = id.substr(0, id.find(';'));

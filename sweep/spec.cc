@@ -25,7 +25,7 @@ struct RawOverride {
   std::string key;
   YAML::Node value;
   YAML::Mark key_mark, value_mark;
-  std::string spec_key;  ///< "grid.trial.speed_mps[1]", "points[0].trial.speed_mps"
+  std::string spec_key;      ///< "grid.trial.speed_mps[1]", "points[0].trial.speed_mps"
   std::string key_spec_key;  ///< the key's own: "grid.trial.speed_mps"
 };
 
@@ -134,7 +134,8 @@ std::vector<std::vector<RawOverride>> ParsePoints(const std::string& file, const
       const std::string sk = pk + "." + (it->first.IsScalar() ? it->first.Scalar() : "?");
       if (!CheckKey(file, it->first, sk, diags) || SeenKey(seen, file, it->first, sk, diags))
         continue;
-      point.push_back({it->first.Scalar(), it->second, it->first.Mark(), it->second.Mark(), sk, sk});
+      point.push_back(
+          {it->first.Scalar(), it->second, it->first.Mark(), it->second.Mark(), sk, sk});
     }
     out.push_back(point);
   }
@@ -271,7 +272,7 @@ class TempDir {
 
 // What a point is built from.
 struct Base {
-  std::string yaml;       ///< the base scenario, every field, its suite an absolute path
+  std::string yaml;         ///< the base scenario, every field, its suite an absolute path
   std::string suite_bytes;  ///< its sensor suite file (for the points' hash)
 };
 
@@ -323,8 +324,9 @@ void ResolveBase(const std::string& path, const YAML::Node& root, const SpecFiel
   }
   const std::string suite = perception::ResolveRelative(dir, f.case_ref.suite);
   if (!perception::PathExists(suite)) {
-    diags.push_back(At(path, root["case"]["suite"].Mark(), "case.suite",
-                       "regression suite '" + f.case_ref.suite + "' not found relative to the spec"));
+    diags.push_back(
+        At(path, root["case"]["suite"].Mark(), "case.suite",
+           "regression suite '" + f.case_ref.suite + "' not found relative to the spec"));
     return;
   }
   const regress::RegressionSuite rs = regress::LoadRegressionSuite(suite);
@@ -346,9 +348,9 @@ void ResolveBase(const std::string& path, const YAML::Node& root, const SpecFiel
           spec.metrics.push_back(e.metric);
     return;
   }
-  diags.push_back(At(path, root["case"]["name"].Mark(), "case.name",
-                     "no case '" + f.case_ref.name + "' in " + f.case_ref.suite + " (cases: " +
-                         names + ")"));
+  diags.push_back(
+      At(path, root["case"]["name"].Mark(), "case.name",
+         "no case '" + f.case_ref.name + "' in " + f.case_ref.suite + " (cases: " + names + ")"));
 }
 
 // The combinations of overrides the spec asks for (one empty combination without grid/points).
@@ -363,10 +365,10 @@ std::vector<std::vector<RawOverride>> Combinations(const std::string& path, cons
 }
 
 // Builds one point's scenario text; problems go to `diags` at the spec's lines.
-std::string BuildPoint(const std::string& path, const Base& base, const std::vector<RawOverride>& ov,
-                       uint64_t seed, const SweepSpec& spec, const std::string& id,
-                       const Section& section, const fs::path& tmp,
-                       std::vector<Diagnostic>& diags) {
+std::string BuildPoint(const std::string& path, const Base& base,
+                       const std::vector<RawOverride>& ov, uint64_t seed, const SweepSpec& spec,
+                       const std::string& id, const Section& section, bool check,
+                       const fs::path& tmp, std::vector<Diagnostic>& diags) {
   YAML::Node root = YAML::Load(base.yaml);
   if (spec.no_extero) {
     root["lidar"]["enabled"] = false;
@@ -382,7 +384,7 @@ std::string BuildPoint(const std::string& path, const Base& base, const std::vec
   YAML::Emitter e;
   e << root;
   const std::string text = std::string(e.c_str()) + "\n";
-  if (!ok) return text;
+  if (!ok || !check) return text;
   const fs::path file = tmp / (id + ".yaml");
   std::ofstream(file) << text;
   try {
@@ -395,7 +397,7 @@ std::string BuildPoint(const std::string& path, const Base& base, const std::vec
 
 }  // namespace
 
-SweepSpec LoadSweepSpec(const std::string& path) {
+SweepSpec LoadSweepSpec(const std::string& path, std::optional<size_t> only) {
   YAML::Node root = core::LoadYamlFile(path);
   YAML::Node grid, points;
   if (root.IsMap()) {
@@ -438,14 +440,16 @@ SweepSpec LoadSweepSpec(const std::string& path) {
           spec.keys.push_back(o.key);
       }
       std::vector<Diagnostic> d;
-      p.scenario_yaml = BuildPoint(path, base, combo, seed, spec, p.id, section, tmp.path(), d);
+      const bool check = !only || *only == spec.points.size();
+      p.scenario_yaml =
+          BuildPoint(path, base, combo, seed, spec, p.id, section, check, tmp.path(), d);
       for (const auto& x : d)
         if (seen.insert(x.ToString()).second) point_diags.push_back(x);
       std::string metrics;
       for (const auto& m : spec.metrics) metrics += m + "\n";
-      p.hash = Hex(core::HashName(p.scenario_yaml + "\n--suite--\n" + base.suite_bytes +
-                                  "\n--metrics--\n" + metrics +
-                                  (spec.keep_logs ? "keep_logs\n" : "")));
+      p.hash =
+          Hex(core::HashName(p.scenario_yaml + "\n--suite--\n" + base.suite_bytes +
+                             "\n--metrics--\n" + metrics + (spec.keep_logs ? "keep_logs\n" : "")));
       spec.points.push_back(p);
     }
   if (!point_diags.empty()) throw core::ConfigError(core::SortedByPosition(point_diags));

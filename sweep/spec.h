@@ -17,6 +17,7 @@
 //
 // Instead of `grid`, `points` lists the combinations: `points: [{trial.speed_mps: 0.3}, ...]`.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,8 +104,8 @@ struct Point {
 
 struct SweepSpec {
   std::string name;
-  std::string file;          ///< the spec file
-  std::string base_file;     ///< the base scenario file (resolved)
+  std::string file;               ///< the spec file
+  std::string base_file;          ///< the base scenario file (resolved)
   std::vector<std::string> keys;  ///< every override key, in first-appearance order
   std::vector<std::string> metrics;
   std::vector<uint64_t> seeds;
@@ -115,6 +116,8 @@ struct SweepSpec {
 
 /// Loads a sweep spec and builds every point's scenario; throws core::ConfigError listing every
 /// problem (of the spec, or of a point's scenario at the spec's line of the offending override).
-SweepSpec LoadSweepSpec(const std::string& path);
+/// With `only`, only that point's scenario is run through the scenario loader (a point's process:
+/// the command that started it checked them all).
+SweepSpec LoadSweepSpec(const std::string& path, std::optional<size_t> only = std::nullopt);
 
 }  // namespace lagr::sweep

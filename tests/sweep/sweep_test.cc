@@ -47,9 +47,9 @@ std::string Read(const fs::path& p) {
 }
 
 TEST_F(SweepTest, GridExpandsFirstKeySlowestSeedsInnermost) {
-  const SweepSpec s = LoadSweepSpec(Spec(
-      "grid:\n  trial.speed_mps: [0.4, 0.6]\n  vehicle.mounts[2].pos_m: [[0.3, 0, 0.4]]\n"
-      "seeds: [7, 8]\nmetrics: [stops, duration_s]\n"));
+  const SweepSpec s = LoadSweepSpec(
+      Spec("grid:\n  trial.speed_mps: [0.4, 0.6]\n  vehicle.mounts[2].pos_m: [[0.3, 0, 0.4]]\n"
+           "seeds: [7, 8]\nmetrics: [stops, duration_s]\n"));
   ASSERT_EQ(s.points.size(), 4u);
   EXPECT_EQ(s.keys, (std::vector<std::string>{"trial.speed_mps", "vehicle.mounts[2].pos_m"}));
   EXPECT_EQ(s.points[0].id, "p000");
@@ -91,7 +91,8 @@ TEST_F(SweepTest, ABadValueSharedByPointsIsReportedOnce) {
 }
 
 TEST_F(SweepTest, PointStatesAfterARealRun) {
-  const SweepSpec s = LoadSweepSpec(Spec("seeds: [3]\nmetrics: [stops, end_reason]\nkeep_logs: false\n"));
+  const SweepSpec s =
+      LoadSweepSpec(Spec("seeds: [3]\nmetrics: [stops, end_reason]\nkeep_logs: false\n"));
   const std::string out = (dir_ / "out").string();
   const Point& p = s.points[0];
   EXPECT_EQ(CheckPoint(p, out).state, PointState::kNew);
