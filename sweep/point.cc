@@ -87,8 +87,8 @@ std::string ResultText(const SweepSpec& spec, const std::map<std::string, regres
 }
 
 // Simulates and measures the point whose scenario.yaml is in `dir`.
-std::string SimulateAndMeasure(const SweepSpec& spec, const Point& p, const fs::path& dir,
-                               int threads, bool kill_half_way) {
+std::string SimulateAndMeasure(const SweepSpec& spec, const fs::path& dir, int threads,
+                               bool kill_half_way) {
   scenarios::SuiteSpec suite;
   const scenarios::Scenario sc = scenarios::LoadScenario((dir / "scenario.yaml").string(), &suite);
   const fs::path log = dir / "log";
@@ -100,7 +100,6 @@ std::string SimulateAndMeasure(const SweepSpec& spec, const Point& p, const fs::
   const auto measured =
       regress::MeasureLog(log.string(), spec.metrics, regress::SimFacts{r.summary.final_drive_m});
   if (!spec.keep_logs) fs::remove_all(log);
-  (void)p;
   return ResultText(spec, measured);
 }
 
@@ -147,7 +146,7 @@ void RunPoint(const SweepSpec& spec, size_t index, const std::string& out_dir, i
     core::WriteFileAtomic(dir / "scenario.yaml", p.scenario_yaml);
     if (fault == "fail")
       throw std::runtime_error("fault injected (LAGRSIM_SWEEP_FAULT fail:" + p.id + ")");
-    const std::string result = SimulateAndMeasure(spec, p, dir, threads, fault == "kill");
+    const std::string result = SimulateAndMeasure(spec, dir, threads, fault == "kill");
     core::WriteFileAtomic(dir / "result.txt", result);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

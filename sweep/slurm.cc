@@ -35,10 +35,9 @@ int Run(const std::string& cmd, std::string& out) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-std::string Header(const SweepSpec& spec, const SlurmOptions& o, const std::string& job) {
+std::string Header(const SlurmOptions& o, const std::string& job) {
   std::string s = "#!/bin/bash\n#SBATCH --job-name=" + job + "\n";
   if (!o.partition.empty()) s += "#SBATCH --partition=" + o.partition + "\n";
-  (void)spec;
   return s;
 }
 
@@ -119,7 +118,7 @@ std::string ArrayRanges(const std::vector<size_t>& v) {
 std::string ArrayScript(const SweepSpec& spec, const std::vector<size_t>& todo, const Launch& l,
                         const SlurmOptions& o) {
   const std::string logs = (fs::path(l.out_dir) / "slurm" / "task_%a.out").string();
-  return Header(spec, o, "lagrsim-sweep-" + spec.name) + "#SBATCH --array=" + ArrayRanges(todo) +
+  return Header(o, "lagrsim-sweep-" + spec.name) + "#SBATCH --array=" + ArrayRanges(todo) +
          "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output=" + logs +
          "\n# One sweep point per array task (docs/sweeps.md).\nexec " + Quote(l.exe) +
          " sweep-point " + Quote(l.spec_file) + " --out " + Quote(l.out_dir) +
@@ -129,7 +128,7 @@ std::string ArrayScript(const SweepSpec& spec, const std::vector<size_t>& todo, 
 std::string MergeScript(const SweepSpec& spec, const Launch& l, const SlurmOptions& o,
                         const std::string& array_job) {
   const std::string log = (fs::path(l.out_dir) / "slurm" / "merge.out").string();
-  return Header(spec, o, "lagrsim-sweep-" + spec.name + "-merge") +
+  return Header(o, "lagrsim-sweep-" + spec.name + "-merge") +
          "#SBATCH --dependency=afterok:" + array_job +
          "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output=" + log +
          "\n# Merges the points into results.csv and results.md once every task succeeded.\nexec " +

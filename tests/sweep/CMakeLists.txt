@@ -14,6 +14,10 @@ foreach(mode bad pool faults slurm)
   add_test(NAME sweep_cli_${mode}
            COMMAND bash ${sweep_cli} $<TARGET_FILE:lagrsim> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_${mode} ${mode})
-  set_tests_properties(sweep_cli_${mode} PROPERTIES LABELS "sweep;cli" TIMEOUT 900)
+  set_tests_properties(sweep_cli_${mode} PROPERTIES LABELS "sweep;cli;slow" TIMEOUT 900)
 endforeach()
-set_tests_properties(sweep_cli_slurm PROPERTIES LABELS "sweep;cli;slurm" RUN_SERIAL TRUE)
+# bad runs no point: fast, also under ASan. pool, faults and slurm run 30-50 point processes each
+# (1-2.5 min on the release build, in its default run; `slow` keeps them out of the ASan pass,
+# where every process loads libtorch for seconds).
+set_tests_properties(sweep_cli_bad PROPERTIES LABELS "sweep;cli")
+set_tests_properties(sweep_cli_slurm PROPERTIES LABELS "sweep;cli;slurm;slow" RUN_SERIAL TRUE)
