@@ -395,6 +395,42 @@ std::string BuildPoint(const std::string& path, const Base& base,
   return text;
 }
 
+// Every combination x seed as a point of `spec`, its scenario built (and checked, all or `only`).
+void MakePoints(const std::string& path, const std::vector<std::vector<RawOverride>>& combos,
+                const Section& section, std::optional<size_t> only, SweepSpec& spec,
+                std::vector<Diagnostic>& diags) {
+  const Base base = LoadBase(spec.base_file);
+  const size_t n = combos.size() * spec.seeds.size();
+  const int width = std::max<int>(3, static_cast<int>(std::to_string(n - 1).size()));
+  const TempDir tmp;
+  std::string metrics;
+  for (const auto& m : spec.metrics) metrics += m + "\n";
+  std::set<std::string> seen;  // one diagnostic for a bad value shared by many points
+  for (const auto& combo : combos)
+    for (uint64_t seed : spec.seeds) {
+      Point p;
+      char id[32];
+      std::snprintf(id, sizeof id, "p%0*zu", width, spec.points.size());
+      p.id = id;
+      p.seed = seed;
+      for (const auto& o : combo) {
+        p.overrides.push_back({o.key, FlowText(o.value)});
+        if (std::find(spec.keys.begin(), spec.keys.end(), o.key) == spec.keys.end())
+          spec.keys.push_back(o.key);
+      }
+      std::vector<Diagnostic> d;
+      const bool check = !only || *only == spec.points.size();
+      p.scenario_yaml =
+          BuildPoint(path, base, combo, seed, spec, p.id, section, check, tmp.path(), d);
+      for (const auto& x : d)
+        if (seen.insert(x.ToString()).second) diags.push_back(x);
+      p.hash =
+          Hex(core::HashName(p.scenario_yaml + "\n--suite--\n" + base.suite_bytes +
+                             "\n--metrics--\n" + metrics + (spec.keep_logs ? "keep_logs\n" : "")));
+      spec.points.push_back(p);
+    }
+}
+
 }  // namespace
 
 SweepSpec LoadSweepSpec(const std::string& path, std::optional<size_t> only) {
@@ -418,40 +454,11 @@ SweepSpec LoadSweepSpec(const std::string& path, std::optional<size_t> only) {
   spec.keep_logs = f.keep_logs;
   if (diags.empty()) ResolveBase(path, root, f, spec, diags);
   if (!diags.empty()) throw core::ConfigError(core::SortedByPosition(diags));
-  const Base base = LoadBase(spec.base_file);
-  const size_t n = combos.size() * spec.seeds.size();
-  const int width = std::max<int>(3, static_cast<int>(std::to_string(n - 1).size()));
-  const TempDir tmp;
   const Section section = grid.IsDefined()     ? Section{"grid", grid.Mark()}
                           : points.IsDefined() ? Section{"points", points.Mark()}
                                                : Section{"", YAML::Mark::null_mark()};
-  std::set<std::string> seen;  // one diagnostic for a bad value shared by many points
   std::vector<Diagnostic> point_diags;
-  for (const auto& combo : combos)
-    for (uint64_t seed : spec.seeds) {
-      Point p;
-      char id[32];
-      std::snprintf(id, sizeof id, "p%0*zu", width, spec.points.size());
-      p.id = id;
-      p.seed = seed;
-      for (const auto& o : combo) {
-        p.overrides.push_back({o.key, FlowText(o.value)});
-        if (std::find(spec.keys.begin(), spec.keys.end(), o.key) == spec.keys.end())
-          spec.keys.push_back(o.key);
-      }
-      std::vector<Diagnostic> d;
-      const bool check = !only || *only == spec.points.size();
-      p.scenario_yaml =
-          BuildPoint(path, base, combo, seed, spec, p.id, section, check, tmp.path(), d);
-      for (const auto& x : d)
-        if (seen.insert(x.ToString()).second) point_diags.push_back(x);
-      std::string metrics;
-      for (const auto& m : spec.metrics) metrics += m + "\n";
-      p.hash =
-          Hex(core::HashName(p.scenario_yaml + "\n--suite--\n" + base.suite_bytes +
-                             "\n--metrics--\n" + metrics + (spec.keep_logs ? "keep_logs\n" : "")));
-      spec.points.push_back(p);
-    }
+  MakePoints(path, combos, section, only, spec, point_diags);
   if (!point_diags.empty()) throw core::ConfigError(core::SortedByPosition(point_diags));
   return spec;
 }
