@@ -99,7 +99,9 @@ $want"
       exit 0
     fi
     [ "$(id -u)" -eq 0 ] || { echo "SKIP: starting munged and slurmd needs root"; exit 0; }
-    trap 'slurm_stop' EXIT
+    # Every daemon started is stopped, and its folder removed, however the test ends.
+    trap 'slurm_stop; rm -rf "$work/cluster"' EXIT
+    trap 'exit 1' INT TERM
     slurm_start "$work/cluster" || fail "could not start Slurm"
     run_pool "$work/pool" 2 || fail "pool: $(cat "$work/pool.err")"
     "$bin" sweep "$spec" --out "$work/dry" --slurm --dry-run > "$work/dry.out" || fail "dry run"
