@@ -32,6 +32,7 @@
 #include "tools/import_commands.h"
 #include "tools/vae_commands.h"
 #include "tools/regress_commands.h"
+#include "tools/sweep_commands.h"
 #include "report/extero_figures.h"
 #include "report/html_report.h"
 #include "tools/extero_truth.h"
@@ -388,8 +389,11 @@ int main(int argc, char** argv) {
   report->add_option("--title", report_title, "the page's title (default: lagrsim report: <folder>)");
   report->add_option("--max-image-px", report_px, "wider figures are scaled down to this width (the full file is linked)");
 
+  const auto sweeps = lagr::tools::AddSweepCommands(app);
+
   CLI11_PARSE(app, argc, argv);
   if (*report) return Report(report_dir, report_out, report_title, report_px);
+  if (const int rc = Guarded([&] { return lagr::tools::DispatchSweep(sweeps); }); rc != -1) return rc;
   if (*train_vae.sub) return Guarded([&] { return lagr::tools::TrainVae(*train_vae.args); });
   if (*rg) return Guarded([&] { return lagr::tools::Regress(rg_args); });
   if (*imp_boreal) return Guarded([&] { return lagr::tools::ImportBorealTc(imp_args); });

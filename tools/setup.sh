@@ -9,6 +9,7 @@ PKGS=(
   libsndfile1-dev libcli11-dev
   chromium  # the HTML report's test renders the page headless (tests/report/report_cli.sh)
   libqhull-dev  # mujoco's CMake config names /usr/include/libqhull_r
+  slurm-wlm munge  # the sweep tests start a one-node Slurm on loopback (docs/sweeps.md)
 )
 missing=()
 for p in "${PKGS[@]}"; do
