@@ -12,6 +12,7 @@
 #include "core/format.h"
 #include "core/parallel.h"
 #include "pipeline/simulate.h"
+#include "regress/experiment_metrics.h"
 #include "scenarios/scenario.h"
 #include "scenarios/suite.h"
 #include "triallog/trial_log.h"
@@ -34,7 +35,7 @@ std::vector<Run> PlanRuns(const std::vector<RegressionSuite>& suites) {
   std::vector<core::Diagnostic> bad;
   for (const auto& s : suites)
     for (const auto& c : s.cases) {
-      if (!c.log.empty()) {
+      if (!c.log.empty() || !c.experiment.empty()) {
         runs.push_back(Run{&s, &c, 0, {}, {}});
         continue;
       }
@@ -65,14 +66,18 @@ std::vector<std::string> Metrics(const Case& c) {
   return m;
 }
 
-// Simulates (scenario cases) or reads (log cases) one run and checks its bounds.
-std::vector<Check> DoRun(Run& run, const std::string& out_dir) {
+// Simulates (scenario cases) or reads (log cases) one run, or runs an experiment case (its
+// locales simulated into out_dir/cache/ when they are scenarios), and checks its bounds.
+std::vector<Check> DoRun(Run& run, const std::string& out_dir, int threads) {
   std::string dir = run.c->log;
   std::optional<SimFacts> sim;
   std::map<std::string, Measured> measured;
   std::string error;
   try {
-    if (dir.empty()) {
+    if (!run.c->experiment.empty()) {
+      measured = MeasureExperiment(run.c->experiment, Metrics(*run.c),
+                                   (fs::path(out_dir) / "cache").string(), threads);
+    } else if (dir.empty()) {
       dir = (fs::path(out_dir) / "runs" / run.suite->name / run.c->name /
              ("seed_" + std::to_string(run.seed)))
                 .string();
@@ -84,7 +89,7 @@ std::vector<Check> DoRun(Run& run, const std::string& out_dir) {
     } else {
       run.seed = triallog::ReadTrialLog(dir).seed;
     }
-    measured = MeasureLog(dir, Metrics(*run.c), sim);
+    if (run.c->experiment.empty()) measured = MeasureLog(dir, Metrics(*run.c), sim);
   } catch (const std::exception& e) {
     error = e.what();
   }
@@ -168,8 +173,7 @@ RegressResult RunSuites(const std::vector<RegressionSuite>& suites, const std::s
   std::vector<std::vector<Check>> per_run(runs.size());
   std::mutex io;
   int done = 0;
-  core::ParallelFor(static_cast<int64_t>(runs.size()), threads, [&](int64_t i, int) {
-    per_run[i] = DoRun(runs[i], out_dir);
+  auto report = [&](size_t i) {
     if (!verbose) return;
     int fails = 0;
     for (const auto& c : per_run[i]) fails += !c.pass;
@@ -178,7 +182,24 @@ RegressResult RunSuites(const std::vector<RegressionSuite>& suites, const std::s
                  runs[i].suite->name.c_str(), runs[i].c->name.c_str(),
                  static_cast<unsigned long long>(runs[i].seed),
                  fails ? (std::to_string(fails) + " failed").c_str() : "ok");
+  };
+  // Trials one per worker; then each experiment case alone with every worker (the selection
+  // and the experiments spread their own work).
+  std::vector<size_t> trials, experiments;
+  for (size_t i = 0; i < runs.size(); ++i)
+    (runs[i].c->experiment.empty() ? trials : experiments).push_back(i);
+  core::ParallelFor(static_cast<int64_t>(trials.size()), threads, [&](int64_t k, int) {
+    per_run[trials[k]] = DoRun(runs[trials[k]], out_dir, 1);
+    report(trials[k]);
   });
+  for (size_t i : experiments) {
+    if (verbose)
+      std::fprintf(stderr, "[regress] %s/%s: running the experiment suite %s\n",
+                   runs[i].suite->name.c_str(), runs[i].c->name.c_str(),
+                   runs[i].c->experiment.c_str());
+    per_run[i] = DoRun(runs[i], out_dir, threads);
+    report(i);
+  }
   RegressResult r;
   for (auto& v : per_run) r.checks.insert(r.checks.end(), v.begin(), v.end());
   return r;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/format.h"
+#include "regress/experiment_metrics.h"
 #include "triallog/terrain_class.h"
 
 namespace lagr::regress {
@@ -38,23 +39,37 @@ bool SignalMetric(const std::string& m) {
 }  // namespace
 
 bool KnownMetric(const std::string& metric) {
+  if (IsExperimentMetric(metric)) return true;
   for (const char* m : kPlainMetrics)
     if (metric == m) return true;
   if (StartsWith(metric, "labelled.")) return triallog::ParseClass(metric.substr(9)).has_value();
   return SignalMetric(metric);
 }
 
-bool TextMetric(const std::string& metric) { return metric == "end_reason"; }
+bool TextMetric(const std::string& metric) {
+  return metric == "end_reason" || TextExperimentMetric(metric);
+}
+
+bool LogMetric(const std::string& metric) {
+  return KnownMetric(metric) && !IsExperimentMetric(metric);
+}
 
 std::string MetricNamesHelp() {
   std::string s;
   for (const char* m : kPlainMetrics) s += std::string(m) + ", ";
   return s +
          "labelled.<class>, signal.<name>.rms, signal.<name>.clip_fraction, "
-         "signal.<name>.peak";
+         "signal.<name>.peak; experiment cases: " +
+         ExperimentMetricNamesHelp();
 }
 
 std::string UnknownMetricMessage(const std::string& metric) {
+  if (StartsWith(metric, "proprio.recall."))
+    return "unknown class '" + metric.substr(15) + "' in '" + metric +
+           "' (expected one of: " + triallog::AllClassNames() + ")";
+  if (StartsWith(metric, "proprio.recall."))
+    return "unknown class '" + metric.substr(15) + "' in '" + metric +
+           "' (expected one of: " + triallog::AllClassNames() + ")";
   if (StartsWith(metric, "labelled."))
     return "unknown class '" + metric.substr(9) + "' in '" + metric +
            "' (expected one of: " + triallog::AllClassNames() + ")";
@@ -105,6 +120,7 @@ RegressionSuite LoadRegressionSuite(const std::string& path) {
   for (auto& c : s.cases) {
     c.scenario = perception::ResolveRelative(s.base_dir, c.scenario);
     c.log = perception::ResolveRelative(s.base_dir, c.log);
+    c.experiment = perception::ResolveRelative(s.base_dir, c.experiment);
   }
   return s;
 }

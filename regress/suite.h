@@ -27,6 +27,9 @@ namespace lagr::regress {
 /// value is text (end_reason) rather than a number.
 bool KnownMetric(const std::string& metric);
 bool TextMetric(const std::string& metric);
+/// Whether `metric` is measured on a TrialLog (scenario and log cases) rather than on an
+/// experiment (experiment cases, regress/experiment_metrics.h).
+bool LogMetric(const std::string& metric);
 /// The metric names and patterns, for messages and docs.
 std::string MetricNamesHelp();
 /// Why `metric` is not known: an unknown class of labelled.<class>, else the list of names.
@@ -71,11 +74,13 @@ struct Expectation {
   static bool IsNumber(const std::string& s);
 };
 
-/// One case: a scenario (simulated per seed) or a log (measured as it is), and its bounds.
+/// One case: a scenario (simulated per seed), a log (measured as it is) or an experiment suite
+/// (its selection, proprio experiment and registration run and measured), and its bounds.
 struct Case {
   std::string name;
-  std::string scenario;  ///< scenario file (relative to the suite file); exclusive with log
-  std::string log;       ///< existing TrialLog directory (relative to the suite file)
+  std::string scenario;    ///< scenario file (relative to the suite file)
+  std::string log;         ///< existing TrialLog directory (relative to the suite file)
+  std::string experiment;  ///< experiment suite file (relative to the suite file)
   bool no_extero = false;
   std::vector<uint64_t> seeds;
   std::vector<Expectation> expect;
@@ -84,13 +89,20 @@ struct Case {
     v.Field("name", name, {"case name (letters, digits, . _ -)", "", {}, true});
     v.Field("scenario", scenario, {"scenario file to simulate (relative to the suite file)"});
     v.Field("log", log, {"existing TrialLog directory (relative to the suite file)"});
+    v.Field("experiment", experiment,
+            {"experiment suite file whose selection, proprio experiment and registration are run "
+             "and measured (relative to the suite file)"});
     v.Field("no_extero", no_extero, {"simulate without lidar and cameras"});
     v.Field("seeds", seeds, {"seeds to simulate the scenario with (explicit list)"});
     v.Field("expect", expect, {"bounds on metrics", "", {}, true});
-    v.Require(scenario.empty() != log.empty(), "scenario",
-              "give exactly one of 'scenario' (simulate) and 'log' (an existing TrialLog)");
+    v.Require(scenario.empty() + log.empty() + experiment.empty() == 2, "scenario",
+              "give exactly one of 'scenario' (simulate), 'log' (an existing TrialLog) and "
+              "'experiment' (an experiment suite)");
     v.Require(log.empty() || !v.Given("seeds"), "seeds",
               "a log case is measured as it is; its seed is the log's (drop 'seeds')");
+    v.Require(experiment.empty() || !v.Given("seeds"), "seeds",
+              "an experiment case runs its suite's locales with their own seeds (drop 'seeds')");
+    CheckMetricKinds(v);
     v.Require(!v.Given("seeds") || !seeds.empty(), "seeds", "must list at least one seed");
     v.Require(DistinctSeeds(seeds), "seeds", "lists a seed twice");
     v.Require(scenario.empty() || v.Given("seeds"), "seeds",
@@ -102,6 +114,23 @@ struct Case {
   }
   static bool ValidName(const std::string& s);
   static bool DistinctSeeds(const std::vector<uint64_t>& seeds);
+
+ private:
+  // Log metrics on scenario and log cases, experiment metrics on experiment cases.
+  template <class V>
+  void CheckMetricKinds(V& v) {
+    for (size_t i = 0; i < expect.size(); ++i) {
+      const std::string& m = expect[i].metric;
+      if (!KnownMetric(m)) continue;
+      const std::string key = "expect[" + std::to_string(i) + "].metric";
+      if (experiment.empty())
+        v.Require(LogMetric(m), key.c_str(),
+                  "'" + m + "' is an experiment result: bound it in a case with 'experiment:'");
+      else
+        v.Require(!LogMetric(m), key.c_str(),
+                  "'" + m + "' is measured on a TrialLog: bound it in a scenario or log case");
+    }
+  }
 };
 
 struct RegressionSuite {
@@ -122,11 +151,35 @@ struct RegressionSuite {
  private:
   template <class V>
   void CheckCases(V& v);
+  template <class V>
+  void CheckRegistrationLocales(V& v, size_t i, const std::string& suite_file);
 };
 
 /// Loads and validates a suite; throws core::ConfigError listing every problem. Scenario and
 /// log paths are resolved against the file's folder and must exist.
 RegressionSuite LoadRegressionSuite(const std::string& path);
+
+// registration.quality.<locale> must name a locale of the experiment suite (which must load).
+template <class V>
+void RegressionSuite::CheckRegistrationLocales(V& v, size_t i, const std::string& suite_file) {
+  const perception::ExperimentSuite es = perception::LoadExperimentSuite(suite_file);
+  const auto& expect = cases[i].expect;
+  for (size_t k = 0; k < expect.size(); ++k) {
+    const std::string& m = expect[k].metric;
+    if (m.rfind("registration.quality.", 0) != 0) continue;
+    const std::string name = m.substr(21);
+    bool found = false;
+    std::string names;
+    for (const auto& l : es.locales) {
+      found = found || l.name == name;
+      names += (names.empty() ? "" : ", ") + l.name;
+    }
+    const std::string key =
+        "cases[" + std::to_string(i) + "].expect[" + std::to_string(k) + "].metric";
+    v.Require(found, key.c_str(),
+              "no locale '" + name + "' in the experiment suite (its locales: " + names + ")");
+  }
+}
 
 template <class V>
 void RegressionSuite::CheckCases(V& v) {
@@ -139,13 +192,18 @@ void RegressionSuite::CheckCases(V& v) {
         break;
       }
     if (base_dir.empty()) continue;
-    const bool is_log = c.scenario.empty();
-    const std::string p = is_log ? c.log : c.scenario;
+    const char* field = !c.scenario.empty() ? "scenario" : !c.log.empty() ? "log" : "experiment";
+    const std::string p = !c.scenario.empty() ? c.scenario : !c.log.empty() ? c.log : c.experiment;
     if (p.empty()) continue;
-    const std::string key = "cases[" + std::to_string(i) + "]." + (is_log ? "log" : "scenario");
+    const std::string key = "cases[" + std::to_string(i) + "]." + field;
+    const std::string what = c.scenario.empty() && c.log.empty() ? "experiment suite file '"
+                             : c.scenario.empty()                ? "TrialLog directory '"
+                                                                 : "scenario file '";
     v.Require(perception::PathExists(perception::ResolveRelative(base_dir, p)), key.c_str(),
-              std::string(is_log ? "TrialLog directory '" : "scenario file '") + p +
-                  "' not found relative to the suite file's folder");
+              what + p + "' not found relative to the suite file's folder");
+    const bool only_experiment = c.scenario.empty() && c.log.empty();
+    if (only_experiment && perception::PathExists(perception::ResolveRelative(base_dir, p)))
+      CheckRegistrationLocales(v, i, perception::ResolveRelative(base_dir, p));
   }
 }
 

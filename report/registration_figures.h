@@ -1,7 +1,7 @@
 #pragma once
 // Figures of the registration (perception/registration.h; thesis Figs.
 // 4.8-4.10) and the vision experiments' prediction overlays. Reads the TrialLog only (the
-// quality check against truth/ is tools/registration_quality.h).
+// quality check against truth/ is regress/registration_quality.h).
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>

@@ -1,7 +1,5 @@
 add_executable(lagrsim lagrsim_main.cc experiment_commands.cc extero_truth.cc import_commands.cc)
 lagr_target_defaults(lagrsim)
-# Registration quality against truth/ (issue 11 item 2).
-target_sources(lagrsim PRIVATE registration_quality.cc)
 # Regression suites (issue 13 item 1).
 target_sources(lagrsim PRIVATE regress_commands.cc)
 target_link_libraries(lagrsim PRIVATE lagr_regress)

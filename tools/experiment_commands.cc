@@ -19,7 +19,7 @@
 #include "report/registration_figures.h"
 #include "report/terrain_map_io.h"
 #include "report/vision_report.h"
-#include "tools/registration_quality.h"
+#include "regress/registration_quality.h"
 
 namespace lagr::tools {
 
@@ -223,12 +223,12 @@ int RegistrationQualityCommand(const RegistrationArgs& a) {
   if (a.logs.empty()) throw std::runtime_error("registration-quality: give TrialLog folders");
   if (!a.out.empty() && !fs::is_directory(a.out))
     throw std::runtime_error(a.out + ": the figures folder does not exist");
-  std::vector<RegistrationQuality> qs;
+  std::vector<regress::RegistrationQuality> qs;
   core::Progress prog("registration-quality", "logs");
   for (size_t i = 0; i < a.logs.size(); ++i) {
     const auto l = perception::LoadVisionLocale(LogName(a.logs[i]), "", a.logs[i], s.vision,
                                                 s.window_s, s.overlap, nullptr, a.threads);
-    qs.push_back(MeasureRegistration(l));
+    qs.push_back(regress::MeasureRegistration(l));
     if (!a.out.empty()) {
       const int slot = std::clamp(a.stop, 0, static_cast<int>(l.stops.size()) - 1);
       report::WritePng(report::DrawRegistration(l, slot, perception::kHumanLabels),
@@ -237,7 +237,7 @@ int RegistrationQualityCommand(const RegistrationArgs& a) {
     prog.Update(static_cast<double>(i + 1), static_cast<double>(a.logs.size()));
   }
   prog.Done();
-  std::printf("%s", RegistrationQualityMarkdown(qs).c_str());
+  std::printf("%s", regress::RegistrationQualityMarkdown(qs).c_str());
   return 0;
 }
 
@@ -247,7 +247,7 @@ int TerrainMapQualityCommand(const RegistrationArgs& a) {
     throw std::runtime_error("terrain-map-quality: give the map's TrialLog folder");
   const auto l = perception::LoadVisionLocale(LogName(a.logs[0]), "", a.logs[0], s.vision,
                                               s.window_s, s.overlap, nullptr, a.threads);
-  std::printf("%s", TerrainMapQualityMarkdown(MeasureTerrainMap(l, a.out)).c_str());
+  std::printf("%s", regress::TerrainMapQualityMarkdown(regress::MeasureTerrainMap(l, a.out)).c_str());
   return 0;
 }
 

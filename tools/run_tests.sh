@@ -8,14 +8,15 @@ bash tools/setup.sh
 jobs=$(nproc)
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$jobs"
-ctest --preset release -j "$jobs"
+# `full`: the thesis experiments as a regression suite (about 15 minutes; docs/regression.md).
+ctest --preset release -j "$jobs" -LE full
 if [ "${LAGR_SKIP_ASAN:-0}" != 1 ]; then
   cmake --preset asan >/dev/null
   cmake --build --preset asan -j "$jobs"
   # Mesa (OSMesa, llvmpipe) keeps process-lifetime allocations: tests/sensors/mesa_lsan.supp.
   LSAN_OPTIONS=suppressions=$PWD/tests/sensors/mesa_lsan.supp \
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    ctest --preset asan -j "$jobs" -LE slow
+    ctest --preset asan -j "$jobs" -LE "slow|full"
 fi
 ./build/release/tools/lagrsim_bench
 ./build/release/tools/lagrsim_bench_proprio

@@ -27,3 +27,11 @@ add_test(NAME regress_thesis_suite
                  ${CMAKE_CURRENT_BINARY_DIR}/thesis_suite thesis)
 set_tests_properties(regress_thesis_suite PROPERTIES LABELS "regress;slow" TIMEOUT 3600
                      ENVIRONMENT "${LAGR_MESA_LSAN}")
+
+# The thesis's experiments (selection, proprio with its winner, registration of seven locales)
+# bounded by scenarios/regression/thesis_experiments.yaml: label `full`, not in CI's run.
+add_test(NAME regress_thesis_experiments
+         COMMAND $<TARGET_FILE:lagrsim> regress ${PROJECT_SOURCE_DIR}/scenarios/regression/thesis_experiments.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/thesis_experiments)
+set_tests_properties(regress_thesis_experiments PROPERTIES LABELS "regress;full" TIMEOUT 5400
+                     ENVIRONMENT "${LAGR_MESA_LSAN}")

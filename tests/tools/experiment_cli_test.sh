@@ -79,4 +79,40 @@ for e in ceiling all; do
     || fail "unclear message: $(cat "$work/err.txt")"
   [ ! -e "$work/vis" ] || fail "a failed experiment $e left an output folder"
 done
+
+# A regression suite bounding the same experiment (regress/experiment_metrics.h): it reruns the
+# selection and the proprio experiment with the winner's model, and measures what the two
+# commands above wrote (checked against their CSVs, an independent path). The bounds are
+# tripwires well above chance (1/7 per class), not today's values; one deliberately broken bound
+# must fail with a JUnit <failure>.
+cat > "$work/regress.yaml" <<YAML
+name: cli-experiment
+cases:
+  - name: reduced
+    experiment: suite.yaml
+    expect:
+      - {metric: selection.min_of_min, min: 0.3}
+      - {metric: selection.winner, one_of: [placeholder]}
+      - {metric: proprio.mean_recall, min: 0.3}
+      - {metric: proprio.recall.bramble, min: 0, max: 1}
+      - {metric: proprio.min_of_min, min: 0, max: 1}
+      - {metric: proprio.by_move.min_of_min, min: 0, max: 1}
+      - {metric: proprio.recall.pavement, min: 1.01}
+YAML
+winner=$(awk -F, 'NR == 2 {gsub(/\+/, ", ", $2); printf "%s %.2f s", $2, $3}' "$work/sel1/selection.csv")
+sed -i "s/placeholder/\"$winner\"/" "$work/regress.yaml"
+if "$bin" regress "$work/regress.yaml" --out "$work/reg" > "$work/reg.txt" 2> "$work/reg.err"; then
+  fail "a broken experiment bound passed"
+fi
+grep -q '6 of 7 checks passed, 1 failed' "$work/reg.txt" || fail "regress: $(cat "$work/reg.txt" "$work/reg.err")"
+grep -qF '| proprio.recall.pavement | >= 1.01 |' "$work/reg.txt" || fail "no row for the broken bound"
+grep -q '<failure message="expected &gt;= 1.01' "$work/reg/junit.xml" || fail "no JUnit failure for the broken bound"
+measured() { grep -F "| $1 |" "$work/reg.txt" | awk -F'|' '{gsub(/ /, "", $7); print $7}'; }
+close() { awk -v a="$1" -v b="$2" 'BEGIN {d = a - b; if (d < 0) d = -d; exit !(d < 1e-3)}'; }
+close "$(measured selection.min_of_min)" "$(awk -F, 'NR == 2 {print $4}' "$work/sel1/selection.csv")" \
+  || fail "selection.min_of_min $(measured selection.min_of_min) is not selection.csv's top row"
+close "$(measured proprio.recall.bramble)" "$(awk -F, '$1 == "bramble" {print $4}' "$work/prop/proprio_metrics.csv")" \
+  || fail "proprio.recall.bramble $(measured proprio.recall.bramble) is not proprio_metrics.csv's"
+close "$(measured proprio.mean_recall)" "$(awk -F, '$1 == "mean" {print $4}' "$work/prop/proprio_metrics.csv")" \
+  || fail "proprio.mean_recall $(measured proprio.mean_recall) is not proprio_metrics.csv's"
 echo "ok"

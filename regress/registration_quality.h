@@ -2,7 +2,9 @@
 // Registration quality (issue 11 item 2; thesis §4.2, Figs. 4.8-4.10): how well the footprint
 // labels of a log's registration (perception/registration.h, human labels) match the lidar
 // points' true classes (truth/lidar/stop_NNN.ply). Evaluation of simulated logs only: it reads
-// truth/, so it lives in tools/, outside perception's pipeline.
+// truth/, so it lives in regress/ (evaluation of simulated logs against their truth), outside
+// perception's pipeline; `lagrsim registration-quality` and regression suites' registration.*
+// metrics use it.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -10,7 +12,7 @@
 
 #include "perception/vision_experiment.h"
 
-namespace lagr::tools {
+namespace lagr::regress {
 
 /// How well the footprint labels of a locale match the lidar points' true classes.
 struct RegistrationQuality {
@@ -59,4 +61,4 @@ TerrainMapQuality MeasureTerrainMap(const perception::VisionLocale& l, const std
 /// A Markdown line-up of the result and its confusion.
 std::string TerrainMapQualityMarkdown(const TerrainMapQuality& q);
 
-}  // namespace lagr::tools
+}  // namespace lagr::regress

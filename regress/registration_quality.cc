@@ -1,4 +1,4 @@
-#include "tools/registration_quality.h"
+#include "regress/registration_quality.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -12,7 +12,7 @@
 #include "triallog/camera_io.h"
 #include "triallog/lidar_io.h"
 
-namespace lagr::tools {
+namespace lagr::regress {
 
 using triallog::TerrainClass;
 
@@ -168,4 +168,4 @@ std::string TerrainMapQualityMarkdown(const TerrainMapQuality& q) {
   return o.str();
 }
 
-}  // namespace lagr::tools
+}  // namespace lagr::regress
