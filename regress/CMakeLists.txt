@@ -5,5 +5,5 @@
 # (registration against truth/: registration_quality.h). Nothing depends on it but tools/.
 add_library(lagr_regress suite.cc metrics.cc run.cc registration_quality.cc experiment_metrics.cc)
 lagr_target_defaults(lagr_regress)
-target_link_libraries(lagr_regress PUBLIC lagr_pipeline lagr_perception lagr_scenarios lagr_triallog lagr_core
+target_link_libraries(lagr_regress PUBLIC lagr_pipeline lagr_perception lagr_scenes lagr_scenarios lagr_triallog lagr_core
                       opencv_imgcodecs)

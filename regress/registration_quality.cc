@@ -9,8 +9,11 @@
 #include <stdexcept>
 
 #include "core/format.h"
+#include "scenarios/scenario.h"
+#include "scenes/scene.h"
 #include "triallog/camera_io.h"
 #include "triallog/lidar_io.h"
+#include "triallog/trial_log.h"
 
 namespace lagr::regress {
 
@@ -90,6 +93,16 @@ std::string RegistrationQualityMarkdown(const std::vector<RegistrationQuality>& 
 
 namespace {
 
+// Counts one compared cell of a map (predicted index k) against its true class (-1: none).
+void CountCell(uint8_t k, int truth, TerrainMapQuality& q) {
+  q.map_cells += k != triallog::kNoClassIndex;
+  q.truth_cells += truth >= 0;
+  if (k == triallog::kNoClassIndex || k >= triallog::kNumClasses || truth < 0) return;
+  ++q.compared;
+  q.agree += k == truth;
+  ++q.confusion[k][truth];
+}
+
 struct MapFile {
   double res = 0, x0 = 0, y0 = 0;
   cv::Mat classes;  // CV_8U, row 0 = highest y
@@ -137,13 +150,37 @@ TerrainMapQuality MeasureTerrainMap(const perception::VisionLocale& l,
       const auto& v = votes[static_cast<size_t>(r) * w + c];
       const auto best = std::max_element(v.begin(), v.end());
       const int truth = *best > 0 ? static_cast<int>(best - v.begin()) : -1;
-      const uint8_t k = m.classes.at<uint8_t>(r, c);
-      q.map_cells += k != triallog::kNoClassIndex;
-      q.truth_cells += truth >= 0;
-      if (k == triallog::kNoClassIndex || k >= triallog::kNumClasses || truth < 0) continue;
-      ++q.compared;
-      q.agree += k == truth;
-      ++q.confusion[k][truth];
+      CountCell(m.classes.at<uint8_t>(r, c), truth, q);
+    }
+  return q;
+}
+
+TerrainMapQuality MeasureTerrainMapAgainstScene(const std::string& log_dir,
+                                                const std::string& map_yaml) {
+  const MapFile m = ReadMap(map_yaml);
+  const triallog::TrialLog log = triallog::ReadTrialLog(log_dir);
+  const auto truth = triallog::ReadTruthPose(log_dir);
+  const scenes::Scene scene =
+      scenes::BuildScene(scenarios::LoadScenario(log_dir + "/truth/scenario.yaml"));
+  // X_WL = X_WV(t0) * inverse(X_LV(t0)), in the plane.
+  const auto& w0 = truth.front();
+  const auto& l0 = log.pose.front();
+  const double yaw = w0.yaw - l0.yaw, c = std::cos(yaw), s = std::sin(yaw);
+  const double tx = w0.x - (c * l0.x - s * l0.y), ty = w0.y - (s * l0.x + c * l0.y);
+  TerrainMapQuality q;
+  q.locale = log.locale_id;
+  const auto& hf = scene.ground;
+  for (int r = 0; r < m.classes.rows; ++r)
+    for (int col = 0; col < m.classes.cols; ++col) {
+      const double xl = m.x0 + (col + 0.5) * m.res,
+                   yl = m.y0 + (m.classes.rows - 1 - r + 0.5) * m.res;
+      const double xw = tx + c * xl - s * yl, yw = ty + s * xl + c * yl;
+      int cls = -1;
+      if (hf.Contains(xw, yw)) {
+        scenes::TerrainClass region;
+        cls = static_cast<int>(hf.RegionAt(xw, yw, &region) ? region : hf.GroundAt(xw, yw));
+      }
+      CountCell(m.classes.at<uint8_t>(r, col), cls, q);
     }
   return q;
 }

@@ -57,7 +57,16 @@ struct TerrainMapQuality {
 /// Reads the map of `map_yaml` (its `image`, `resolution`, `origin`) and compares it with the
 /// truth of `l` (registered without predictions, as the map's test locale). Throws
 /// std::runtime_error naming the file for a map that cannot be read.
+/// The map against the true classes of the log's registered lidar points (truth/lidar/): each
+/// cell's true class is the most frequent true class of the points that fall in it.
 TerrainMapQuality MeasureTerrainMap(const perception::VisionLocale& l, const std::string& map_yaml);
+/// The map against the scene's own class map, the one the masks are painted from: every map
+/// cell's centre is carried from the trial frame L to the locale frame W by the true start pose
+/// (truth/pose.csv's first sample composed with the inverse of the pose estimate's first) and
+/// compared with the scene's class there (the above-ground region's where there is one, else the
+/// ground's), the scene rebuilt from truth/scenario.yaml. Cells outside the scene have no truth.
+TerrainMapQuality MeasureTerrainMapAgainstScene(const std::string& log_dir,
+                                                const std::string& map_yaml);
 /// A Markdown line-up of the result and its confusion.
 std::string TerrainMapQualityMarkdown(const TerrainMapQuality& q);
 

@@ -247,7 +247,13 @@ int TerrainMapQualityCommand(const RegistrationArgs& a) {
     throw std::runtime_error("terrain-map-quality: give the map's TrialLog folder");
   const auto l = perception::LoadVisionLocale(LogName(a.logs[0]), "", a.logs[0], s.vision,
                                               s.window_s, s.overlap, nullptr, a.threads);
-  std::printf("%s", regress::TerrainMapQualityMarkdown(regress::MeasureTerrainMap(l, a.out)).c_str());
+  std::printf("## Against the true classes of the log's lidar points\n\n%s\n"
+              "## Against the scene's class map (the map carried into the locale frame by the "
+              "true start pose)\n\n%s",
+              regress::TerrainMapQualityMarkdown(regress::MeasureTerrainMap(l, a.out)).c_str(),
+              regress::TerrainMapQualityMarkdown(
+                  regress::MeasureTerrainMapAgainstScene(a.logs[0], a.out))
+                  .c_str());
   return 0;
 }
 

@@ -1,8 +1,6 @@
 #include "tools/extero_truth.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -35,18 +33,8 @@ TruthVisibility::TruthVisibility(const std::string& dir) : impl_(std::make_uniqu
   impl_->caster = std::make_unique<sensors::EmbreeCaster>(impl_->mesh);
   impl_->cams = triallog::ReadCalibrationFile(dir + "/trial.yaml");
   impl_->extero = triallog::ReadTrialLog(dir).extero;
-  std::ifstream in(dir + "/truth/pose.csv");
-  if (!in) throw std::runtime_error(dir + "/truth/pose.csv: cannot read");
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::array<double, 7> p{};
-    std::stringstream ss(line);
-    std::string f;
-    for (int i = 0; i < 7 && std::getline(ss, f, ','); ++i) p[i] = std::stod(f);
-    impl_->pose.push_back(p);
-  }
-  if (impl_->pose.empty()) throw std::runtime_error(dir + "/truth/pose.csv: no samples");
+  for (const auto& p : triallog::ReadTruthPose(dir))
+    impl_->pose.push_back({p.t, p.x, p.y, p.z, p.roll, p.pitch, p.yaw});
 }
 
 TruthVisibility::~TruthVisibility() = default;

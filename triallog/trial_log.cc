@@ -233,4 +233,18 @@ TrialLog ReadTrialLog(const std::string& dir) {
   return log;
 }
 
+std::vector<TruthPoseSample> ReadTruthPose(const std::string& dir) {
+  const std::string p = dir + "/truth/pose.csv";
+  std::vector<TruthPoseSample> out;
+  ReadCsv(p, "t,x,y,z,roll,pitch,yaw,v_forward", [&](const std::vector<std::string>& f, int n) {
+    static const char* const kNames[] = {"t", "x", "y", "z", "roll", "pitch", "yaw", "v_forward"};
+    double v[8];
+    for (int k = 0; k < 8; ++k) v[k] = Num(p, n, kNames[k], f[k]);
+    if (!out.empty() && !(v[0] > out.back().t)) Fail(p, n, "t must increase");
+    out.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]});
+  });
+  if (out.empty()) Fail(p, 2, "no pose samples");
+  return out;
+}
+
 }  // namespace lagr::triallog

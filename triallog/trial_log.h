@@ -85,4 +85,15 @@ std::string ClassLabel(const std::vector<std::string>& classes, TerrainClass c);
 /// Reads and checks a TrialLog directory. Throws TrialLogError naming the file and line.
 TrialLog ReadTrialLog(const std::string& dir);
 
+/// One sample of the simulator's true pose (truth/pose.csv of a simulated log): the vehicle
+/// frame V in the locale frame W.
+struct TruthPoseSample {
+  double t, x, y, z, roll, pitch, yaw, v_forward;  ///< s, m, m, m, rad, rad, rad, m/s
+};
+
+/// Reads `dir`/truth/pose.csv (evaluation of simulated logs only: perception never calls it).
+/// Throws TrialLogError naming the file and line for a missing file, a bad header or field,
+/// times that do not increase, or no samples.
+std::vector<TruthPoseSample> ReadTruthPose(const std::string& dir);
+
 }  // namespace lagr::triallog

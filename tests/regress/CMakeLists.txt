@@ -35,3 +35,11 @@ add_test(NAME regress_thesis_experiments
                  --out ${CMAKE_CURRENT_BINARY_DIR}/thesis_experiments)
 set_tests_properties(regress_thesis_experiments PROPERTIES LABELS "regress;full" TIMEOUT 5400
                      ENVIRONMENT "${LAGR_MESA_LSAN}")
+
+# A terrain map against the scene's own class map (regress/registration_quality.h), on one
+# simulated locale without lidar and cameras (about 10 s).
+add_executable(terrain_map_scene_test terrain_map_scene_test.cc)
+lagr_target_defaults(terrain_map_scene_test)
+target_link_libraries(terrain_map_scene_test PRIVATE lagr_regress GTest::gtest_main opencv_imgcodecs)
+target_compile_definitions(terrain_map_scene_test PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lagr_gtest(terrain_map_scene_test LABELS regress scenario TIMEOUT 600 ENVIRONMENT "${LAGR_MESA_LSAN}")
