@@ -2,7 +2,9 @@
 // Registration quality (issue 11 item 2; thesis §4.2, Figs. 4.8-4.10): how well the footprint
 // labels of a log's registration (perception/registration.h, human labels) match the lidar
 // points' true classes (truth/lidar/stop_NNN.ply). Evaluation of simulated logs only: it reads
-// truth/, so it lives in tools/, outside perception's pipeline.
+// truth/, so it lives in regress/ (evaluation of simulated logs against their truth), outside
+// perception's pipeline; `lagrsim registration-quality` and regression suites' registration.*
+// metrics use it.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -10,7 +12,7 @@
 
 #include "perception/vision_experiment.h"
 
-namespace lagr::tools {
+namespace lagr::regress {
 
 /// How well the footprint labels of a locale match the lidar points' true classes.
 struct RegistrationQuality {
@@ -55,8 +57,17 @@ struct TerrainMapQuality {
 /// Reads the map of `map_yaml` (its `image`, `resolution`, `origin`) and compares it with the
 /// truth of `l` (registered without predictions, as the map's test locale). Throws
 /// std::runtime_error naming the file for a map that cannot be read.
+/// The map against the true classes of the log's registered lidar points (truth/lidar/): each
+/// cell's true class is the most frequent true class of the points that fall in it.
 TerrainMapQuality MeasureTerrainMap(const perception::VisionLocale& l, const std::string& map_yaml);
+/// The map against the scene's own class map, the one the masks are painted from: every map
+/// cell's centre is carried from the trial frame L to the locale frame W by the true start pose
+/// (truth/pose.csv's first sample composed with the inverse of the pose estimate's first) and
+/// compared with the scene's class there (the above-ground region's where there is one, else the
+/// ground's), the scene rebuilt from truth/scenario.yaml. Cells outside the scene have no truth.
+TerrainMapQuality MeasureTerrainMapAgainstScene(const std::string& log_dir,
+                                                const std::string& map_yaml);
 /// A Markdown line-up of the result and its confusion.
 std::string TerrainMapQualityMarkdown(const TerrainMapQuality& q);
 
-}  // namespace lagr::tools
+}  // namespace lagr::regress
