@@ -1,9 +1,11 @@
 #include "regress/metrics.h"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <set>
 
+#include "core/dsp.h"
 #include "core/format.h"
 #include "triallog/camera_io.h"
 #include "triallog/lidar_io.h"
@@ -67,6 +69,14 @@ Measured SignalFact(const triallog::ProprioLog& proprio, const std::string& name
   if (!proprio.FindSensor(name)) return Fail("the log has no signal '" + name + "'");
   const triallog::Signal s = triallog::LoadSignal(proprio, name);
   if (s.samples.empty()) return Fail("signal '" + name + "' has no samples");
+  double lo = 0, hi = 0;
+  if (ParseBand(what, &lo, &hi)) {
+    try {
+      return Num(BandRms(s.samples, s.rate_hz, lo, hi));
+    } catch (const std::invalid_argument& e) {
+      return Fail("signal '" + name + "': " + e.what());
+    }
+  }
   double sum2 = 0, peak = 0;
   size_t clipped = 0;
   for (float v : s.samples) {
@@ -121,6 +131,42 @@ Measured CameraFact(const triallog::TrialLog& log) {
 }
 
 }  // namespace
+
+bool ParseBand(const std::string& what, double* lo_hz, double* hi_hz) {
+  if (what.rfind("band_", 0) != 0 || what.size() < 9 || what.compare(what.size() - 3, 3, "_hz"))
+    return false;
+  const std::string mid = what.substr(5, what.size() - 8);  // "<lo>_<hi>"
+  const size_t u = mid.find('_');
+  if (u == std::string::npos || u == 0 || u + 1 >= mid.size()) return false;
+  for (size_t i = 0; i < mid.size(); ++i)
+    if (i != u && !std::isdigit(static_cast<unsigned char>(mid[i]))) return false;
+  *lo_hz = std::stod(mid.substr(0, u));
+  *hi_hz = std::stod(mid.substr(u + 1));
+  return *lo_hz < *hi_hz;
+}
+
+double BandRms(const std::vector<float>& x, double rate_hz, double lo_hz, double hi_hz) {
+  if (!(hi_hz < rate_hz / 2))
+    throw std::invalid_argument("band top " + core::FormatNumber(hi_hz) +
+                                " Hz is not below the Nyquist frequency " +
+                                core::FormatNumber(rate_hz / 2) + " Hz");
+  const size_t skip = static_cast<size_t>(std::ceil(0.1 * rate_hz));
+  if (x.size() < 2 * skip) throw std::invalid_argument("shorter than 0.2 s");
+  core::dsp::Chain chain;
+  if (lo_hz > 0) chain.AddButterworthHighPass(rate_hz, lo_hz, 4);
+  chain.AddButterworthLowPass(rate_hz, hi_hz, 4);
+  // Start from the steady state of the first sample held (five time constants of the lowest
+  // corner), so a DC level or a slow band does not begin with the filters' step response.
+  const double settle_s = 5 / (lo_hz > 0 ? lo_hz : hi_hz);
+  for (int64_t k = 0; k < static_cast<int64_t>(std::ceil(settle_s * rate_hz)); ++k)
+    chain.Step(static_cast<double>(x[0]));
+  double sum2 = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double y = chain.Step(static_cast<double>(x[i]));
+    if (i >= skip) sum2 += y * y;
+  }
+  return std::sqrt(sum2 / static_cast<double>(x.size() - skip));
+}
 
 std::string Measured::Show() const {
   if (!ok) return "error: " + error;

@@ -7,12 +7,14 @@
 //                 classes_labelled (distinct classes in labels/intervals.csv), labelled.<class>
 //                 (1 when the class is labelled)
 //   signal facts  signal.<name>.rms, .peak (full-scale units, |v| <= 1) and .clip_fraction (the
-//                 fraction of samples at full scale) of proprio/<name>.wav
+//                 fraction of samples at full scale) of proprio/<name>.wav; .band_<lo>_<hi>_hz
+//                 the RMS in a band (BandRms)
 //   extero facts  extero_stops, lidar.points_per_stop_min / _mean (points of the stops' PLYs),
 //                 camera.images_present (fraction of extero stops whose left and right images
 //                 read)
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,16 @@ struct Measured {
 struct SimFacts {
   double final_drive_m = 0;
 };
+
+/// "band_<lo>_<hi>_hz" (whole hertz, 0 <= lo < hi) -> the band; false when malformed.
+bool ParseBand(const std::string& what, double* lo_hz, double* hi_hz);
+
+/// RMS (full-scale units) of `x` sampled at `rate_hz` in the band [lo, hi]: through a 4th-order
+/// Butterworth high-pass at lo (none when lo is 0) and a 4th-order Butterworth low-pass at hi,
+/// started from the steady state of the first sample held, the first 0.1 s left out. Throws
+/// std::invalid_argument when hi is not below the Nyquist frequency or the signal is shorter than
+/// 0.2 s.
+double BandRms(const std::vector<float>& x, double rate_hz, double lo_hz, double hi_hz);
 
 /// Measures `metrics` (names accepted by KnownMetric) on the TrialLog in `dir`. A metric that
 /// cannot be measured (a missing signal, a log without lidar) is !ok with the reason; a log that

@@ -6,6 +6,7 @@
 
 #include "core/format.h"
 #include "regress/experiment_metrics.h"
+#include "regress/metrics.h"
 #include "triallog/terrain_class.h"
 
 namespace lagr::regress {
@@ -33,7 +34,9 @@ bool SignalMetric(const std::string& m) {
   for (const char* f : {".rms", ".clip_fraction", ".peak"})
     if (EndsWith(m, f) && m.size() > std::string("signal.").size() + std::string(f).size())
       return true;
-  return false;
+  const size_t dot = m.rfind('.');
+  double lo = 0, hi = 0;
+  return dot > 7 && ParseBand(m.substr(dot + 1), &lo, &hi);
 }
 
 }  // namespace
@@ -59,7 +62,7 @@ std::string MetricNamesHelp() {
   for (const char* m : kPlainMetrics) s += std::string(m) + ", ";
   return s +
          "labelled.<class>, signal.<name>.rms, signal.<name>.clip_fraction, "
-         "signal.<name>.peak; experiment cases: " +
+         "signal.<name>.peak, signal.<name>.band_<lo>_<hi>_hz; experiment cases: " +
          ExperimentMetricNamesHelp();
 }
 

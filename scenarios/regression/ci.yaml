@@ -2,7 +2,10 @@
 # thesis locales, one ending soft (bramble: stall or the final 4 m) and one hard (a hedge of bush:
 # the bumper), simulated without lidar and cameras, so only trial and signal facts are bounded.
 # Bounds follow the procedure as in thesis.yaml (not measured values). The up accelerometer
-# carries 1 g of gravity on its 3 g range: RMS about 0.33 of full scale.
+# carries 1 g of gravity on its 3 g range: RMS about 0.33 of full scale. Below 1 Hz it is that
+# gravity alone, cos(tilt) g: 1/3 of full scale on level ground, 0.322 at the 15 degrees of
+# tilt no thesis site exceeds, so [0.31, 0.34]; the rolling vibration (20-400 Hz) is live and
+# below that 1 g.
 name: ci
 cases:
   - name: wood1-8
@@ -21,6 +24,8 @@ cases:
       - {metric: signal.vt500-bumper.clip_fraction, max: 0.01}
       - {metric: signal.adxl-axle-up.rms, min: 0.2, max: 0.5}
       - {metric: signal.adxl-axle-up.clip_fraction, max: 0.01}
+      - {metric: signal.adxl-axle-up.band_0_1_hz, min: 0.31, max: 0.34}
+      - {metric: signal.adxl-axle-up.band_20_400_hz, min: 1.0e-4, max: 0.33}
   - name: bush4-1
     scenario: ../locales/bush4-1.yaml
     no_extero: true
@@ -37,3 +42,5 @@ cases:
       - {metric: signal.vt500-bumper.clip_fraction, max: 0.01}
       - {metric: signal.adxl-axle-up.rms, min: 0.2, max: 0.5}
       - {metric: signal.adxl-axle-up.clip_fraction, max: 0.01}
+      - {metric: signal.adxl-axle-up.band_0_1_hz, min: 0.31, max: 0.34}
+      - {metric: signal.adxl-axle-up.band_20_400_hz, min: 1.0e-4, max: 0.33}

@@ -301,3 +301,32 @@ TEST(RegressRun, ABadScenarioFileStopsTheRunBeforeAnythingIsWritten) {
 }
 
 }  // namespace
+
+TEST(BandRms, ASineIsInItsBandAndNotOutside) {
+  const double rate = 12500, f = 100, a = 0.5;
+  std::vector<float> x(static_cast<size_t>(rate * 2));
+  for (size_t i = 0; i < x.size(); ++i)
+    x[i] = static_cast<float>(0.25 + a * std::sin(2 * M_PI * f * static_cast<double>(i) / rate));
+  // In band: a / sqrt(2) within the Butterworth passband ripple-free response (0.5 % here).
+  EXPECT_NEAR(lagr::regress::BandRms(x, rate, 50, 200), a / std::sqrt(2.0), 0.005);
+  // The DC offset alone below 1 Hz, and almost nothing two octaves above the sine (4th order:
+  // -48 dB per octave past the corner).
+  EXPECT_NEAR(lagr::regress::BandRms(x, rate, 0, 1), 0.25, 0.01);
+  EXPECT_LT(lagr::regress::BandRms(x, rate, 400, 1000), 0.005);
+  EXPECT_THROW(lagr::regress::BandRms(x, rate, 10, 6250), std::invalid_argument);
+  EXPECT_THROW(lagr::regress::BandRms(std::vector<float>(100), rate, 10, 100),
+               std::invalid_argument);
+}
+
+TEST(BandRms, BandNamesParse) {
+  double lo = 0, hi = 0;
+  EXPECT_TRUE(lagr::regress::ParseBand("band_20_400_hz", &lo, &hi));
+  EXPECT_EQ(lo, 20);
+  EXPECT_EQ(hi, 400);
+  EXPECT_TRUE(lagr::regress::ParseBand("band_0_1_hz", &lo, &hi));
+  for (const char* bad : {"band_400_20_hz", "band_20_20_hz", "band_2.5_9_hz", "band_20_400",
+                          "band__400_hz", "band_20__hz", "bands_1_2_hz", "band_-1_2_hz"})
+    EXPECT_FALSE(lagr::regress::ParseBand(bad, &lo, &hi)) << bad;
+  EXPECT_TRUE(lagr::regress::KnownMetric("signal.adxl-axle-up.band_20_400_hz"));
+  EXPECT_FALSE(lagr::regress::KnownMetric("signal.adxl-axle-up.band_400_20_hz"));
+}
