@@ -4,6 +4,7 @@
 // field docs. Forces in N, accelerations in g, pressures in Pa (at 1 m from the source).
 #include <array>
 #include <string>
+#include <type_traits>
 
 #include "scenarios/config_io.h"
 
@@ -23,34 +24,30 @@ struct TextureSpec {
   double air_pa = 0.02;
   double patchiness_db = 4.0;
   double patch_length_m = 0.6;
-  // Per-locale surface variation (set in the locale's proprio: part).
-  std::string inclusion_class;
-  double inclusion_fraction = 0;
-  double inclusion_length_m = 1.5;
-  double brush_force_n = 0;
-  double brush_air_pa = 0;
-  double brush_fraction = 0;
-  double brush_woody = 0;
-  double brush_snap_per_m = 0;
+  /// Keys of the older language that made surfaces exist only in the signals: the reader
+  /// reports each with where its replacement lives in the scene; writers and schema never see
+  /// them.
+  template <class V>
+  static void RejectRemoved(V& v) {
+    if constexpr (std::is_same_v<V, core::YamlReader>) {
+      static constexpr const char* kIncl =
+          "use locale.inclusions (ground-class patches in the scene that every sensor sees)";
+      static constexpr const char* kBrush =
+          "use locale.brush (short stems in the scene that every sensor sees)";
+      static constexpr std::array<std::array<const char*, 2>, 8> kRemoved = {{
+          {"inclusion_class", kIncl}, {"inclusion_fraction", kIncl}, {"inclusion_length_m", kIncl},
+          {"brush_force_n", kBrush}, {"brush_air_pa", kBrush}, {"brush_fraction", kBrush},
+          {"brush_woody", kBrush}, {"brush_snap_per_m", kBrush}}};
+      for (const auto& [key, use] : kRemoved) {
+        std::string ignored;
+        v.Field(key, ignored);
+        v.Require(!v.Given(key), key, std::string("removed: ") + use);
+      }
+    }
+  }
   template <class V>
   void Visit(V& v) {
-    v.Field("inclusion_class", inclusion_class,
-            {"ground class whose surface makes up parts of this one's track (bare compacted soil on "
-             "grass ~ pavement, leaf drifts on pavement ~ grass-leaves, leaves blown off ~ grass); "
-             "empty = none", "", {}});
-    v.Field("inclusion_fraction", inclusion_fraction,
-            {"fraction of the track rolled over that surface (Gaussian patches)", "", Between(0, 0.9)});
-    v.Field("inclusion_length_m", inclusion_length_m, {"correlation length of those patches", "m", Positive()});
-    v.Field("brush_force_n", brush_force_n,
-            {"rms bumper force of tall growth brushing the bumper on this ground (long grass, weeds, "
-             "trailing bramble runners) at 0.5 m/s, inside its patches", "N", NonNegative()});
-    v.Field("brush_air_pa", brush_air_pa, {"rustle of that growth at 1 m", "Pa", NonNegative()});
-    v.Field("brush_fraction", brush_fraction,
-            {"fraction of the track with such growth (patches of correlation length patch_length_m x 3)", "", Between(0, 1)});
-    v.Field("brush_woody", brush_woody,
-            {"0 = soft leafy stems (the vegSoft band), 1 = woody runners (the bramble band)", "", Between(0, 1)});
-    v.Field("brush_snap_per_m", brush_snap_per_m,
-            {"runner snaps per metre inside the brushy patches (bramble snap force scaled by brush_woody)", "1/m", NonNegative()});
+    RejectRemoved(v);
     v.Field("patchiness_db", patchiness_db,
             {"rms variation of the texture level along the track (worn and rough patches, tufts, "
              "leaf piles)", "dB", Between(0, 30)});
@@ -72,7 +69,7 @@ struct TextureSpec {
   }
 };
 
-/// The defaults of one ground class's texture (the per-locale variation stays at its defaults).
+/// The defaults of one ground class's texture.
 inline TextureSpec MakeTexture(double force_n, double corner, double cushion_hz, double event_rate, double event_force,
                                std::array<double, 2> event_hz, double event_decay_s, double joint_spacing_m,
                                double joint_force_n, double air_pa, double patchiness_db, double patch_length_m) {

@@ -59,6 +59,51 @@ struct GroundPatchSpec {
   }
 };
 
+/// Patches of another ground class inside the strips of one ground class, on the path as well as
+/// off it (leaf drifts on pavement, leaves blown off the grass): blobs where a seeded Gaussian
+/// field of correlation length size_m exceeds the level that covers `fraction` of the strip.
+struct InclusionSpec {
+  TerrainClass cls = TerrainClass::kGrassLeaves;
+  TerrainClass within = TerrainClass::kPavement;
+  double fraction = 0.1;
+  double size_m = 1.2;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("class", cls, {"ground class of the patches", "", {}, true});
+    v.Field("within", within, {"ground class of the strips they lie in", "", {}, true});
+    v.Field("fraction", fraction, {"expected fraction of those strips' area covered", "", Between(0, 0.6)});
+    v.Field("size_m", size_m, {"correlation length of the patch field (typical patch size)", "m", Between(0.1, 20)});
+    v.Require(IsGround(cls), "class", "must be a ground class (grass, grass-leaves, pavement)");
+    v.Require(IsGround(within), "within", "must be a ground class (grass, grass-leaves, pavement)");
+    v.Require(cls != within, "within", "must differ from class");
+  }
+};
+
+/// Short growth on the ground strips (weeds, trailing bramble runners): stems of a stem class in
+/// patches (a seeded Gaussian field like InclusionSpec's), part of the vegetation model, the
+/// meshes, the masks and the class map.
+struct BrushSpec {
+  TerrainClass cls = TerrainClass::kVegSoft;
+  TerrainClass within = TerrainClass::kGrass;
+  double fraction = 0.1;
+  double size_m = 1.5;
+  double density_per_m2 = 8.0;
+  Vec2 height_m = {0.15, 0.45};
+  template <class V>
+  void Visit(V& v) {
+    v.Field("class", cls, {"stem class of the growth (vegSoft or bramble)", "", {}, true});
+    v.Field("within", within, {"ground class of the strips it grows on", "", {}, true});
+    v.Field("fraction", fraction, {"expected fraction of those strips' area with growth", "", Between(0, 0.6)});
+    v.Field("size_m", size_m, {"correlation length of the growth patches", "m", Between(0.1, 20)});
+    v.Field("density_per_m2", density_per_m2, {"stem density inside a patch", "1/m^2", Between(0, 400)});
+    v.Field("height_m", height_m, {"[min, max] stem height (short: below the class's own)", "m", Between(0.05, 2)});
+    v.Require(cls == TerrainClass::kVegSoft || cls == TerrainClass::kBramble, "class",
+              "must be a stem class (vegSoft, bramble)");
+    v.Require(IsGround(within), "within", "must be a ground class (grass, grass-leaves, pavement)");
+    v.Require(height_m[0] <= height_m[1], "height_m", "min must be <= max");
+  }
+};
+
 /// Above-ground objects standing off the path (e.g. the trees beside the bramble1-1 path).
 struct OffPathObjectSpec {
   TerrainClass cls = TerrainClass::kTreeBig;
@@ -143,6 +188,8 @@ struct LocaleSpec {
   std::vector<GroundStrip> ground = {GroundStrip{}};
   AboveGroundSpec above_ground;
   std::vector<GroundPatchSpec> patches;
+  std::vector<InclusionSpec> inclusions;
+  std::vector<BrushSpec> brush;
   std::vector<OffPathObjectSpec> off_path;
   TerrainSpec terrain;
   template <class V>
@@ -157,6 +204,9 @@ struct LocaleSpec {
     v.Field("ground", ground, {"ground strips along the path, from the start", "", {}, true});
     v.Field("above_ground", above_ground, {"the above-ground class at the end of the path", "", {}, true});
     v.Field("patches", patches, {"off-path ground patches"});
+    v.Field("inclusions", inclusions,
+            {"patches of another ground class inside the strips, on and off the path"});
+    v.Field("brush", brush, {"short growth (stems) in patches on the ground strips"});
     v.Field("off_path", off_path, {"off-path above-ground objects"});
     v.Field("terrain", terrain, {"ground shape and per-locale variation"});
     v.Require(role == "previous" || role == "validation" || role == "current" || role == "vae",

@@ -76,6 +76,46 @@ cv::Mat RoughnessField(Rng& rng, int nx, int ny, double cell, double w, double n
 
 double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, v)); }
 
+/// Unit-variance Gaussian random field with a Gaussian correlation of length `length` (the
+/// spatial kernel's standard deviation is length / 2): blobs of about that size where it is high.
+cv::Mat BlobField(Rng& rng, int nx, int ny, double cell, double length) {
+  const int px = cv::getOptimalDFTSize(nx + static_cast<int>(std::ceil(2 * length / cell)));
+  const int py = cv::getOptimalDFTSize(ny + static_cast<int>(std::ceil(2 * length / cell)));
+  cv::Mat noise(py, px, CV_64F);
+  for (int j = 0; j < py; ++j)
+    for (int i = 0; i < px; ++i) noise.at<double>(j, i) = rng.Normal();
+  cv::Mat spec;
+  cv::dft(noise, spec, cv::DFT_COMPLEX_OUTPUT);
+  const double sigma = length / 2;
+  for (int j = 0; j < py; ++j) {
+    const double ky = (j <= py / 2 ? j : j - py) / (py * cell);
+    for (int i = 0; i < px; ++i) {
+      const double kx = (i <= px / 2 ? i : i - px) / (px * cell);
+      const double gain = std::exp(-2 * kPi * kPi * sigma * sigma * (kx * kx + ky * ky));
+      auto& c = spec.at<cv::Vec2d>(j, i);
+      c[0] *= gain;
+      c[1] *= gain;
+    }
+  }
+  cv::Mat field;
+  cv::idft(spec, field, cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
+  field = field(cv::Rect(0, 0, nx, ny)).clone();
+  cv::Scalar mean, sd;
+  cv::meanStdDev(field, mean, sd);
+  if (sd[0] > 0) field = (field - mean[0]) / sd[0];
+  return field;
+}
+
+/// z with P(N(0,1) > z) = q.
+double UpperQuantile(double q) {
+  double lo = -9, hi = 9;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(mid / std::sqrt(2.0)) > q ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace
 
 bool HeightField::Contains(double x, double y) const {
@@ -109,6 +149,13 @@ TerrainClass HeightField::GroundAt(double x, double y) const {
   return static_cast<TerrainClass>(ground_class[static_cast<size_t>(j) * nx + i]);
 }
 
+TerrainClass HeightField::StripAt(double x, double y) const {
+  if (strip_class.empty()) return GroundAt(x, y);
+  const int i = static_cast<int>(std::lround(Clamp((x - x0) / cell, 0, nx - 1)));
+  const int j = static_cast<int>(std::lround(Clamp((y - y0) / cell, 0, ny - 1)));
+  return static_cast<TerrainClass>(strip_class[static_cast<size_t>(j) * nx + i]);
+}
+
 bool HeightField::RegionAt(double x, double y, TerrainClass* cls) const {
   const int i = static_cast<int>(std::lround(Clamp((x - x0) / cell, 0, nx - 1)));
   const int j = static_cast<int>(std::lround(Clamp((y - y0) / cell, 0, ny - 1)));
@@ -133,10 +180,12 @@ class SceneBuilder {
   void PlaceStripBoundaries();  // wavy strip boundaries, each strip holding a moving interval
   void PaintStrips();           // ground class of every cell from the boundaries
   void PaintPatches();          // ground patches beside the path
+  void PaintInclusions();       // patches of another ground class inside the strips
   void ShapeHeights();          // undulation plus class roughness; start at height 0
   void OutlineRegion();         // wavy outline of the above-ground region
   void PlaceAboveGround();      // stems, bushes or trees in the region
   void PlaceOffPath();          // off-path objects clear of the path and of each other
+  void PlaceBrush();            // short growth in patches on the ground strips
 
   void MarkDisc(double xc, double yc, double rad, TerrainClass cls);
   // Stems in a region given by a predicate and a depth function (vegSoft, bramble).
@@ -168,10 +217,12 @@ Scene SceneBuilder::Build() {
   PlaceStripBoundaries();
   PaintStrips();
   PaintPatches();
+  PaintInclusions();
   ShapeHeights();
   OutlineRegion();
   PlaceAboveGround();
   PlaceOffPath();
+  PlaceBrush();
   return std::move(s_);
 }
 
@@ -202,6 +253,7 @@ void SceneBuilder::LayOutGrid() {
   g.z.assign(ncell, 0.f);
   g.ground_class.assign(ncell, 0);
   g.region_class.assign(ncell, HeightField::kNoRegion);
+  g.strip_class.assign(ncell, 0);
 }
 
 void SceneBuilder::PlaceStripBoundaries() {
@@ -289,6 +341,8 @@ void SceneBuilder::PaintStrips() {
       while (strip < bx.size() && cx(i) > bx[strip] + wob[strip](cy(j))) ++strip;
       g.ground_class[static_cast<size_t>(j) * g.nx + i] =
           static_cast<uint8_t>(loc.ground[strip].cls);
+      g.strip_class[static_cast<size_t>(j) * g.nx + i] =
+          static_cast<uint8_t>(loc.ground[strip].cls);
     }
   }
 }
@@ -324,6 +378,26 @@ void SceneBuilder::PaintPatches() {
             g.ground_class[static_cast<size_t>(j) * g.nx + i] = static_cast<uint8_t>(ps.cls);
         }
     }
+  }
+}
+
+void SceneBuilder::PaintInclusions() {
+  HeightField& g = s_.ground;
+  const auto& incl = sc_.locale.inclusions;
+  for (size_t k = 0; k < incl.size(); ++k) {
+    const auto& in = incl[k];
+    if (in.fraction <= 0) continue;
+    Rng r(sc_.seed, "scenes.inclusions", k);
+    const cv::Mat field = BlobField(r, g.nx, g.ny, g.cell, in.size_m);
+    const double z_open = UpperQuantile(in.fraction);
+    const auto within = static_cast<uint8_t>(in.within);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = static_cast<size_t>(j) * g.nx + i;
+        if (g.strip_class[c] == within && g.ground_class[c] == within &&
+            field.at<double>(j, i) > z_open)
+          g.ground_class[c] = static_cast<uint8_t>(in.cls);
+      }
   }
 }
 
@@ -602,6 +676,43 @@ void SceneBuilder::PlaceOffPath() {
         break;
       }
     }
+  }
+}
+
+void SceneBuilder::PlaceBrush() {
+  HeightField& g = s_.ground;
+  const auto& brush = sc_.locale.brush;
+  for (size_t k = 0; k < brush.size(); ++k) {
+    const auto& b = brush[k];
+    if (b.fraction <= 0) continue;
+    Rng fr(sc_.seed, "scenes.brush_field", k);
+    const cv::Mat field = BlobField(fr, g.nx, g.ny, g.cell, b.size_m);
+    const double z_open = UpperQuantile(b.fraction);
+    const auto& sp = sc_.classes.Stems(b.cls);
+    const auto within = static_cast<uint8_t>(b.within);
+    const double per_cell = b.density_per_m2 * g.cell * g.cell;
+    Rng r(sc_.seed, "scenes.brush_stems", k);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = static_cast<size_t>(j) * g.nx + i;
+        if (g.strip_class[c] != within || g.region_class[c] != HeightField::kNoRegion ||
+            field.at<double>(j, i) <= z_open || in_region(cx(i), cy(j)))
+          continue;
+        g.region_class[c] = static_cast<uint8_t>(b.cls);
+        for (uint64_t n = r.Poisson(per_cell); n > 0; --n) {
+          const double x = cx(i) + r.Uniform(-0.5, 0.5) * g.cell;
+          const double y = cy(j) + r.Uniform(-0.5, 0.5) * g.cell;
+          const double h = r.Uniform(b.height_m[0], b.height_m[1]);
+          const double rad = r.Uniform(sp.radius_m[0], sp.radius_m[1]);
+          const double lean = r.Uniform(0, sp.lean_deg) * kPi / 180, az = r.Uniform(0, 2 * kPi);
+          const double z = g.Height(x, y) - 0.02;
+          s_.stems.push_back({b.cls,
+                              {x, y, z},
+                              {x + h * std::sin(lean) * std::cos(az),
+                               y + h * std::sin(lean) * std::sin(az), z + h * std::cos(lean)},
+                              rad});
+        }
+      }
   }
 }
 

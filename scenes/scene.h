@@ -22,6 +22,9 @@ struct HeightField {
   std::vector<float> z;               ///< ground height, m
   std::vector<uint8_t> ground_class;  ///< TerrainClass of the ground surface
   std::vector<uint8_t> region_class;  ///< above-ground class over the cell, or kNoRegion
+  /// Ground class of the strip the cell lies in, before patches and inclusions: what a person
+  /// labelling the site calls the ground there. Empty = ground_class.
+  std::vector<uint8_t> strip_class;
   static constexpr uint8_t kNoRegion = 255;
 
   double x1() const { return x0 + (nx - 1) * cell; }
@@ -33,11 +36,14 @@ struct HeightField {
   Vec3 Normal(double x, double y) const;
   /// Ground class of the nearest cell.
   TerrainClass GroundAt(double x, double y) const;
+  /// Strip class of the nearest cell (strip_class, or ground_class when that is empty).
+  TerrainClass StripAt(double x, double y) const;
   /// Above-ground class over the nearest cell, if any (returns false when none).
   bool RegionAt(double x, double y, TerrainClass* cls) const;
 };
 
-/// A stem of vegSoft or bramble: a straight leaning capsule from base to tip.
+/// A stem of vegSoft or bramble: a straight leaning capsule from base to tip. The stems of the
+/// above-ground regions and the short growth on the ground strips (LocaleSpec::brush) alike.
 struct Stem {
   TerrainClass cls;
   Vec3 base;
@@ -70,9 +76,9 @@ struct Tree {
 
 /// The straight trial path of SPEC.md §3 in W.
 struct TrialPath {
-  double length_m = 0;             ///< start (0, 0) to the final waypoint (length_m, 0)
-  std::vector<double> waypoints_x; ///< in driving order; the last is the final waypoint
-  double region_front_x = 0;       ///< front of the above-ground class on the centre line
+  double length_m = 0;              ///< start (0, 0) to the final waypoint (length_m, 0)
+  std::vector<double> waypoints_x;  ///< in driving order; the last is the final waypoint
+  double region_front_x = 0;        ///< front of the above-ground class on the centre line
   /// Strip boundary x positions where they cross the path's centre line, in order.
   std::vector<double> boundaries_x;
 };

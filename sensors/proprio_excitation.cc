@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <utility>
 
 #include "core/dsp.h"
@@ -19,45 +18,6 @@ constexpr double kG = 9.81;
 const double kSqrt12 = std::sqrt(12.0);
 
 double Db(double db) { return std::pow(10.0, db / 20.0); }
-
-/// z with P(N(0,1) > z) = q (bisection on erfc; setup only).
-double UpperQuantile(double q) {
-  double lo = -8, hi = 8;
-  for (int k = 0; k < 60; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (0.5 * std::erfc(mid / std::sqrt(2.0)) > q ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-/// Soft 0..1 gate of a unit-normal patch process that is open over `fraction` of the track.
-struct PatchGate {
-  double z_open = 9;  // never open
-  explicit PatchGate(double fraction = 0) {
-    if (fraction > 0) z_open = UpperQuantile(fraction);
-  }
-  double operator()(double z) const { return std::clamp((z - z_open) / 0.4 + 0.5, 0.0, 1.0); }
-};
-
-/// A unit-normal first-order process in distance rolled, one step per centimetre.
-struct DistanceProcess {
-  Rng rng{0, "unused"};
-  double z = 0, s = 0;
-  void Init(Rng r) {
-    rng = r;
-    z = rng.Normal();
-  }
-  double Advance(double rolled, double length_m) {
-    if (rolled - s >= 0.01) {
-      const double rho = std::exp(-0.01 / length_m), q = std::sqrt(1 - rho * rho);
-      while (rolled - s >= 0.01) {
-        z = rho * z + q * rng.Normal();
-        s += 0.01;
-      }
-    }
-    return z;
-  }
-};
 
 /// A decaying sinusoid: one texture, contact or snap event.
 struct Ring {
@@ -127,6 +87,10 @@ struct Excitation::State {
   }
   void Init();
   const sim::StateSample& NearAt(size_t i) const { return bt->Near(i); }
+  int WheelClass(size_t i, int w) const {
+    const uint8_t c = NearAt(i).contact[w].cls;
+    return c <= 2 ? c : 0;
+  }
   template <class F>
   double LerpAt(size_t i, F&& get) const {
     return bt->Lerp(i, get);
@@ -156,9 +120,9 @@ struct Excitation::State {
     double patch = 0, patch_s = 0;  // slowly varying texture level along the track (unit normal)
     Rng patch_rng{0, "unused"};
     double next_joint_s = 0;
-    DistanceProcess incl;  // patches of an included surface
     RingBank rings;
     std::vector<double> tex, mesh, motor;
+    std::vector<uint8_t> cls;  // ground class under the wheel per sample, from the scene
   } wheel[2];
   RingBank bumper_rings, bumper_air_rings, mallet_air_bumper, mallet_air_axle;
   std::vector<std::pair<double, bool>> mallets;  // time, at the bumper suite
@@ -206,19 +170,11 @@ struct Excitation::State {
                 Rng(seed, "proprio.motor_noise", 0)),
       BandNoise(fm, pm.drivetrain.brush_noise_hz[0], pm.drivetrain.brush_noise_hz[1],
                 Rng(seed, "proprio.motor_noise", 1))};
-  // Growth brushing the bumper on the ground classes, and the leafy outer shoots of bramble.
-  BandNoise brush_soft{fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
-                       Rng(seed, "proprio.brush", 0)};
-  BandNoise brush_woody{fm, pm.bramble.scrape_hz[0], pm.bramble.scrape_hz[1],
-                        Rng(seed, "proprio.brush", 1)};
+  // The leafy outer shoots of bramble.
   BandNoise leafy_force{fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
                         Rng(seed, "proprio.leafy", 0)};
   BandNoise leafy_air{fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
                       Rng(seed, "proprio.leafy", 1)};
-  DistanceProcess brush_patch;
-  double bumper_rolled = 0;
-  PatchGate brush_gate[3], incl_gate[3];
-  int incl_class[3] = {-1, -1, -1};
   // Timeline events in time order, consumed block by block.
   size_t ev_next = 0;
   std::vector<const sim::Event*> events;
@@ -247,7 +203,7 @@ void Excitation::State::Init() {
     wheel[w].tex.assign(B, 0.0);
     wheel[w].mesh.assign(B, 0.0);
     wheel[w].motor.assign(B, 0.0);
-    wheel[w].incl.Init(Rng(seed, "proprio.texture_inclusions", w));
+    wheel[w].cls.assign(B, 0);
   }
   for (const auto& e : tl.events)
     if (e.kind == "mallet") mallets.push_back({e.t, e.detail == "bumper-suite"});
@@ -255,19 +211,6 @@ void Excitation::State::Init() {
   bump_hp_up.AddButterworthHighPass(fm, 30.0, 2);
   amb_shape.Add(dsp::Biquad::LowPass1(fm, 400.0));
   amb_shape.AddButterworthHighPass(fm, 30.0, 2);
-  brush_patch.Init(Rng(seed, "proprio.brush_patches"));
-  for (int c = 0; c < 3; ++c) {
-    const auto& tx = pm.Texture(c);
-    brush_gate[c] = PatchGate(tx.brush_fraction);
-    incl_gate[c] = PatchGate(tx.inclusion_fraction);
-    if (!tx.inclusion_class.empty()) {
-      const auto ic = scenarios::ParseClass(tx.inclusion_class);
-      if (!ic || static_cast<int>(*ic) > 2)
-        throw std::runtime_error("proprio inclusion_class '" + tx.inclusion_class +
-                                 "' is not a ground class");
-      if (static_cast<int>(*ic) != c) incl_class[c] = static_cast<int>(*ic);
-    }
-  }
   for (const auto& e : tl.events) events.push_back(&e);
 }
 
@@ -315,21 +258,15 @@ void Excitation::State::Wheels(int64_t j0, size_t n) {
       const double omega = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_omega[w]; });
       const double angle = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_angle[w]; });
       const double torque = LerpAt(i, [&](const sim::StateSample& s) { return s.torque[w]; });
-      const sim::StateSample& near = NearAt(i);
-      const int cls = near.contact[w].cls <= 2 ? near.contact[w].cls : 0;
+      // The ground class under the wheel: the scene's class map at the contact point of the
+      // nearest physics step (sim/trial.cc), the same query the cameras and lidar see.
+      const int cls = WheelClass(i, w);
+      ws.cls[i] = static_cast<uint8_t>(cls);
       const double v = std::abs(omega) * r;
       const double speed_gain = v / 0.5;
-      // Patches of an included surface (bare soil, leaf drifts) inside the class's track.
-      const double rolled_incl = std::abs(angle) * r;
-      const int ic = incl_class[cls];
-      const double g_incl =
-          ic >= 0 ? incl_gate[cls](ws.incl.Advance(rolled_incl, pm.Texture(cls).inclusion_length_m))
-                  : 0.0;
       // Class weights follow the surface under the wheel within ~20 ms.
-      for (int c = 0; c < 3; ++c) {
-        const double target = (c == cls ? 1 - g_incl : 0.0) + (c == ic ? g_incl : 0.0);
-        ws.weight[c] += (target - ws.weight[c]) * (1.0 / (0.02 * fm));
-      }
+      for (int c = 0; c < 3; ++c)
+        ws.weight[c] += ((c == cls ? 1.0 : 0.0) - ws.weight[c]) * (1.0 / (0.02 * fm));
       double tex = 0;
       const double white = kSqrt12 * (ws.noise.Uniform() - 0.5);
       // The texture level wanders along the track: a first-order process in distance, one step
@@ -359,16 +296,10 @@ void Excitation::State::Wheels(int64_t j0, size_t n) {
       }
       // Texture events: crackle, grit; pavement joints.
       const double ds = v / fm;
-      auto ev_rate = [&](int c) {
-        return pm.Texture(c).event_rate_per_m *
-               (c == 1 ? std::clamp(1.4 - 0.8 * moist, 0.2, 1.4) : 1.0);
-      };
-      const double rate_main = ev_rate(cls), rate_incl = ic >= 0 ? ev_rate(ic) : 0.0;
-      const double rate = (1 - g_incl) * rate_main + g_incl * rate_incl;
+      const double rate = pm.Texture(cls).event_rate_per_m *
+                          (cls == 1 ? std::clamp(1.4 - 0.8 * moist, 0.2, 1.4) : 1.0);
       if (rate > 0 && ws.events.Uniform() < rate * ds) {
-        // The event belongs to the included surface in proportion to its share of the rate.
-        const bool from_incl = ic >= 0 && ws.events.Uniform() * rate < g_incl * rate_incl;
-        const auto& tx = pm.Texture(from_incl ? ic : cls);
+        const auto& tx = pm.Texture(cls);
         const double f =
             tx.event_hz[0] * std::pow(tx.event_hz[1] / tx.event_hz[0], ws.events.Uniform());
         ws.rings.Add(j0 + static_cast<int64_t>(i),
@@ -404,8 +335,7 @@ void Excitation::State::Wheels(int64_t j0, size_t n) {
     ws.rings.Render(j0, n, ev.data());
     for (size_t i = 0; i < n; ++i) {
       ws.tex[i] += ev[i];
-      const int cls = std::min<int>(NearAt(i).contact[w].cls, 2);
-      wheel_air[w][i] = pm.Texture(cls).air_pa * ws.tex[i];
+      wheel_air[w][i] = pm.Texture(ws.cls[i]).air_pa * ws.tex[i];
     }
   }
 }
@@ -450,33 +380,6 @@ void Excitation::State::Bumper(int64_t j0, size_t n, const std::vector<double>& 
       }
     }
     prev_bumper = fb;
-    bumper_rolled += v / fm;
-    if (s.veg_class == sim::kNoClass) {
-      // Tall growth on the ground classes brushing the bumper, in patches along the track.
-      const int gc = s.contact[0].cls <= 2 ? s.contact[0].cls : 0;
-      const auto& tx = pm.Texture(gc);
-      const double zb = brush_patch.Advance(bumper_rolled, 3 * tx.patch_length_m);
-      if (tx.brush_fraction > 0 && (tx.brush_force_n > 0 || tx.brush_air_pa > 0)) {
-        const double gb = brush_gate[gc](zb);
-        if (gb > 0) {
-          const double lv = gb * std::min(1.5, v / 0.5);
-          const double x = std::sqrt(1 - tx.brush_woody) * brush_soft.Step() +
-                           std::sqrt(tx.brush_woody) * brush_woody.Step();
-          scrape += tx.brush_force_n * lv * x;
-          rustle += tx.brush_air_pa * lv * x;
-          if (tx.brush_snap_per_m > 0 && veg_rng.Uniform() < tx.brush_snap_per_m * gb * v / fm) {
-            const double k = std::max(0.1, tx.brush_woody);
-            bumper_rings.Add(j0 + static_cast<int64_t>(i),
-                             k * pm.bramble.snap_force_n * 0.5 * std::exp(0.6 * veg_rng.Normal()),
-                             veg_rng.Uniform(1200, 6000), 0.0015, fm);
-            bumper_air_rings.Add(
-                j0 + static_cast<int64_t>(i),
-                k * pm.bramble.snap_air_pa * 0.5 * std::exp(0.6 * veg_rng.Normal()),
-                veg_rng.Uniform(1500, 7000), 0.0012, fm);
-          }
-        }
-      }
-    }
     // Mallet pulses (1 ms half-sine) at their suites.
     double mallet_b = 0, mallet_a = 0;
     for (const auto& [tm, at_bumper] : mallets)
@@ -568,6 +471,8 @@ TransferInputs Excitation::Inputs(const BlockTimeline& bt) const {
                         s.gravity,
                         s.air_src};
 }
+
+const std::vector<uint8_t>& Excitation::WheelClasses(int w) const { return s_->wheel[w].cls; }
 
 TransferParams Excitation::Params() const { return {&s_->pm, s_->iso, s_->cross, s_->wind_gain}; }
 

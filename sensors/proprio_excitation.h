@@ -18,7 +18,7 @@ namespace lagr::sensors::proprio {
 class Excitation {
  public:
   /// Sources of `sc` over timeline `tl` at master rate fm; master sample 0 is at robot time t0;
-  /// blocks have at most B samples. Throws std::runtime_error for a bad inclusion_class.
+  /// blocks have at most B samples.
   Excitation(const scenarios::Scenario& sc, const sim::Timeline& tl, double fm, double t0,
              size_t B);
   ~Excitation();
@@ -30,6 +30,9 @@ class Excitation {
   /// The last block's signals, for the transfer paths (valid until the next Block()).
   TransferInputs Inputs(const BlockTimeline& bt) const;
   TransferParams Params() const;
+  /// The ground class under wheel w (0 left, 1 right) that the last block's rolling texture
+  /// used, per master sample: the scene's class map at the wheel's contact point.
+  const std::vector<uint8_t>& WheelClasses(int w) const;
   /// The next sample of the diffuse ambient sound, the same field at every microphone, Pa.
   double AmbientStep();
 

@@ -12,14 +12,20 @@ std::vector<LabelInterval> MakeHumanLabels(const Timeline& tl, const scenes::Sce
     if (mv.to_waypoint < 0) continue;
     if (mv.t_cv_end - mv.t_cv_start < spec.min_moving_s) continue;
     const size_t i0 = static_cast<size_t>(std::llround(mv.t_start / tl.dt));
-    const size_t i1 = std::min(tl.samples.size(), static_cast<size_t>(std::llround(mv.t_end / tl.dt)) + 1);
+    const size_t i1 =
+        std::min(tl.samples.size(), static_cast<size_t>(std::llround(mv.t_end / tl.dt)) + 1);
     if (i0 >= i1) continue;
-    const uint8_t cls = tl.samples[i0].contact[0].cls;
-    bool uniform = cls != kNoClass;
-    for (size_t i = i0; i < i1 && uniform; ++i) {
-      for (const auto& c : tl.samples[i].contact) uniform &= c.cls == cls;
-      uniform &= tl.samples[i].veg_class == kNoClass;
-    }
+    // The person names the strip the robot drives on, as seen from the camera stream: a leaf
+    // drift under one wheel or weeds at the bumper do not change the label; an interval whose
+    // wheels or casters cross a strip boundary is left out.
+    const auto& g = scene.ground;
+    const auto strip_at = [&](const GroundContact& c) {
+      return static_cast<uint8_t>(g.StripAt(c.x, c.y));
+    };
+    const uint8_t cls = strip_at(tl.samples[i0].contact[0]);
+    bool uniform = true;
+    for (size_t i = i0; i < i1 && uniform; ++i)
+      for (const auto& c : tl.samples[i].contact) uniform &= strip_at(c) == cls;
     if (!uniform) continue;
     out.push_back({mv.t_cv_start, mv.t_cv_end, static_cast<scenarios::TerrainClass>(cls)});
   }

@@ -15,7 +15,13 @@ locale:
     - {class: grass-leaves, count: 2, min_offset_m: 1.5, max_offset_m: 9}
   off_path:
     - {class: treeBig, count: 4, min_offset_m: 3, max_offset_m: 9}
-  terrain: {roughness_scale: 1.05, stem_density_scale: 1.0, moisture: 0.5}
+  # Leaf drifts on the pavement (docs/locales.md: prior draws).
+  inclusions:
+    - {class: grass-leaves, within: pavement, fraction: 0.05, size_m: 1.33}
+  # Short growth (bramble) on the strip next to the region (docs/locales.md: prior draws).
+  brush:
+    - {class: bramble, within: grass-leaves, fraction: 0.09, size_m: 1.08, density_per_m2: 3.07}
+  terrain: {roughness_scale: 1.04, stem_density_scale: 0.99, moisture: 0.28}  # prior draws, docs/locales.md
 # Appearance (scenarios/camera_spec.h, sensors/camera.h): late autumn at a car park: newer dark
 # asphalt with a little hay, deep leaf litter, faded grass, low sun, cool sky.
 cameras:
@@ -31,9 +37,7 @@ cameras:
     sky: {zenith_rgb: [0.35, 0.50, 0.80], horizon_rgb: [0.80, 0.84, 0.90], ambient: 0.4, treeline_deg: 7}
     classes:
       grass-leaves: {color_hsv: [18, 0.60, 0.36]}  # wet dark red-brown leaves
-# Proprioception of this locale (scenarios/proprio_spec.h, docs/proprio_model.md): per-locale
-# surface variation and wind; every other proprio value stays at its default.
+# Proprioception of this locale (scenarios/proprio_spec.h, docs/proprio_model.md): the wind,
+# drawn from the prior of docs/locales.md; every other proprio value stays at its default.
 proprio:
-  pavement: {inclusion_class: grass-leaves, inclusion_fraction: 0.15, brush_force_n: 1.0, brush_air_pa: 0.005, brush_fraction: 0.1, brush_woody: 0.8, brush_snap_per_m: 2.0}
-  grass-leaves: {inclusion_class: grass, inclusion_fraction: 0.1, brush_force_n: 1.0, brush_air_pa: 0.005, brush_fraction: 0.15, brush_woody: 0.8, brush_snap_per_m: 2.0}
-  air: {wind_mps: 2.5}
+  air: {wind_mps: 4.34}

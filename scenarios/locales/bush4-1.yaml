@@ -11,7 +11,7 @@ locale:
   above_ground: {class: bush, depth_m: 3, width_m: 14}
   off_path:
     - {class: bush, count: 3, min_offset_m: 2.5, max_offset_m: 9}
-  terrain: {roughness_scale: 0.9, moisture: 0.4}
+  terrain: {roughness_scale: 0.95, stem_density_scale: 1.23, moisture: 0.74}  # prior draws, docs/locales.md
 # Appearance (scenarios/camera_spec.h, sensors/camera.h): early autumn by a hedge: grass turning
 # yellow with many dead blades, mid-morning sun.
 cameras:
@@ -25,8 +25,7 @@ cameras:
     exposure_ev: 0.2
     sun: {azimuth_deg: 120, elevation_deg: 35, color_rgb: [1.0, 0.93, 0.82], irradiance: 1.0}
     sky: {zenith_rgb: [0.30, 0.45, 0.80], horizon_rgb: [0.78, 0.82, 0.90], ambient: 0.45, treeline_deg: 4}
-# Proprioception of this locale (scenarios/proprio_spec.h, docs/proprio_model.md): per-locale
-# surface variation and wind; every other proprio value stays at its default.
+# Proprioception of this locale (scenarios/proprio_spec.h, docs/proprio_model.md): the wind,
+# drawn from the prior of docs/locales.md; every other proprio value stays at its default.
 proprio:
-  grass: {inclusion_class: pavement, inclusion_fraction: 0.05}
-  air: {wind_mps: 3.0}
+  air: {wind_mps: 4.18}

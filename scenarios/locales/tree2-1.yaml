@@ -12,7 +12,10 @@ locale:
   above_ground: {class: treeBig, depth_m: 8, width_m: 16}
   patches:
     - {class: grass-leaves, count: 3, min_offset_m: 1.5, max_offset_m: 9}
-  terrain: {roughness_scale: 1.0, moisture: 0.5}
+  # Leaf drifts on the pavement (docs/locales.md: prior draws).
+  inclusions:
+    - {class: grass-leaves, within: pavement, fraction: 0.01, size_m: 0.98}
+  terrain: {roughness_scale: 1.05, stem_density_scale: 1.13, moisture: 0.77}  # prior draws, docs/locales.md
 # Appearance (scenarios/camera_spec.h, sensors/camera.h): an autumn park path: old grey cracked
 # asphalt strewn with hay, thick leaf litter, low warm sun and long shadows.
 cameras:
@@ -28,8 +31,7 @@ cameras:
     sky: {zenith_rgb: [0.30, 0.42, 0.75], horizon_rgb: [0.90, 0.82, 0.72], ambient: 0.4, treeline_deg: 6}
     classes:
       grass-leaves: {color_hsv: [40, 0.75, 0.62]}  # dry yellow-orange leaves
-# Proprioception of this locale (scenarios/proprio_spec.h, docs/proprio_model.md): per-locale
-# surface variation and wind; every other proprio value stays at its default.
+# Proprioception of this locale (scenarios/proprio_spec.h, docs/proprio_model.md): the wind,
+# drawn from the prior of docs/locales.md; every other proprio value stays at its default.
 proprio:
-  pavement: {inclusion_class: grass-leaves, inclusion_fraction: 0.1}
-  air: {wind_mps: 2.0}
+  air: {wind_mps: 3.52}

@@ -11,7 +11,8 @@ namespace {
 using scenarios::TerrainClass;
 
 scenarios::Scenario Locale(const std::string& id) {
-  return scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/" + id + ".yaml");
+  return scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/" + id +
+                                 ".yaml");
 }
 
 // Classes under the whole vehicle footprint along the path, before the above-ground region.
@@ -61,8 +62,14 @@ TEST(SceneTest, EveryThesisLocaleHasItsClassesWhereTheyBelong) {
     // The above-ground class starts just beyond the final waypoint, on the centre line.
     TerrainClass reg;
     const double front = s.path.region_front_x;
-    EXPECT_NEAR(front, sc.locale.path_length_m + sc.vehicle.bumper_front_x_m + sc.locale.above_ground.gap_m, 1e-9);
-    EXPECT_FALSE(s.ground.RegionAt(front - 0.2, 0, nullptr));
+    EXPECT_NEAR(
+        front, sc.locale.path_length_m + sc.vehicle.bumper_front_x_m + sc.locale.above_ground.gap_m,
+        1e-9);
+    // Before it only the short growth of locale.brush may stand.
+    if (s.ground.RegionAt(front - 0.2, 0, &reg)) {
+      ASSERT_FALSE(sc.locale.brush.empty());
+      EXPECT_EQ(reg, sc.locale.brush[0].cls);
+    }
     const double probe = c.above == TerrainClass::kTreeBig ? front + 0.1 : front + 0.3;
     ASSERT_TRUE(s.ground.RegionAt(probe, 0, &reg));
     EXPECT_EQ(reg, c.above);
@@ -72,6 +79,72 @@ TEST(SceneTest, EveryThesisLocaleHasItsClassesWhereTheyBelong) {
     for (size_t i = 1; i < s.path.waypoints_x.size(); ++i)
       EXPECT_NEAR(s.path.waypoints_x[i] - s.path.waypoints_x[i - 1], 2.0, 1e-9);
   }
+}
+
+// Inclusions are cells of another ground class inside the strips of `within`, on the path as well
+// as off it, covering about `fraction` of those strips; the strip map keeps the strip's class.
+TEST(SceneTest, InclusionsArePatchesOfAnotherGroundClassInsideTheStrips) {
+  auto sc = Locale("bramble1-1");
+  sc.locale.inclusions = {{TerrainClass::kGrassLeaves, TerrainClass::kPavement, 0.3, 1.0}};
+  sc.locale.brush.clear();
+  const Scene s = BuildScene(sc);
+  const auto& g = s.ground;
+  size_t strip_cells = 0, included = 0, on_path = 0;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const size_t c = static_cast<size_t>(j) * g.nx + i;
+      if (g.strip_class[c] != static_cast<uint8_t>(TerrainClass::kPavement)) {
+        EXPECT_NE(g.ground_class[c], static_cast<uint8_t>(TerrainClass::kPavement));
+        continue;
+      }
+      ++strip_cells;
+      if (g.ground_class[c] == static_cast<uint8_t>(TerrainClass::kGrassLeaves)) {
+        ++included;
+        on_path += std::abs(g.y0 + j * g.cell) < 0.5;
+      }
+    }
+  ASSERT_GT(strip_cells, 1000u);
+  const double frac = static_cast<double>(included) / strip_cells;
+  EXPECT_GT(frac, 0.15);
+  EXPECT_LT(frac, 0.45);
+  EXPECT_GT(on_path, 20u);
+  // None at all with the inclusions off; the strips are the same.
+  sc.locale.inclusions.clear();
+  const Scene plain = BuildScene(sc);
+  EXPECT_EQ(plain.ground.strip_class, g.strip_class);
+  EXPECT_EQ(plain.ground.strip_class, plain.ground.ground_class);
+}
+
+// Brush is short stems of its class on the strips of `within`, in patches marked in the class
+// map, outside the above-ground region; deterministic per seed.
+TEST(SceneTest, BrushIsShortStemsInPatchesOnTheStrips) {
+  auto sc = Locale("veg2-1");
+  scenarios::BrushSpec b;
+  b.cls = TerrainClass::kVegSoft;
+  b.within = TerrainClass::kGrass;
+  b.fraction = 0.2;
+  b.density_per_m2 = 10;
+  b.height_m = {0.2, 0.3};
+  sc.locale.brush = {b};
+  const Scene s = BuildScene(sc), again = BuildScene(sc);
+  size_t brush = 0, on_path = 0;
+  for (const auto& st : s.stems) {
+    if (st.cls != TerrainClass::kVegSoft) continue;
+    ++brush;
+    const double h =
+        std::hypot(st.tip[0] - st.base[0], st.tip[1] - st.base[1], st.tip[2] - st.base[2]);
+    EXPECT_GE(h, 0.2 - 1e-9);
+    EXPECT_LE(h, 0.3 + 1e-9);
+    EXPECT_EQ(s.ground.StripAt(st.base[0], st.base[1]), TerrainClass::kGrass);
+    TerrainClass reg;
+    ASSERT_TRUE(s.ground.RegionAt(st.base[0], st.base[1], &reg));
+    EXPECT_EQ(reg, TerrainClass::kVegSoft);
+    on_path += std::abs(st.base[1]) < 0.4 && st.base[0] > 0 && st.base[0] < s.path.length_m;
+  }
+  EXPECT_GT(brush, 100u);
+  EXPECT_GT(on_path, 0u);
+  ASSERT_EQ(again.stems.size(), s.stems.size());
+  for (size_t i = 0; i < s.stems.size(); ++i) EXPECT_EQ(again.stems[i].tip, s.stems[i].tip);
 }
 
 TEST(SceneTest, Bramble11TreesStandOffThePathOnly) {
@@ -122,7 +195,8 @@ TEST(SceneTest, HeightFieldInterpolatesItsSamples) {
   const auto& g = s.ground;
   for (int k = 0; k < 50; ++k) {
     const int i = 7 * k % g.nx, j = 13 * k % g.ny;
-    EXPECT_NEAR(g.Height(g.x0 + i * g.cell, g.y0 + j * g.cell), g.z[static_cast<size_t>(j) * g.nx + i], 1e-6);
+    EXPECT_NEAR(g.Height(g.x0 + i * g.cell, g.y0 + j * g.cell),
+                g.z[static_cast<size_t>(j) * g.nx + i], 1e-6);
   }
   EXPECT_NEAR(g.Height(0, 0), 0.0, 1e-6);
   const auto n = g.Normal(1.0, 0.5);
@@ -137,8 +211,9 @@ TEST(SceneTest, StripTooShortForAMovingIntervalIsAClearError) {
     BuildScene(sc);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("ground strip 0 (pavement) cannot hold a whole moving interval"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("ground strip 0 (pavement) cannot hold a whole moving interval"),
+        std::string::npos)
         << e.what();
   }
 }
