@@ -155,8 +155,14 @@ struct TerrainSpec {
   double roughness_scale = 1.0;
   double stem_density_scale = 1.0;
   double moisture = 0.5;
+  double clumping = 0.5;
+  double clump_size_m = 1.2;
   template <class V>
   void Visit(V& v) {
+    v.Field("clumping", clumping,
+            {"rms of the log stem density across vegSoft and bramble (clumps and gaps: a seeded "
+             "log-normal field of mean 1); 0 = uniform", "", Between(0, 1.5)});
+    v.Field("clump_size_m", clump_size_m, {"correlation length of the clumps and gaps", "m", Between(0.2, 20)});
     v.Field("cell_m", cell_m, {"height-field grid spacing", "m", Between(0.01, 0.5)});
     v.Field("behind_m", behind_m, {"terrain extent behind the start", "m", Between(1, 50)});
     v.Field("ahead_m", ahead_m, {"terrain extent beyond the above-ground region", "m", Between(1, 60)});

@@ -20,28 +20,41 @@ using scenarios::Scenario;
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// Smooth random 1-D function with a given rms and typical wavelength (sum of cosines).
+/// Smooth random 1-D function with a given rms and typical wavelength: seeded Gaussian noise on
+/// knots a sixteenth of a wavelength apart, smoothed by a Gaussian kernel (standard deviation a
+/// quarter wavelength) and interpolated linearly; defined on [-kSpan, kSpan] m, held beyond.
 class Wobble {
  public:
-  Wobble(Rng& rng, double rms, double wavelength) {
-    constexpr int kTerms = 6;
-    const double amp = rms * std::sqrt(2.0 / kTerms);
-    for (int i = 0; i < kTerms; ++i) {
-      const double lambda = wavelength * rng.Uniform(0.5, 2.0);
-      terms_.push_back({2 * kPi / lambda, rng.Uniform(0, 2 * kPi), amp});
+  static constexpr double kSpan = 200.0;
+  Wobble(Rng& rng, double rms, double wavelength) : step_(wavelength / 16) {
+    const int sigma = 4, half = 3 * sigma;
+    const int n = static_cast<int>(std::ceil(2 * kSpan / step_)) + 1;
+    std::vector<double> white(static_cast<size_t>(n + 2 * half));
+    for (auto& w : white) w = rng.Normal();
+    std::vector<double> kernel(2 * half + 1);
+    double energy = 0;
+    for (int k = -half; k <= half; ++k) {
+      kernel[k + half] = std::exp(-0.5 * k * k / (sigma * sigma));
+      energy += kernel[k + half] * kernel[k + half];
+    }
+    const double gain = rms / std::sqrt(energy);
+    v_.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      double acc = 0;
+      for (int k = 0; k <= 2 * half; ++k) acc += kernel[k] * white[i + k];
+      v_[i] = gain * acc;
     }
   }
   double operator()(double u) const {
-    double s = 0;
-    for (const auto& t : terms_) s += t.a * std::cos(t.k * u + t.phi);
-    return s;
+    const double f = std::clamp((u + kSpan) / step_, 0.0, static_cast<double>(v_.size() - 1));
+    const size_t i = std::min(static_cast<size_t>(f), v_.size() - 2);
+    const double t = f - i;
+    return (1 - t) * v_[i] + t * v_[i + 1];
   }
 
  private:
-  struct Term {
-    double k, phi, a;
-  };
-  std::vector<Term> terms_;
+  double step_;
+  std::vector<double> v_;
 };
 
 /// Gaussian random field with a radial power law |kappa|^-(w+1) between two spatial frequencies,
@@ -210,6 +223,9 @@ class SceneBuilder {
   std::vector<Wobble> wob_;  // one per strip boundary
   std::vector<double> bx_;   // position of each boundary on the centre line, before its wobble
   std::vector<Wobble> front_w_, back_w_, side_w_;  // one each (Wobble has no default): the outline
+  cv::Mat clump_;         // log-normal stem-density multiplier per cell (clumps and gaps)
+  double clump_max_ = 1;  // its cap
+  double Clump(double x, double y) const;
 };
 
 Scene SceneBuilder::Build() {
@@ -472,6 +488,26 @@ void SceneBuilder::OutlineRegion() {
   back_w_.emplace_back(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
   side_w_.emplace_back(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
   f0_ = s_.path.region_front_x;
+  // Clumps and gaps of the stem vegetation: a log-normal multiplier of mean 1, capped at 3 sigma.
+  const double sig = ter.clumping;
+  if (sig > 0) {
+    HeightField& g = s_.ground;
+    Rng cr(sc_.seed, "scenes.clumps");
+    clump_ = BlobField(cr, g.nx, g.ny, g.cell, ter.clump_size_m);
+    clump_max_ = std::exp(3 * sig - sig * sig / 2);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        double& c = clump_.at<double>(j, i);
+        c = std::min(clump_max_, std::exp(sig * c - sig * sig / 2));
+      }
+  }
+}
+
+double SceneBuilder::Clump(double x, double y) const {
+  const HeightField& g = s_.ground;
+  const int i = static_cast<int>(std::lround(Clamp((x - g.x0) / g.cell, 0, g.nx - 1)));
+  const int j = static_cast<int>(std::lround(Clamp((y - g.y0) / g.cell, 0, g.ny - 1)));
+  return clump_.empty() ? 1.0 : clump_.at<double>(j, i);
 }
 
 void SceneBuilder::MarkDisc(double xc, double yc, double rad, TerrainClass cls) {
@@ -496,8 +532,8 @@ void SceneBuilder::PlaceStems(TerrainClass cls, double bx0, double bx1, double b
   const auto& sp = sc.classes.Stems(cls);
   Rng r(seed, "scenes.stems", stream);
   const double max_depth = bx1 - bx0;
-  const double dmax =
-      (sp.density_per_m2 + sp.density_gain_per_m2_per_m * max_depth) * ter.stem_density_scale;
+  const double dmax = (sp.density_per_m2 + sp.density_gain_per_m2_per_m * max_depth) *
+                      ter.stem_density_scale * clump_max_;
   const uint64_t n = r.Poisson(dmax * (bx1 - bx0) * (by1 - by0));
   for (uint64_t k = 0; k < n; ++k) {
     const double x = r.Uniform(bx0, bx1), y = r.Uniform(by0, by1);
@@ -507,7 +543,7 @@ void SceneBuilder::PlaceStems(TerrainClass cls, double bx0, double bx1, double b
     const double lean = r.Uniform(0, sp.lean_deg) * kPi / 180, az = r.Uniform(0, 2 * kPi);
     if (!inside(x, y)) continue;
     const double d = (sp.density_per_m2 + sp.density_gain_per_m2_per_m * depth_of(x, y)) *
-                     ter.stem_density_scale;
+                     ter.stem_density_scale * Clump(x, y);
     if (u * dmax > d) continue;
     const double z = g.Height(x, y) - 0.02;
     Stem st{cls,

@@ -1,0 +1,6 @@
+locale:
+  id: wood1-7
+  ground:
+    - {class: grass}
+  above_ground: {class: bramble}
+  terrain: {clumping: 2}
