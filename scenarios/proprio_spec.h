@@ -34,10 +34,15 @@ struct TextureSpec {
           "use locale.inclusions (ground-class patches in the scene that every sensor sees)";
       static constexpr const char* kBrush =
           "use locale.brush (short stems in the scene that every sensor sees)";
-      static constexpr std::array<std::array<const char*, 2>, 8> kRemoved = {{
-          {"inclusion_class", kIncl}, {"inclusion_fraction", kIncl}, {"inclusion_length_m", kIncl},
-          {"brush_force_n", kBrush}, {"brush_air_pa", kBrush}, {"brush_fraction", kBrush},
-          {"brush_woody", kBrush}, {"brush_snap_per_m", kBrush}}};
+      static constexpr std::array<std::array<const char*, 2>, 8> kRemoved = {
+          {{"inclusion_class", kIncl},
+           {"inclusion_fraction", kIncl},
+           {"inclusion_length_m", kIncl},
+           {"brush_force_n", kBrush},
+           {"brush_air_pa", kBrush},
+           {"brush_fraction", kBrush},
+           {"brush_woody", kBrush},
+           {"brush_snap_per_m", kBrush}}};
       for (const auto& [key, use] : kRemoved) {
         std::string ignored;
         v.Field(key, ignored);

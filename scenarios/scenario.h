@@ -71,8 +71,10 @@ struct InclusionSpec {
   void Visit(V& v) {
     v.Field("class", cls, {"ground class of the patches", "", {}, true});
     v.Field("within", within, {"ground class of the strips they lie in", "", {}, true});
-    v.Field("fraction", fraction, {"expected fraction of those strips' area covered", "", Between(0, 0.6)});
-    v.Field("size_m", size_m, {"correlation length of the patch field (typical patch size)", "m", Between(0.1, 20)});
+    v.Field("fraction", fraction,
+            {"expected fraction of those strips' area covered", "", Between(0, 0.6)});
+    v.Field("size_m", size_m,
+            {"correlation length of the patch field (typical patch size)", "m", Between(0.1, 20)});
     v.Require(IsGround(cls), "class", "must be a ground class (grass, grass-leaves, pavement)");
     v.Require(IsGround(within), "within", "must be a ground class (grass, grass-leaves, pavement)");
     v.Require(cls != within, "within", "must differ from class");
@@ -93,10 +95,13 @@ struct BrushSpec {
   void Visit(V& v) {
     v.Field("class", cls, {"stem class of the growth (vegSoft or bramble)", "", {}, true});
     v.Field("within", within, {"ground class of the strips it grows on", "", {}, true});
-    v.Field("fraction", fraction, {"expected fraction of those strips' area with growth", "", Between(0, 0.6)});
+    v.Field("fraction", fraction,
+            {"expected fraction of those strips' area with growth", "", Between(0, 0.6)});
     v.Field("size_m", size_m, {"correlation length of the growth patches", "m", Between(0.1, 20)});
-    v.Field("density_per_m2", density_per_m2, {"stem density inside a patch", "1/m^2", Between(0, 400)});
-    v.Field("height_m", height_m, {"[min, max] stem height (short: below the class's own)", "m", Between(0.05, 2)});
+    v.Field("density_per_m2", density_per_m2,
+            {"stem density inside a patch", "1/m^2", Between(0, 400)});
+    v.Field("height_m", height_m,
+            {"[min, max] stem height (short: below the class's own)", "m", Between(0.05, 2)});
     v.Require(cls == TerrainClass::kVegSoft || cls == TerrainClass::kBramble, "class",
               "must be a stem class (vegSoft, bramble)");
     v.Require(IsGround(within), "within", "must be a ground class (grass, grass-leaves, pavement)");
@@ -161,8 +166,10 @@ struct TerrainSpec {
   void Visit(V& v) {
     v.Field("clumping", clumping,
             {"rms of the log stem density across vegSoft and bramble (clumps and gaps: a seeded "
-             "log-normal field of mean 1); 0 = uniform", "", Between(0, 1.5)});
-    v.Field("clump_size_m", clump_size_m, {"correlation length of the clumps and gaps", "m", Between(0.2, 20)});
+             "log-normal field of mean 1); 0 = uniform",
+             "", Between(0, 1.5)});
+    v.Field("clump_size_m", clump_size_m,
+            {"correlation length of the clumps and gaps", "m", Between(0.2, 20)});
     v.Field("cell_m", cell_m, {"height-field grid spacing", "m", Between(0.01, 0.5)});
     v.Field("behind_m", behind_m, {"terrain extent behind the start", "m", Between(1, 50)});
     v.Field("ahead_m", ahead_m, {"terrain extent beyond the above-ground region", "m", Between(1, 60)});

@@ -21,6 +21,7 @@
 #include "scenes/scene.h"
 #include "sensors/odometry.h"
 #include "sensors/proprio_excitation.h"
+#include "sim/labels.h"
 #include "sim/trial.h"
 
 namespace lagr::scenes {
@@ -31,6 +32,7 @@ using scenarios::TerrainClass;
 struct Tally {
   size_t samples = 0, exact = 0, tolerated = 0, bad = 0;
   size_t off_strip = 0;  // samples on a patch of another class than the strip's
+  std::vector<sim::LabelInterval> labels;
 };
 
 bool NearbyHas(const HeightField& g, double x, double y, TerrainClass cls) {
@@ -55,6 +57,7 @@ Tally Check(const scenarios::Scenario& sc) {
   const int64_t n_master = static_cast<int64_t>(tl.samples.back().t * fm);
   const double half_track = sc.vehicle.wheel_track_m / 2;
   Tally t;
+  t.labels = sim::MakeHumanLabels(tl, scene, sc.labels);
   for (int64_t j0 = 0; j0 < n_master; j0 += static_cast<int64_t>(B)) {
     const size_t n = static_cast<size_t>(std::min<int64_t>(B, n_master - j0));
     for (size_t i = 0; i < n; ++i) {
@@ -123,6 +126,11 @@ TEST(ContactClassTest, ShortLocaleWithDenseInclusions) {
   const Tally t = Check(sc);
   Expect(t, "short");
   EXPECT_GT(t.off_strip, t.samples / 20) << "the wheels must roll over the pavement patches";
+  // The person labels the strip: every moving interval is grass in spite of the patches, and the
+  // interaction is one whole interval of the above-ground class.
+  ASSERT_GE(t.labels.size(), 3u);
+  for (size_t i = 0; i + 1 < t.labels.size(); ++i) EXPECT_EQ(t.labels[i].cls, TerrainClass::kGrass);
+  EXPECT_EQ(t.labels.back().cls, TerrainClass::kBush);
 }
 #else
 TEST(ContactClassSlowTest, EveryThesisLocaleAndTwoMoreSeeds) {
