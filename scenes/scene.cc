@@ -717,6 +717,7 @@ void SceneBuilder::PlaceOffPath() {
 
 void SceneBuilder::PlaceBrush() {
   HeightField& g = s_.ground;
+  s_.first_brush_stem = s_.stems.size();
   const auto& brush = sc_.locale.brush;
   for (size_t k = 0; k < brush.size(); ++k) {
     const auto& b = brush[k];

@@ -88,6 +88,9 @@ struct Scene {
   std::string locale_id;
   HeightField ground;
   std::vector<Stem> stems;
+  /// Stems from this index on are the short growth of LocaleSpec::brush (placed last).
+  static constexpr size_t kNoBrush = static_cast<size_t>(-1);
+  size_t first_brush_stem = kNoBrush;
   std::vector<Bush> bushes;
   std::vector<Tree> trees;
   TrialPath path;

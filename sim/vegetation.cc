@@ -100,7 +100,10 @@ VegetationForce VegetationModel::Update(double t, const PlanarPose& p, double tr
         } else if (defl > sp.override_deflection_m) {
           rt.peak = sp.stiffness_n_per_m * sp.override_deflection_m;
           core::Rng r(sc_.seed, "sim.vegetation.entangle", static_cast<uint64_t>(id));
-          if (r.Uniform() < sp.entangle_probability) {
+          // Short growth on the ground strips (Scene::first_brush_stem on) slips under and
+          // scrapes but is too short to hook onto the vehicle as the thicket's canes do.
+          const bool can_hook = static_cast<size_t>(id) < scene_.first_brush_stem;
+          if (can_hook && r.Uniform() < sp.entangle_probability) {
             rt.state = StemState::kEntangled;
             rt.anchor_s = travelled;
             add_event("stem_entangle", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2], rt.peak);
