@@ -20,28 +20,41 @@ using scenarios::Scenario;
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// Smooth random 1-D function with a given rms and typical wavelength (sum of cosines).
+/// Smooth random 1-D function with a given rms and typical wavelength: seeded Gaussian noise on
+/// knots a sixteenth of a wavelength apart, smoothed by a Gaussian kernel (standard deviation a
+/// quarter wavelength) and interpolated linearly; defined on [-kSpan, kSpan] m, held beyond.
 class Wobble {
  public:
-  Wobble(Rng& rng, double rms, double wavelength) {
-    constexpr int kTerms = 6;
-    const double amp = rms * std::sqrt(2.0 / kTerms);
-    for (int i = 0; i < kTerms; ++i) {
-      const double lambda = wavelength * rng.Uniform(0.5, 2.0);
-      terms_.push_back({2 * kPi / lambda, rng.Uniform(0, 2 * kPi), amp});
+  static constexpr double kSpan = 200.0;
+  Wobble(Rng& rng, double rms, double wavelength) : step_(wavelength / 16) {
+    const int sigma = 4, half = 3 * sigma;
+    const int n = static_cast<int>(std::ceil(2 * kSpan / step_)) + 1;
+    std::vector<double> white(static_cast<size_t>(n + 2 * half));
+    for (auto& w : white) w = rng.Normal();
+    std::vector<double> kernel(2 * half + 1);
+    double energy = 0;
+    for (int k = -half; k <= half; ++k) {
+      kernel[k + half] = std::exp(-0.5 * k * k / (sigma * sigma));
+      energy += kernel[k + half] * kernel[k + half];
+    }
+    const double gain = rms / std::sqrt(energy);
+    v_.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      double acc = 0;
+      for (int k = 0; k <= 2 * half; ++k) acc += kernel[k] * white[i + k];
+      v_[i] = gain * acc;
     }
   }
   double operator()(double u) const {
-    double s = 0;
-    for (const auto& t : terms_) s += t.a * std::cos(t.k * u + t.phi);
-    return s;
+    const double f = std::clamp((u + kSpan) / step_, 0.0, static_cast<double>(v_.size() - 1));
+    const size_t i = std::min(static_cast<size_t>(f), v_.size() - 2);
+    const double t = f - i;
+    return (1 - t) * v_[i] + t * v_[i + 1];
   }
 
  private:
-  struct Term {
-    double k, phi, a;
-  };
-  std::vector<Term> terms_;
+  double step_;
+  std::vector<double> v_;
 };
 
 /// Gaussian random field with a radial power law |kappa|^-(w+1) between two spatial frequencies,
@@ -76,6 +89,46 @@ cv::Mat RoughnessField(Rng& rng, int nx, int ny, double cell, double w, double n
 
 double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, v)); }
 
+/// Unit-variance Gaussian random field with a Gaussian correlation of length `length` (the
+/// spatial kernel's standard deviation is length / 2): blobs of about that size where it is high.
+cv::Mat BlobField(Rng& rng, int nx, int ny, double cell, double length) {
+  const int px = cv::getOptimalDFTSize(nx + static_cast<int>(std::ceil(2 * length / cell)));
+  const int py = cv::getOptimalDFTSize(ny + static_cast<int>(std::ceil(2 * length / cell)));
+  cv::Mat noise(py, px, CV_64F);
+  for (int j = 0; j < py; ++j)
+    for (int i = 0; i < px; ++i) noise.at<double>(j, i) = rng.Normal();
+  cv::Mat spec;
+  cv::dft(noise, spec, cv::DFT_COMPLEX_OUTPUT);
+  const double sigma = length / 2;
+  for (int j = 0; j < py; ++j) {
+    const double ky = (j <= py / 2 ? j : j - py) / (py * cell);
+    for (int i = 0; i < px; ++i) {
+      const double kx = (i <= px / 2 ? i : i - px) / (px * cell);
+      const double gain = std::exp(-2 * kPi * kPi * sigma * sigma * (kx * kx + ky * ky));
+      auto& c = spec.at<cv::Vec2d>(j, i);
+      c[0] *= gain;
+      c[1] *= gain;
+    }
+  }
+  cv::Mat field;
+  cv::idft(spec, field, cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
+  field = field(cv::Rect(0, 0, nx, ny)).clone();
+  cv::Scalar mean, sd;
+  cv::meanStdDev(field, mean, sd);
+  if (sd[0] > 0) field = (field - mean[0]) / sd[0];
+  return field;
+}
+
+/// z with P(N(0,1) > z) = q.
+double UpperQuantile(double q) {
+  double lo = -9, hi = 9;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(mid / std::sqrt(2.0)) > q ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace
 
 bool HeightField::Contains(double x, double y) const {
@@ -109,6 +162,13 @@ TerrainClass HeightField::GroundAt(double x, double y) const {
   return static_cast<TerrainClass>(ground_class[static_cast<size_t>(j) * nx + i]);
 }
 
+TerrainClass HeightField::StripAt(double x, double y) const {
+  if (strip_class.empty()) return GroundAt(x, y);
+  const int i = static_cast<int>(std::lround(Clamp((x - x0) / cell, 0, nx - 1)));
+  const int j = static_cast<int>(std::lround(Clamp((y - y0) / cell, 0, ny - 1)));
+  return static_cast<TerrainClass>(strip_class[static_cast<size_t>(j) * nx + i]);
+}
+
 bool HeightField::RegionAt(double x, double y, TerrainClass* cls) const {
   const int i = static_cast<int>(std::lround(Clamp((x - x0) / cell, 0, nx - 1)));
   const int j = static_cast<int>(std::lround(Clamp((y - y0) / cell, 0, ny - 1)));
@@ -133,10 +193,12 @@ class SceneBuilder {
   void PlaceStripBoundaries();  // wavy strip boundaries, each strip holding a moving interval
   void PaintStrips();           // ground class of every cell from the boundaries
   void PaintPatches();          // ground patches beside the path
+  void PaintInclusions();       // patches of another ground class inside the strips
   void ShapeHeights();          // undulation plus class roughness; start at height 0
   void OutlineRegion();         // wavy outline of the above-ground region
   void PlaceAboveGround();      // stems, bushes or trees in the region
   void PlaceOffPath();          // off-path objects clear of the path and of each other
+  void PlaceBrush();            // short growth in patches on the ground strips
 
   void MarkDisc(double xc, double yc, double rad, TerrainClass cls);
   // Stems in a region given by a predicate and a depth function (vegSoft, bramble).
@@ -161,6 +223,9 @@ class SceneBuilder {
   std::vector<Wobble> wob_;  // one per strip boundary
   std::vector<double> bx_;   // position of each boundary on the centre line, before its wobble
   std::vector<Wobble> front_w_, back_w_, side_w_;  // one each (Wobble has no default): the outline
+  cv::Mat clump_;         // log-normal stem-density multiplier per cell (clumps and gaps)
+  double clump_max_ = 1;  // its cap
+  double Clump(double x, double y) const;
 };
 
 Scene SceneBuilder::Build() {
@@ -168,10 +233,12 @@ Scene SceneBuilder::Build() {
   PlaceStripBoundaries();
   PaintStrips();
   PaintPatches();
+  PaintInclusions();
   ShapeHeights();
   OutlineRegion();
   PlaceAboveGround();
   PlaceOffPath();
+  PlaceBrush();
   return std::move(s_);
 }
 
@@ -202,6 +269,7 @@ void SceneBuilder::LayOutGrid() {
   g.z.assign(ncell, 0.f);
   g.ground_class.assign(ncell, 0);
   g.region_class.assign(ncell, HeightField::kNoRegion);
+  g.strip_class.assign(ncell, 0);
 }
 
 void SceneBuilder::PlaceStripBoundaries() {
@@ -289,6 +357,8 @@ void SceneBuilder::PaintStrips() {
       while (strip < bx.size() && cx(i) > bx[strip] + wob[strip](cy(j))) ++strip;
       g.ground_class[static_cast<size_t>(j) * g.nx + i] =
           static_cast<uint8_t>(loc.ground[strip].cls);
+      g.strip_class[static_cast<size_t>(j) * g.nx + i] =
+          static_cast<uint8_t>(loc.ground[strip].cls);
     }
   }
 }
@@ -324,6 +394,26 @@ void SceneBuilder::PaintPatches() {
             g.ground_class[static_cast<size_t>(j) * g.nx + i] = static_cast<uint8_t>(ps.cls);
         }
     }
+  }
+}
+
+void SceneBuilder::PaintInclusions() {
+  HeightField& g = s_.ground;
+  const auto& incl = sc_.locale.inclusions;
+  for (size_t k = 0; k < incl.size(); ++k) {
+    const auto& in = incl[k];
+    if (in.fraction <= 0) continue;
+    Rng r(sc_.seed, "scenes.inclusions", k);
+    const cv::Mat field = BlobField(r, g.nx, g.ny, g.cell, in.size_m);
+    const double z_open = UpperQuantile(in.fraction);
+    const auto within = static_cast<uint8_t>(in.within);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = static_cast<size_t>(j) * g.nx + i;
+        if (g.strip_class[c] == within && g.ground_class[c] == within &&
+            field.at<double>(j, i) > z_open)
+          g.ground_class[c] = static_cast<uint8_t>(in.cls);
+      }
   }
 }
 
@@ -398,6 +488,26 @@ void SceneBuilder::OutlineRegion() {
   back_w_.emplace_back(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
   side_w_.emplace_back(wr, ter.boundary_wobble_m, ter.boundary_wobble_wavelength_m);
   f0_ = s_.path.region_front_x;
+  // Clumps and gaps of the stem vegetation: a log-normal multiplier of mean 1, capped at 3 sigma.
+  const double sig = ter.clumping;
+  if (sig > 0) {
+    HeightField& g = s_.ground;
+    Rng cr(sc_.seed, "scenes.clumps");
+    clump_ = BlobField(cr, g.nx, g.ny, g.cell, ter.clump_size_m);
+    clump_max_ = std::exp(3 * sig - sig * sig / 2);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        double& c = clump_.at<double>(j, i);
+        c = std::min(clump_max_, std::exp(sig * c - sig * sig / 2));
+      }
+  }
+}
+
+double SceneBuilder::Clump(double x, double y) const {
+  const HeightField& g = s_.ground;
+  const int i = static_cast<int>(std::lround(Clamp((x - g.x0) / g.cell, 0, g.nx - 1)));
+  const int j = static_cast<int>(std::lround(Clamp((y - g.y0) / g.cell, 0, g.ny - 1)));
+  return clump_.empty() ? 1.0 : clump_.at<double>(j, i);
 }
 
 void SceneBuilder::MarkDisc(double xc, double yc, double rad, TerrainClass cls) {
@@ -422,8 +532,8 @@ void SceneBuilder::PlaceStems(TerrainClass cls, double bx0, double bx1, double b
   const auto& sp = sc.classes.Stems(cls);
   Rng r(seed, "scenes.stems", stream);
   const double max_depth = bx1 - bx0;
-  const double dmax =
-      (sp.density_per_m2 + sp.density_gain_per_m2_per_m * max_depth) * ter.stem_density_scale;
+  const double dmax = (sp.density_per_m2 + sp.density_gain_per_m2_per_m * max_depth) *
+                      ter.stem_density_scale * clump_max_;
   const uint64_t n = r.Poisson(dmax * (bx1 - bx0) * (by1 - by0));
   for (uint64_t k = 0; k < n; ++k) {
     const double x = r.Uniform(bx0, bx1), y = r.Uniform(by0, by1);
@@ -433,7 +543,7 @@ void SceneBuilder::PlaceStems(TerrainClass cls, double bx0, double bx1, double b
     const double lean = r.Uniform(0, sp.lean_deg) * kPi / 180, az = r.Uniform(0, 2 * kPi);
     if (!inside(x, y)) continue;
     const double d = (sp.density_per_m2 + sp.density_gain_per_m2_per_m * depth_of(x, y)) *
-                     ter.stem_density_scale;
+                     ter.stem_density_scale * Clump(x, y);
     if (u * dmax > d) continue;
     const double z = g.Height(x, y) - 0.02;
     Stem st{cls,
@@ -602,6 +712,44 @@ void SceneBuilder::PlaceOffPath() {
         break;
       }
     }
+  }
+}
+
+void SceneBuilder::PlaceBrush() {
+  HeightField& g = s_.ground;
+  s_.first_brush_stem = s_.stems.size();
+  const auto& brush = sc_.locale.brush;
+  for (size_t k = 0; k < brush.size(); ++k) {
+    const auto& b = brush[k];
+    if (b.fraction <= 0) continue;
+    Rng fr(sc_.seed, "scenes.brush_field", k);
+    const cv::Mat field = BlobField(fr, g.nx, g.ny, g.cell, b.size_m);
+    const double z_open = UpperQuantile(b.fraction);
+    const auto& sp = sc_.classes.Stems(b.cls);
+    const auto within = static_cast<uint8_t>(b.within);
+    const double per_cell = b.density_per_m2 * g.cell * g.cell;
+    Rng r(sc_.seed, "scenes.brush_stems", k);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const size_t c = static_cast<size_t>(j) * g.nx + i;
+        if (g.strip_class[c] != within || g.region_class[c] != HeightField::kNoRegion ||
+            field.at<double>(j, i) <= z_open || in_region(cx(i), cy(j)))
+          continue;
+        g.region_class[c] = static_cast<uint8_t>(b.cls);
+        for (uint64_t n = r.Poisson(per_cell); n > 0; --n) {
+          const double x = cx(i) + r.Uniform(-0.5, 0.5) * g.cell;
+          const double y = cy(j) + r.Uniform(-0.5, 0.5) * g.cell;
+          const double h = r.Uniform(b.height_m[0], b.height_m[1]);
+          const double rad = r.Uniform(sp.radius_m[0], sp.radius_m[1]);
+          const double lean = r.Uniform(0, sp.lean_deg) * kPi / 180, az = r.Uniform(0, 2 * kPi);
+          const double z = g.Height(x, y) - 0.02;
+          s_.stems.push_back({b.cls,
+                              {x, y, z},
+                              {x + h * std::sin(lean) * std::cos(az),
+                               y + h * std::sin(lean) * std::sin(az), z + h * std::cos(lean)},
+                              rad});
+        }
+      }
   }
 }
 
