@@ -69,6 +69,7 @@ ModalBank::ModalBank(double fs, double f0, double spacing, int modes, double eta
     if (f >= 0.45 * fs) break;
     m_.push_back(Biquad::BandPass(fs, f, 1.0 / eta));
     g_.push_back(gain / (1 + k));
+    f_.push_back(f);
   }
 }
 

@@ -53,6 +53,14 @@ class ModalBank {
   /// Modes at f0, f0 + spacing, ... with loss factor eta (Q = 1/eta), gains falling as 1/k.
   ModalBank(double fs, double f0, double spacing, int modes, double eta, double gain);
   ModalBank() = default;
+  /// Multiplies mode k's gain by shape[k] (a mode shape's value at the output point); modes
+  /// beyond shape's size keep theirs.
+  void ScaleModes(const std::vector<double>& shape) {
+    for (size_t k = 0; k < g_.size() && k < shape.size(); ++k) g_[k] *= shape[k];
+  }
+  /// Frequency of mode k, Hz (as placed by the constructor).
+  double ModeHz(size_t k) const { return k < f_.size() ? f_[k] : 0.0; }
+  size_t size() const { return m_.size(); }
   double Step(double x) {
     double y = 0;
     for (size_t k = 0; k < m_.size(); ++k) y += g_[k] * m_[k].Step(x);
@@ -61,7 +69,7 @@ class ModalBank {
 
  private:
   std::vector<Biquad> m_;
-  std::vector<double> g_;
+  std::vector<double> g_, f_;
 };
 
 /// Windowed-sinc (Kaiser) interpolation of a uniformly sampled stream at arbitrary positions,

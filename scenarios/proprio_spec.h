@@ -124,8 +124,13 @@ struct StructureSpec {
   double loss_factor = 0.02;
   double mast_mode_hz = 14.0;
   double mast_loss_factor = 0.05;
+  double chassis_ref_distance_m = 0.35;
   template <class V>
   void Visit(V& v) {
+    v.Field("chassis_ref_distance_m", chassis_ref_distance_m,
+            {"distance from an axle's attachment at which isolation_db holds; farther, the bending "
+             "waves spread in the chassis plate and fall as r^-1/2 (Cremer, Heckl & Petersson)", "m",
+             Between(0.01, 5)});
     v.Field("unsprung_mass_kg", unsprung_mass_kg, {"axle + wheel mass feeling the tyre force directly (SIGNALS.md §2)", "kg", Positive()});
     v.Field("bumper_mass_kg", bumper_mass_kg, {"effective mass of the bumper for contact forces", "kg", Positive()});
     v.Field("chassis_mass_kg", chassis_mass_kg, {"mass of the chassis for forces reaching it", "kg", Positive()});

@@ -9,7 +9,90 @@ using core::Rng;
 using scenarios::TerrainClass;
 constexpr double kG = 9.81;
 const double kSqrt12 = std::sqrt(12.0);
+constexpr double kPi = 3.14159265358979323846;
+
+// Clamped-free beam: beta_n L and sigma_n of its first two modes (Blevins 1979, Table 8-1).
+constexpr double kCantBeta[2] = {1.87510407, 4.69409113};
+constexpr double kCantSigma[2] = {0.734095514, 1.018467319};
+
+// Participation factor of cantilever mode n under base acceleration: int(phi) / int(phi^2).
+double CantileverParticipation(int n) {
+  double s1 = 0, s2 = 0;
+  const int steps = 400;  // Simpson over [0, 1]
+  for (int i = 0; i <= steps; ++i) {
+    const double w = (i == 0 || i == steps) ? 1 : (i % 2 ? 4 : 2);
+    const double phi = CantileverShape(n, static_cast<double>(i) / steps);
+    s1 += w * phi, s2 += w * phi * phi;
+  }
+  return s1 / s2;
+}
+
+// Structure-borne spreading from each front axle's attachment (0, +-track/2, wheel radius) to
+// point p: amplitude ~ (r0 / r)^1/2 beyond the reference distance r0.
+void ChassisSpreading(const scenarios::VehicleSpec& veh, double r0, const scenarios::Vec3& p,
+                      double w[2]) {
+  for (int s = 0; s < 2; ++s) {
+    const double y = (s == 0 ? 1 : -1) * veh.wheel_track_m / 2;
+    const double d = std::hypot(p[0], p[1] - y, p[2] - veh.wheel_radius_m);
+    w[s] = std::min(1.0, std::sqrt(r0 / std::max(d, 1e-6)));
+  }
+}
+
+// Position-dependent structural filters of one mount: the bumper's beam shapes across its width,
+// the mast's cantilever shapes along its height, the chassis spreading and the lever arm.
+void InitStructure(const scenarios::VehicleSpec& veh, const scenarios::StructureSpec& st, double fm,
+                   MountState* mp) {
+  MountState& m = *mp;
+  m.panel =
+      dsp::ModalBank(fm, st.bumper_mode_hz, st.mode_spacing_hz, st.modes, st.loss_factor, 1.0);
+  std::vector<double> shape(m.panel.size());
+  for (size_t k = 0; k < shape.size(); ++k)
+    shape[k] = BeamShape(static_cast<int>(k) + 1, m.pos[1], veh.bumper_width_m);
+  m.panel.ScaleModes(shape);
+  const double f2 = st.mast_mode_hz * std::pow(kCantBeta[1] / kCantBeta[0], 2);
+  m.mast[0] = dsp::ModalBank(fm, st.mast_mode_hz, 0, 1, st.mast_loss_factor, 1.0);
+  m.mast[1] = dsp::ModalBank(fm, f2, 0, 1, st.mast_loss_factor, 1.0);
+  const double z0 = veh.chassis_z_m[1];
+  const double xi = std::clamp((m.pos[2] - z0) / std::max(1e-6, veh.mast_height_m - z0), 0.0, 1.0);
+  for (int n = 0; n < 2; ++n)
+    m.mast_shape[n] = m.structure == "mast" ? CantileverResponse(n + 1, xi) : 0.0;
+  // A mast carries the chassis vibration at its base; every other structure at the site.
+  const scenarios::Vec3 at = m.structure == "mast" ? scenarios::Vec3{veh.mast_x_m, 0, z0} : m.pos;
+  ChassisSpreading(veh, st.chassis_ref_distance_m, at, m.chassis_w);
+  m.lever = m.pos;
+  if (m.axle) {
+    m.lever[1] -= (m.side == 0 ? 1 : -1) * veh.wheel_track_m / 2;
+    m.lever[2] -= veh.wheel_radius_m;
+  }
+}
 }  // namespace
+
+double CantileverShape(int n, double xi) {
+  const double b = kCantBeta[n - 1] * xi, sg = kCantSigma[n - 1];
+  return std::cosh(b) - std::cos(b) - sg * (std::sinh(b) - std::sin(b));
+}
+
+double CantileverResponse(int n, double xi) {
+  static const double g1 = CantileverParticipation(1) * CantileverShape(1, 1.0);
+  return CantileverParticipation(n) * CantileverShape(n, xi) / g1;
+}
+
+double BeamShape(int k, double y, double w) {
+  const double u = std::clamp(y / w + 0.5, 0.0, 1.0);
+  return std::sqrt(2.0) * std::sin(k * kPi * u);
+}
+
+std::array<double, 3> SiteAcceleration(const sim::StateSample& s, const MountState& m) {
+  const float* a0 = m.axle ? s.acc_axle[m.side] : s.acc_v;
+  const float* w = s.omega_v;
+  const float* al = s.alpha_v;
+  const auto& r = m.lever;
+  const double wr[3] = {w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2],
+                        w[0] * r[1] - w[1] * r[0]};
+  return {a0[0] + (al[1] * r[2] - al[2] * r[1]) + (w[1] * wr[2] - w[2] * wr[1]),
+          a0[1] + (al[2] * r[0] - al[0] * r[2]) + (w[2] * wr[0] - w[0] * wr[2]),
+          a0[2] + (al[0] * r[1] - al[1] * r[0]) + (w[0] * wr[1] - w[1] * wr[0])};
+}
 
 void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm, double fm,
                     uint64_t seed, size_t B, std::vector<MountState>* mounts) {
@@ -34,11 +117,7 @@ void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioS
         m.air.push_back({1.0 / r, r / pm.air.speed_of_sound_mps * fm, 1.0 / ri,
                          ri / pm.air.speed_of_sound_mps * fm});
       }
-      const auto& st = pm.structure;
-      m.panel =
-          dsp::ModalBank(fm, st.bumper_mode_hz, st.mode_spacing_hz, st.modes, st.loss_factor, 1.0);
-      m.mast =
-          dsp::ModalBank(fm, st.mast_mode_hz, st.mast_mode_hz * 2.7, 2, st.mast_loss_factor, 1.0);
+      InitStructure(veh, pm.structure, fm, &m);
       for (auto& c : m.rigid_lp2) c.AddButterworthLowPass(fm, 150.0, 2);
       m.wind_rng = Rng(seed, "proprio.wind." + m.name);
       m.wind_lp.AddButterworthLowPass(fm, pm.air.wind_corner_hz, 2);
@@ -71,18 +150,20 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
     const std::vector<double>& mesh;
   } wheel[2] = {{*in.tex[0], *in.mesh[0]}, {*in.tex[1], *in.mesh[1]}};
   auto NearAt = [&](size_t i) -> const sim::StateSample& { return in.timeline.Near(i); };
-  auto LerpAt = [&](size_t i, auto&& get) { return in.timeline.Lerp(i, get); };
   const bool any_air = m.any_air, any_solid = m.any_solid;
   for (size_t i = 0; i < n; ++i) {
     if (any_solid) {
-      // Rigid-body specific force from MuJoCo (V frame, g), smoothed above 150 Hz.
+      // Rigid-body acceleration at the site from MuJoCo's body state (V frame, g), smoothed
+      // above 150 Hz.
       double rigid[3];
-      for (int k = 0; k < 3; ++k)
-        rigid[k] = LerpAt(i,
-                          [&](const sim::StateSample& x) {
-                            return m.axle ? x.acc_axle[m.side][k] : x.acc_v[k];
-                          }) /
-                   kG;
+      {
+        const size_t lo = in.timeline.lo[i];
+        const size_t hi = std::min(lo + 1, in.timeline.tl.samples.size() - 1);
+        const double f = in.timeline.frac[i];
+        const auto a0 = SiteAcceleration(in.timeline.tl.samples[lo], m);
+        const auto a1 = SiteAcceleration(in.timeline.tl.samples[hi], m);
+        for (int k = 0; k < 3; ++k) rigid[k] = ((1 - f) * a0[k] + f * a1[k]) / kG;
+      }
       // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
       const double* grav = gravity[i].data();
       const int w = m.side;
@@ -94,9 +175,10 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
       const double axle_fwd = (0.25 * tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
       const double axle_lat = 0.15 * (tex_other + 0.3 * mesh) / (st.unsprung_mass_kg * kG);
       // Chassis: both axles behind the suspension's isolation, plus the bumper's forces.
-      const double ch_up =
-          iso * (wheel[0].tex[i] + wheel[1].tex[i] + 0.5 * (wheel[0].mesh[i] + wheel[1].mesh[i])) /
-          (st.unsprung_mass_kg * kG);
+      const double ch_up = iso *
+                           (m.chassis_w[0] * (wheel[0].tex[i] + 0.5 * wheel[0].mesh[i]) +
+                            m.chassis_w[1] * (wheel[1].tex[i] + 0.5 * wheel[1].mesh[i])) /
+                           (st.unsprung_mass_kg * kG);
       const double bumper_direct = bump_hf[i] / (st.bumper_mass_kg * kG);
       if (m.structure == "axle") {
         a[0] = axle_fwd + cross * bumper_direct * 0.6;
@@ -109,7 +191,10 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
         a[1] = 0.2 * ring + 0.1 * ch_up;
         a[2] = 0.5 * bump_up_hf[i] / (st.bumper_mass_kg * kG) + ch_up + 1.5 * ring;
       } else if (m.structure == "mast") {
-        const double sway = m.mast.Step(ch_up + 0.2 * bumper_direct * cross);
+        // The mast's cantilever modes under its base's motion, in their shapes at the site.
+        const double base = ch_up + 0.2 * bumper_direct * cross;
+        const double sway =
+            m.mast_shape[0] * m.mast[0].Step(base) + m.mast_shape[1] * m.mast[1].Step(base);
         a[0] = 0.3 * ch_up + 2.0 * sway;
         a[1] = 1.2 * sway;
         a[2] = ch_up;

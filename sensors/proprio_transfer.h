@@ -67,8 +67,14 @@ struct MountState {
   bool axle = false;
   int side = 0;  // for axle mounts: 0 left, 1 right
   scenarios::Vec3 pos;
-  std::vector<AirPath> air;  // per AirSource
-  core::dsp::ModalBank panel, mast;
+  // Site relative to the rigid body's reference point (V's origin, or the axle's centre for
+  // axle mounts), for the lever-arm terms of the rigid-body acceleration.
+  scenarios::Vec3 lever = {0, 0, 0};
+  double chassis_w[2] = {1, 1};   // structure-borne spreading from each axle's attachment
+  std::vector<AirPath> air;       // per AirSource
+  core::dsp::ModalBank panel;     // bumper modes, scaled by their beam shapes at the site
+  core::dsp::ModalBank mast[2];   // the mast's first two cantilever modes
+  double mast_shape[2] = {0, 0};  // their relative response at the site's height
   core::dsp::Chain rigid_lp2[3];  // smooths the 500 Hz rigid-body signal
   core::Rng wind_rng{0, "unused"};
   core::dsp::Chain wind_lp;
@@ -116,6 +122,19 @@ struct TransferParams {
 /// The air paths, structural modes, wind and block buffers (B samples) of every mount.
 void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm, double fm,
                     uint64_t seed, size_t B, std::vector<MountState>* mounts);
+
+/// Shape of the n-th (1 or 2) bending mode of a clamped-free beam at xi = height / length in
+/// [0, 1] (Euler-Bernoulli; Blevins 1979, Table 8-1), 2 at the free end.
+double CantileverShape(int n, double xi);
+/// The response at height xi of a cantilever's mode n (1 or 2) to base acceleration, relative to
+/// mode 1's at the free end: participation factor x shape.
+double CantileverResponse(int n, double xi);
+/// Shape of the k-th (1-based) bending mode of a beam of length w simply supported at both ends,
+/// at y (centre 0), scaled by sqrt(2) so that its mean square along the beam is 1.
+double BeamShape(int k, double y, double w);
+/// Rigid-body acceleration (V frame, m/s^2) at mount m's site at one state sample:
+/// a_o + alpha x r + omega x (omega x r), with a_o the chassis origin's or the axle's.
+std::array<double, 3> SiteAcceleration(const sim::StateSample& s, const MountState& m);
 
 /// Mount m's signals of the block's n samples (m->a, m->grav for solid, m->p for air sensors).
 void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n, MountState* mp);

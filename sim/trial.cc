@@ -52,6 +52,7 @@ struct PreStep {
   double roll = 0, pitch = 0, yaw = 0;
   double vw[3] = {0, 0, 0};  // free joint's world linear velocity
   double v_fwd = 0, v_lat = 0, gyro_z = 0;
+  double w_body[3] = {0, 0, 0};  // free joint's angular velocity, in the body frame V
 };
 
 // The MuJoCo side of a trial: the LAGR in its locale, the terrain proxies under its wheels, the
@@ -219,6 +220,7 @@ PreStep Plant::ReadState() const {
   ps.v_fwd = R[0] * vxw + R[3] * vyw + R[6] * vzw;
   ps.v_lat = R[1] * vxw + R[4] * vyw + R[7] * vzw;
   ps.gyro_z = d_->qvel[5];  // free joint angular velocity is in the body frame
+  for (int k = 0; k < 3; ++k) ps.w_body[k] = d_->qvel[3 + k];
   return ps;
 }
 
@@ -329,6 +331,11 @@ StateSample Plant::Record(double t, const PreStep& pre, const double torque[2],
     for (int k = 0; k < 3; ++k) aw[k] = (d->qvel[k] - pre.vw[k]) / dt;
     for (int k = 0; k < 3; ++k)
       smp.acc_v[k] = static_cast<float>(R[k] * aw[0] + R[3 + k] * aw[1] + R[6 + k] * aw[2]);
+    // The body's rotation, for the rigid-body acceleration at every mount site (lever arms).
+    for (int k = 0; k < 3; ++k) {
+      smp.omega_v[k] = static_cast<float>(d->qvel[3 + k]);
+      smp.alpha_v[k] = static_cast<float>((d->qvel[3 + k] - pre.w_body[k]) / dt);
+    }
     for (int s = 0; s < 2; ++s) {
       mjtNum vel[6];
       mj_objectVelocity(m_, d, mjOBJ_BODY, id_.axle_body[s], vel, 0);
