@@ -173,27 +173,36 @@ struct AirSpec {
   double speed_of_sound_mps = 343.0;
   double ambient_pa = 0.003;
   double wind_mps = 2.0;
-  double wind_screen_db = -5.0;
+  double wind_screen_db = 0.0;
   double ground_reflection_grass = 0.55;
   double ground_reflection_pavement = 0.95;
   double wind_ref_height_m = 2.0;
   double roughness_length_m = 0.05;
   double gust_db = 6.0;
   double gust_s = 2.0;
-  double wind_corner_hz = 200.0;
+  double screen_diameter_m = 0.05;
+  double rolling_radiator_m = 0.2;
   template <class V>
   void Visit(V& v) {
+    v.Field("screen_diameter_m", screen_diameter_m,
+            {"diameter D of the microphones' wind screens: Strasberg's third-octave wind noise "
+             "L = 40 log V - 23 log(f D / V) + 15 dB holds for 0.1 < f D / V < 5", "m", Between(0.005, 0.5)});
+    v.Field("rolling_radiator_m", rolling_radiator_m,
+            {"size (radius) of the tyre and wheel radiating the rolling sound: below c / (2 pi a) "
+             "a compact vibrating body radiates 6 dB/octave less (small-radiator efficiency); 0 = flat",
+             "m", Between(0, 2)});
     v.Field("wind_ref_height_m", wind_ref_height_m,
             {"height at which wind_mps holds; below it the wind follows the log profile", "m", Positive()});
     v.Field("roughness_length_m", roughness_length_m,
             {"aerodynamic roughness length of the ground (mown grass 0.01, long grass 0.05, shrubs 0.2)", "m", Between(0.001, 1)});
     v.Field("gust_db", gust_db, {"rms variation of the wind-noise level (gusts)", "dB", Between(0, 30)});
     v.Field("gust_s", gust_s, {"correlation time of the gusts", "s", Positive()});
-    v.Field("wind_corner_hz", wind_corner_hz, {"upper corner of the wind-noise spectrum at the mic", "Hz", Positive()});
     v.Field("speed_of_sound_mps", speed_of_sound_mps, {"speed of sound", "m/s", Between(300, 400)});
     v.Field("ambient_pa", ambient_pa, {"rms diffuse ambient sound (pink)", "Pa", NonNegative()});
     v.Field("wind_mps", wind_mps, {"mean wind speed at the microphones", "m/s", NonNegative()});
-    v.Field("wind_screen_db", wind_screen_db, {"wind-noise reduction of the mic screens (Strasberg; screens 20-30 dB)", "dB", Between(-60, 0)});
+    v.Field("wind_screen_db", wind_screen_db,
+            {"wind-noise reduction beyond the foam screen of diameter screen_diameter_m that "
+             "Strasberg's fit already includes (0 for these mics' plain screens)", "dB", Between(-60, 0)});
     v.Field("ground_reflection_grass", ground_reflection_grass,
             {"reflection coefficient of soft ground (grass, leaves) for the image source", "", Between(0, 1)});
     v.Field("ground_reflection_pavement", ground_reflection_pavement, {"reflection coefficient of pavement", "", Between(0, 1)});

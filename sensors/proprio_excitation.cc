@@ -190,10 +190,6 @@ struct Excitation::State {
   Rng amb_rng{seed, "proprio.ambient"};
   dsp::Chain amb_shape;
   const double amb_gain = pm.air.ambient_pa / std::sqrt(400.0 * kPi / 2 / (fm / 2));
-  const double wind_rms =
-      20e-6 * Db(40 * std::log10(std::max(0.1, pm.air.wind_mps)) + 15 + pm.air.wind_screen_db);
-  const double wind_gain =
-      wind_rms / std::sqrt(std::min(pm.air.wind_corner_hz, 0.45 * fm) / (fm / 2));
   // Gusts: the wind-noise level wanders in time, the same gust at every microphone.
   Rng gust_rng{seed, "proprio.wind_gusts"};
   double gust_z = gust_rng.Normal();
@@ -231,6 +227,13 @@ struct Excitation::State {
                       axle_mallet = std::vector<double>(B);
   std::vector<std::array<double, 3>> gravity = std::vector<std::array<double, 3>>(B);
   std::vector<double> wheel_air[2];  // this block's wheel sound, Pa
+  // Small-radiator efficiency of the wheels: a compact body radiates 6 dB/octave less below
+  // ka = 1 (first-order high-pass at c / (2 pi a)).
+  const double rad_hz = pm.air.rolling_radiator_m > 0
+                            ? pm.air.speed_of_sound_mps / (2 * kPi * pm.air.rolling_radiator_m)
+                            : 0.0;
+  dsp::Biquad rolling_rad[2] = {dsp::Biquad::HighPass1(fm, std::max(rad_hz, 1.0)),
+                                dsp::Biquad::HighPass1(fm, std::max(rad_hz, 1.0))};
 };
 
 void Excitation::State::Init() {
@@ -405,7 +408,8 @@ void Excitation::State::Wheels(int64_t j0, size_t n) {
     for (size_t i = 0; i < n; ++i) {
       ws.tex[i] += ev[i];
       const int cls = std::min<int>(NearAt(i).contact[w].cls, 2);
-      wheel_air[w][i] = pm.Texture(cls).air_pa * ws.tex[i];
+      const double air = pm.Texture(cls).air_pa * ws.tex[i];
+      wheel_air[w][i] = rad_hz > 0 ? rolling_rad[w].Step(air) : air;
     }
   }
 }
@@ -530,7 +534,9 @@ void Excitation::State::Finish(int64_t j0, size_t n) {
 
   for (size_t i = 0; i < n; i += 64) {
     gust_z = gust_rho * gust_z + gust_q * gust_rng.Normal();
-    const double gv = Db(pm.air.gust_db * gust_z);
+    // Log-normal gusts around Strasberg's mean level: E[gv^2] = 1.
+    const double a = pm.air.gust_db * std::log(10.0) / 20;
+    const double gv = Db(pm.air.gust_db * gust_z) * std::exp(-a * a);
     for (size_t k = i; k < std::min(n, i + 64); ++k) gust[k] = gv;
   }
 }
@@ -569,7 +575,7 @@ TransferInputs Excitation::Inputs(const BlockTimeline& bt) const {
                         s.air_src};
 }
 
-TransferParams Excitation::Params() const { return {&s_->pm, s_->iso, s_->cross, s_->wind_gain}; }
+TransferParams Excitation::Params() const { return {&s_->pm, s_->iso, s_->cross}; }
 
 double Excitation::AmbientStep() {
   State& s = *s_;

@@ -1,6 +1,7 @@
 #include "sensors/proprio_transfer.h"
 
 #include <cmath>
+#include <complex>
 
 namespace lagr::sensors::proprio {
 namespace {
@@ -82,6 +83,48 @@ double BeamShape(int k, double y, double w) {
   return std::sqrt(2.0) * std::sin(k * kPi * u);
 }
 
+double StrasbergThirdOctaveDb(double v, double d, double f) {
+  return 40 * std::log10(v) - 23 * std::log10(f * d / v) + 15;
+}
+
+namespace {
+// |H| of a biquad at f Hz (sampled at fs).
+double Magnitude(const dsp::Biquad& b, double f, double fs) {
+  const std::complex<double> z1 = std::polar(1.0, -2 * kPi * f / fs), z2 = z1 * z1;
+  return std::abs((b.b0 + b.b1 * z1 + b.b2 * z2) / (1.0 + b.a1 * z1 + b.a2 * z2));
+}
+// The first-order section (s + wz) / (s + wp) by the bilinear transform.
+dsp::Biquad Shelf1(double fs, double fz, double fp) {
+  const double k = 2 * fs, wz = 2 * kPi * fz, wp = 2 * kPi * fp;
+  dsp::Biquad b;
+  b.b0 = (k + wz) / (k + wp), b.b1 = (wz - k) / (k + wp), b.a1 = (wp - k) / (k + wp);
+  return b;
+}
+}  // namespace
+
+double DesignWindNoise(double fm, double v, double d, std::vector<dsp::Biquad>* secs) {
+  secs->clear();
+  if (v < 0.05) return 0.0;
+  // Third-octave level falling 23 dB/decade: a band power ~ f^-2.3, a PSD ~ f^-3.3, an
+  // amplitude ~ f^-1.65. One pole (-1) and pole-zero pairs a quarter decade apart, each falling
+  // over 0.65 of its interval (-0.65 on average), from f_lo = 0.1 v / d; beyond 5 v / d
+  // (the end of Strasberg's fit) a 2nd-order low-pass.
+  const double f_lo = 0.1 * v / d, f_hi = 5 * v / d, q = std::pow(10.0, 0.25);
+  const double fp0 = std::min(0.4 * fm, f_lo / 2);
+  secs->push_back(dsp::Biquad::LowPass1(fm, fp0));
+  for (double fp = fp0; fp < 2 * f_hi && fp * std::pow(q, 0.65) < 0.4 * fm; fp *= q)
+    secs->push_back(Shelf1(fm, fp * std::pow(q, 0.65), fp));
+  secs->push_back(dsp::Biquad::LowPass(fm, std::min(0.4 * fm, f_hi), std::sqrt(0.5)));
+  // Level at f d / v = 1: the PSD of the third-octave band around f_ref.
+  const double f_ref = v / d;
+  const double psd = std::pow(20e-6, 2) * std::pow(10.0, StrasbergThirdOctaveDb(v, d, f_ref) / 10) /
+                     ((std::pow(2.0, 1.0 / 6) - std::pow(2.0, -1.0 / 6)) * f_ref);
+  double h = 1;
+  for (const auto& b : *secs) h *= Magnitude(b, f_ref, fm);
+  // Unit-variance white noise has a one-sided PSD of 2 / fm.
+  return std::sqrt(psd * fm / 2) / h;
+}
+
 std::array<double, 3> SiteAcceleration(const sim::StateSample& s, const MountState& m) {
   const float* a0 = m.axle ? s.acc_axle[m.side] : s.acc_v;
   const float* w = s.omega_v;
@@ -120,12 +163,14 @@ void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioS
       InitStructure(veh, pm.structure, fm, &m);
       for (auto& c : m.rigid_lp2) c.AddButterworthLowPass(fm, 150.0, 2);
       m.wind_rng = Rng(seed, "proprio.wind." + m.name);
-      m.wind_lp.AddButterworthLowPass(fm, pm.air.wind_corner_hz, 2);
       {
+        // The log wind profile at the mount's height, then Strasberg's spectrum at that speed.
         const double z0 = pm.air.roughness_length_m;
         const double prof = std::log(std::max(m.pos[2], 2 * z0) / z0) /
                             std::log(std::max(pm.air.wind_ref_height_m, 2 * z0) / z0);
-        m.wind_height_gain = prof * prof;
+        m.wind_gain =
+            DesignWindNoise(fm, pm.air.wind_mps * prof, pm.air.screen_diameter_m, &m.wind_shape) *
+            std::pow(10.0, pm.air.wind_screen_db / 20);
       }
       for (auto& a : m.a) a.assign(B, 0.0);
       for (auto& g : m.grav) g.assign(B, 0.0);
@@ -138,7 +183,7 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
   MountState& m = *mp;
   const scenarios::ProprioSpec& pm = *tp.pm;
   const auto& st = pm.structure;
-  const double iso = tp.iso, cross = tp.cross, wind_gain = tp.wind_gain;
+  const double iso = tp.iso, cross = tp.cross;
   const auto& gravity = in.gravity;
   const auto& bump_hf = in.bump_hf;
   const auto& bump_up_hf = in.bump_up_hf;
@@ -218,8 +263,9 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
         p += ap.gain_direct * air_src[src].Delayed(i, ap.delay_direct) +
              refl * ap.gain_image * air_src[src].Delayed(i, ap.delay_image);
       }
-      m.p[i] = p + wind_gain * m.wind_height_gain * gust[i] *
-                       m.wind_lp.Step(kSqrt12 * (m.wind_rng.Uniform() - 0.5));
+      double wn = kSqrt12 * (m.wind_rng.Uniform() - 0.5);
+      for (auto& b : m.wind_shape) wn = b.Step(wn);
+      m.p[i] = p + m.wind_gain * gust[i] * wn;
     }
   }
 }

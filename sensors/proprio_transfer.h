@@ -77,11 +77,11 @@ struct MountState {
   double mast_shape[2] = {0, 0};  // their relative response at the site's height
   core::dsp::Chain rigid_lp2[3];  // smooths the 500 Hz rigid-body signal
   core::Rng wind_rng{0, "unused"};
-  core::dsp::Chain wind_lp;
-  double wind_height_gain = 1;  // log wind profile at the mount's height, squared (noise ~ V^2)
-  std::vector<double> a[3];     // block: fwd, lat, up (g) — solid
-  std::vector<double> p;        // block: pressure (Pa) — air
-  std::vector<double> grav[3];  // block: static gravity part of the specific force (g)
+  std::vector<core::dsp::Biquad> wind_shape;  // Strasberg's spectrum at the mount's wind speed
+  double wind_gain = 0;                       // Pa per unit of the shaped noise
+  std::vector<double> a[3];                   // block: fwd, lat, up (g) — solid
+  std::vector<double> p;                      // block: pressure (Pa) — air
+  std::vector<double> grav[3];              // block: static gravity part of the specific force (g)
   bool any_air = false, any_solid = false;  // which media its sensors measure
 };
 
@@ -116,7 +116,6 @@ struct TransferInputs {
 struct TransferParams {
   const scenarios::ProprioSpec* pm;
   double iso, cross;  // suspension isolation, bumper-to-chassis cross-coupling (linear)
-  double wind_gain;   // wind noise, Pa per unit of the filtered noise
 };
 
 /// The air paths, structural modes, wind and block buffers (B samples) of every mount.
@@ -132,6 +131,13 @@ double CantileverResponse(int n, double xi);
 /// Shape of the k-th (1-based) bending mode of a beam of length w simply supported at both ends,
 /// at y (centre 0), scaled by sqrt(2) so that its mean square along the beam is 1.
 double BeamShape(int k, double y, double w);
+/// Strasberg's third-octave wind-noise level (dB re 20 uPa) of a screened microphone of screen
+/// diameter d at wind speed v and frequency f: 40 log v - 23 log(f d / v) + 15.
+double StrasbergThirdOctaveDb(double v, double d, double f);
+/// The filters (into `secs`) and gain turning unit-variance white noise at fm into wind noise
+/// with Strasberg's spectrum at speed v (flat below f d / v = 0.1, falling as a 2nd-order
+/// low-pass beyond 5); gain 0 when v is below 0.05 m/s.
+double DesignWindNoise(double fm, double v, double d, std::vector<core::dsp::Biquad>* secs);
 /// Rigid-body acceleration (V frame, m/s^2) at mount m's site at one state sample:
 /// a_o + alpha x r + omega x (omega x r), with a_o the chassis origin's or the axle's.
 std::array<double, 3> SiteAcceleration(const sim::StateSample& s, const MountState& m);

@@ -299,6 +299,7 @@ TEST(ProprioTest, AirMicrophoneTwiceAsFarHearsASourceAbout6DbQuieter) {
   pm.air.wind_mps = 0;
   pm.air.ground_reflection_grass = pm.air.ground_reflection_pavement = 0;
   pm.drivetrain.motor_air_pa = 0;
+  pm.drivetrain.brush_noise_pa = 0;  // the motors sit near the wheel too
   scenarios::SuiteSpec suite;
   suite.boards = {{"audio", 44100, 0, 0, 24}};
   scenarios::SensorTypeSpec mic;
@@ -550,6 +551,122 @@ TEST(ProprioTest, BumperModesFollowTheBeamShapeAcrossItsWidth) {
   // Relative to its mode-1 band, it lies > 12 dB below the corner's.
   EXPECT_LT(c2 / c1, 0.25 * (k2 / k1));
   fs::remove_all(f.dir);
+}
+
+// ---- Magnitudes against cited numbers (docs/proprio_model.md "Magnitudes") ----
+
+// A quiet world: only what a test turns on makes sound.
+void Quiet(scenarios::Scenario* sc) {
+  auto& pm = sc->proprio;
+  pm.air.ambient_pa = 0;
+  pm.air.wind_mps = 0;
+  pm.air.ground_reflection_grass = pm.air.ground_reflection_pavement = 0;
+  pm.drivetrain.motor_air_pa = 0;
+  pm.drivetrain.brush_noise_pa = 0;
+}
+
+scenarios::SuiteSpec OneMic(const std::string& mount, double highpass_hz) {
+  scenarios::SuiteSpec suite;
+  suite.boards = {{"audio", 44100, 0, 0, 24}};
+  scenarios::SensorTypeSpec mic;
+  mic.name = "mic";
+  mic.medium = "air";
+  mic.bandwidth_hz = 20000;
+  mic.highpass_hz = highpass_hz;
+  mic.noise_density = 0;
+  mic.range = 20;
+  mic.unit = "Pa";
+  suite.types = {mic};
+  suite.sensors = {{"mic", "mic", mount, "audio", {0, 0, 1}, 0, 0, 0}};
+  return suite;
+}
+
+// One-sided power in [f0, f1] Hz (units^2) from a Hann-windowed Welch estimate.
+double BandPower(const std::vector<double>& x, double rate, int nfft, double f0, double f1) {
+  const auto psd = Psd(x, nfft);
+  const double norm = 2.0 / (rate * 3.0 * nfft / 8.0);  // Hann: sum w^2 = 3 N / 8
+  double s = 0;
+  for (size_t k = 1; k < psd.size(); ++k) {
+    const double f = k * rate / nfft;
+    if (f >= f0 && f < f1) s += psd[k] * norm * rate / nfft;
+  }
+  return s;
+}
+
+double ThirdOctaveDb(const std::vector<double>& x, double rate, double fc) {
+  const double p =
+      BandPower(x, rate, 16384, fc * std::pow(2.0, -1.0 / 6), fc * std::pow(2.0, 1.0 / 6));
+  return 10 * std::log10(p / (20e-6 * 20e-6));
+}
+
+TEST(ProprioTest, WindNoiseFollowsStrasbergsThirdOctaveSpectrumAt5Mps) {
+  // Strasberg (SIGNALS.md §4): a screened mic of D = 5 cm at V = 5 m/s hears a third-octave
+  // level L = 40 log V - 23 log(f D / V) + 15 dB: 48 dB at 63 Hz, 34 dB at 250 Hz, for
+  // 0.1 < f D / V < 5. The mic sits at the wind's reference height, gusts off.
+  Fixture f = Thesis("wind");
+  Quiet(&f.sc);
+  auto& air = f.sc.proprio.air;
+  air.wind_mps = 5;
+  air.gust_db = 0;
+  air.wind_ref_height_m = 1.0;
+  air.screen_diameter_m = 0.05;
+  f.sc.vehicle.mounts.push_back({"wind-mic", "chassis", "chassis", {0.0, 0.0, 1.0}});
+  f.suite = OneMic("wind-mic", 5);
+  const auto tl = MakeTimeline(14, [](double) { return Act{}; });
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
+  const auto x = Load(f, "mic").Between(2, 14);
+  auto strasberg = [](double fc) {
+    return 40 * std::log10(5.0) - 23 * std::log10(fc * 0.05 / 5) + 15;
+  };
+  double meas_total = 0, pred_total = 0;
+  for (double fc : {20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0, 250.0,
+                    315.0, 400.0}) {
+    const double m = ThirdOctaveDb(x, 44100, fc), p = strasberg(fc);
+    std::printf("wind third octave %6.1f Hz: %5.1f dB (Strasberg %5.1f)\n", fc, m, p);
+    if (fc >= 25 && fc <= 315) {
+      EXPECT_NEAR(m, p, 1.5) << fc << " Hz";
+    }
+    meas_total += std::pow(10.0, m / 10), pred_total += std::pow(10.0, p / 10);
+  }
+  const double slope = ThirdOctaveDb(x, 44100, 63) - ThirdOctaveDb(x, 44100, 250);
+  std::printf("63 -> 250 Hz: %.1f dB down (Strasberg %.1f); 20-400 Hz total %.1f dB (%.1f)\n",
+              slope, 23 * std::log10(250.0 / 63), 10 * std::log10(meas_total),
+              10 * std::log10(pred_total));
+  EXPECT_NEAR(slope, 23 * std::log10(250.0 / 63), 1.0);
+  EXPECT_NEAR(10 * std::log10(meas_total), 10 * std::log10(pred_total), 1.0);
+  // The overall level is well above the third-octave level at f D / V = 1 (the old total).
+  EXPECT_GT(10 * std::log10(meas_total), strasberg(100) + 8);
+  fs::remove_all(f.dir);
+}
+
+TEST(ProprioTest, RollingSoundRollsOff6DbPerOctaveBelowTheWheelsRadiatorFrequency) {
+  // A compact vibrating body radiates less below ka = 1 (Kinsler et al., Fundamentals of
+  // Acoustics, oscillating sphere; Fahy & Gardonio 2007): pressure ~ ka, a first-order high-pass
+  // at f_c = c / (2 pi a), 273 Hz for a = 0.2 m. The same rolling with and without it: the ratio
+  // of band powers is |H|^2 = (f/f_c)^2 / (1 + (f/f_c)^2).
+  Fixture a = Thesis("rad_on"), b = Thesis("rad_off");
+  for (Fixture* f : {&a, &b}) {
+    Quiet(&f->sc);
+    f->sc.vehicle.mounts.push_back({"wheel-mic", "chassis", "chassis", {0.0, 0.33, 0.3}});
+    f->suite = OneMic("wheel-mic", 10);
+  }
+  a.sc.proprio.air.rolling_radiator_m = 0.2;
+  b.sc.proprio.air.rolling_radiator_m = 0;
+  const auto tl = MakeTimeline(8, [](double t) { return Act{t > 1 ? 0.5 : 0.0, false, 2}; });
+  SynthesizeProprio(a.sc, a.suite, tl, pipeline::WavSinks(a.dir.string()), 2);
+  SynthesizeProprio(b.sc, b.suite, tl, pipeline::WavSinks(b.dir.string()), 2);
+  const auto xa = Load(a, "mic").Between(2, 8), xb = Load(b, "mic").Between(2, 8);
+  const double fc = a.sc.proprio.air.speed_of_sound_mps / (2 * kPi * 0.2);
+  for (double k : {0.25, 0.5, 1.0, 4.0}) {
+    const double f = k * fc;
+    const double ratio = 10 * std::log10(BandPower(xa, 44100, 8192, f / 1.06, f * 1.06) /
+                                         BandPower(xb, 44100, 8192, f / 1.06, f * 1.06));
+    const double expect = 10 * std::log10(k * k / (1 + k * k));
+    std::printf("rolling sound at %.0f Hz (%.2f f_c): %.2f dB (model %.2f)\n", f, k, ratio, expect);
+    EXPECT_NEAR(ratio, expect, 0.7) << f << " Hz";
+  }
+  fs::remove_all(a.dir);
+  fs::remove_all(b.dir);
 }
 
 TEST(ProprioTest, SameSeedSameSignalsAtOneAndTwoThreads) {
