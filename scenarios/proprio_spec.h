@@ -125,8 +125,20 @@ struct StructureSpec {
   double mast_mode_hz = 14.0;
   double mast_loss_factor = 0.05;
   double chassis_ref_distance_m = 0.35;
+  double impact_mass_kg = 20.0;
+  double impact_contact_s = 0.004;
+  double impact_air_pa_per_n = 0.005;
   template <class V>
   void Visit(V& v) {
+    v.Field("impact_mass_kg", impact_mass_kg,
+            {"mass brought to rest in the first, short impact of the bumper on a trunk (the bumper "
+             "and its mounts; the rest of the vehicle follows in MuJoCo's slower contact)", "kg", Positive()});
+    v.Field("impact_contact_s", impact_contact_s,
+            {"duration of that impact, a half-sine of peak pi J / (2 T) for impulse J = mass x "
+             "closing speed (rubber-faced bumper on bark: a guess)", "s", Between(0.0002, 0.05)});
+    v.Field("impact_air_pa_per_n", impact_air_pa_per_n,
+            {"knock of the impact in the air at 1 m per N of peak force (the mallet's 2 Pa per 400 N)",
+             "Pa/N", NonNegative()});
     v.Field("chassis_ref_distance_m", chassis_ref_distance_m,
             {"distance from an axle's attachment at which isolation_db holds; farther, the bending "
              "waves spread in the chassis plate and fall as r^-1/2 (Cremer, Heckl & Petersson)", "m",

@@ -161,8 +161,9 @@ struct Excitation::State {
     std::vector<double> tex, mesh, motor;
   } wheel[2];
   RingBank bumper_rings, bumper_air_rings, mallet_air_bumper, mallet_air_axle;
-  std::vector<std::pair<double, bool>> mallets;  // time, at the bumper suite
-  dsp::Chain bump_hp_fwd, bump_hp_up;            // contact forces above the rigid-body band
+  std::vector<std::pair<double, bool>> mallets;    // time, at the bumper suite
+  std::vector<std::pair<double, double>> impacts;  // trunk impacts: time, peak force (N)
+  dsp::Chain bump_hp_fwd, bump_hp_up;              // contact forces above the rigid-body band
   Rng veg_rng{seed, "proprio.vegetation_events"};
   BandNoise scrape_noise[3] = {
       BandNoise(fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
@@ -252,8 +253,12 @@ void Excitation::State::Init() {
     wheel[w].motor.assign(B, 0.0);
     wheel[w].incl.Init(Rng(seed, "proprio.texture_inclusions", w));
   }
-  for (const auto& e : tl.events)
+  for (const auto& e : tl.events) {
     if (e.kind == "mallet") mallets.push_back({e.t, e.detail == "bumper-suite"});
+    // A half-sine of impulse J = m v over T peaks at pi J / (2 T).
+    if (e.kind == "trunk_impact")
+      impacts.push_back({e.t, kPi * st.impact_mass_kg * e.value / (2 * st.impact_contact_s)});
+  }
   bump_hp_fwd.AddButterworthHighPass(fm, 30.0, 2);
   bump_hp_up.AddButterworthHighPass(fm, 30.0, 2);
   amb_shape.Add(dsp::Biquad::LowPass1(fm, 400.0));
@@ -298,6 +303,10 @@ void Excitation::State::Events(int64_t j0, size_t n) {
     } else if (e.kind == "stem_entangle" && ci >= 0) {
       const auto& vs = veg_spec(ci);
       bumper_rings.Add(at, 0.5 * vs.snap_force_n, veg_rng.Uniform(300, 800), 0.02, fm);
+    } else if (e.kind == "trunk_impact") {
+      // The knock of the impact in the air (a wooden trunk and the bumper, low and short).
+      const double peak = kPi * st.impact_mass_kg * e.value / (2 * st.impact_contact_s);
+      bumper_air_rings.Add(at, st.impact_air_pa_per_n * peak, veg_rng.Uniform(400, 900), 0.008, fm);
     } else if (e.kind == "mallet") {
       // The force pulse is rendered below from its time; its knock in the air as a ring.
       if (e.detail == "bumper-suite")
@@ -485,7 +494,10 @@ void Excitation::State::Bumper(int64_t j0, size_t n, const std::vector<double>& 
     double mallet_b = 0, mallet_a = 0;
     for (const auto& [tm, at_bumper] : mallets)
       (at_bumper ? mallet_b : mallet_a) += pm.mallet_force_n * HalfSine(t - tm, 0.001);
-    bump_fwd[i] = fb + scrape + mallet_b * 0.7;
+    // Trunk impacts: horizontal, along the bumper's forward axis.
+    double impact = 0;
+    for (const auto& [ti, fpk] : impacts) impact += fpk * HalfSine(t - ti, st.impact_contact_s);
+    bump_fwd[i] = fb + scrape + mallet_b * 0.7 + impact;
     bump_up[i] = 0.35 * scrape + mallet_b * 0.7;
     axle_mallet[i] = mallet_a;
     air_src[kAirBumper].block()[i] = rustle;

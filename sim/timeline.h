@@ -53,7 +53,8 @@ struct StateSample {
 struct Event {
   double t = 0;
   std::string kind;    ///< mallet, start, arrive, first_contact, stem_contact, stem_override,
-                       ///< stem_entangle, stem_snap, bumper_hit, stall, final_distance, timeout, end
+                       ///< stem_entangle, stem_snap, trunk_impact (value: closing speed, m/s),
+                       ///< bumper_hit, stall, final_distance, timeout, end
   std::string detail;  ///< e.g. the class or the mount site
   double x = 0, y = 0, z = 0;
   double value = 0;    ///< e.g. a force in N

@@ -74,6 +74,12 @@ class Plant {
   StateSample Record(double t, const PreStep& pre, const double torque[2],
                      const VegetationForce& vf);
   const double* pos() const { return d_->xpos + 3 * id_.chassis; }
+  // True once when a trunk first touches the bumper or body after being clear of it.
+  bool TakeTrunkOnset() {
+    const bool onset = trunk_touch_ && !trunk_touch_prev_;
+    trunk_touch_prev_ = trunk_touch_;
+    return onset;
+  }
   std::array<double, 3> Pos() const { return {pos()[0], pos()[1], pos()[2]}; }
   double yaw_rate_body() const { return d_->qvel[5]; }
 
@@ -98,6 +104,7 @@ class Plant {
   double wheel_angle0_[2] = {0, 0};
   double prev_axle_v_[2][3] = {{0, 0, 0}, {0, 0, 0}};
   bool mallet_done_[2] = {false, false};
+  bool trunk_touch_ = false, trunk_touch_prev_ = false;
 };
 
 Plant::Plant(const scenarios::Scenario& sc, const scenes::Scene& scene, double yaw0)
@@ -234,8 +241,9 @@ void Plant::Drive(const ControllerCommand& cmd, double torque[2]) {
       const double ang = d_->qpos[id_.wheel_jnt_qpos[s]];
       if (!braking_[s]) braking_[s] = true, brake_lock_[s] = ang;
       integ_[s] = 0;
-      torque[s] = std::clamp(-v.brake_stiffness_nm_per_rad * (ang - brake_lock_[s]) - v.brake_damping_nms_per_rad * w,
-                             -v.brake_torque_nm, v.brake_torque_nm);
+      torque[s] = std::clamp(
+          -v.brake_stiffness_nm_per_rad * (ang - brake_lock_[s]) - v.brake_damping_nms_per_rad * w,
+          -v.brake_torque_nm, v.brake_torque_nm);
     } else {
       braking_[s] = false;
       const double ref = (cmd.v_cmd + (s == 0 ? -1 : 1) * cmd.w_cmd * half_track) / r;
@@ -345,8 +353,7 @@ StateSample Plant::Record(double t, const PreStep& pre, const double torque[2],
         aw[k] = a;
       }
       for (int k = 0; k < 3; ++k)
-        smp.acc_axle[s][k] =
-            static_cast<float>(R[k] * aw[0] + R[3 + k] * aw[1] + R[6 + k] * aw[2]);
+        smp.acc_axle[s][k] = static_cast<float>(R[k] * aw[0] + R[3 + k] * aw[1] + R[6 + k] * aw[2]);
     }
   }
   for (int s = 0; s < 2; ++s) {
@@ -362,6 +369,7 @@ StateSample Plant::Record(double t, const PreStep& pre, const double torque[2],
     smp.contact[p].y = static_cast<float>(proxy_xy_[p][1]);
   }
   const double trunk_push = TrunkPush(&smp);
+  trunk_touch_ = trunk_push > 1.0;
   for (int s = 0; s < 2; ++s) {
     // Slip: forward speed of the wheel centre minus its rolling speed.
     mjtNum vel[6];
@@ -409,13 +417,13 @@ void MarkConstantVelocity(const scenarios::TrialSpec& tr, Timeline* tl) {
 double ExpectedDuration(const scenarios::Scenario& sc, const scenes::Scene& scene) {
   const auto& tr = sc.trial;
   const double drive = scene.path.length_m / tr.speed_mps +
-                      scene.path.waypoints_x.size() * (tr.speed_mps / tr.accel_mps2 + 0.5);
+                       scene.path.waypoints_x.size() * (tr.speed_mps / tr.accel_mps2 + 0.5);
   return tr.start_idle_s + drive + scene.path.waypoints_x.size() * (tr.stop_duration_s + 0.3) +
          tr.final_drive_m / tr.speed_mps + tr.end_idle_s + 2.0;
 }
 
-Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
-                  OnboardEstimator& est, const ProgressFn& progress) {
+Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene, OnboardEstimator& est,
+                  const ProgressFn& progress) {
   const auto& tr = sc.trial;
   const double dt = sc.physics.timestep_s;
 
@@ -438,8 +446,8 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
   for (int64_t step = 0;; ++step) {
     const double t = step * dt;
     if (step > max_steps)
-      throw std::runtime_error("trial exceeded trial.max_duration_s = " +
-                               std::to_string(tr.max_duration_s) + " s");
+      throw std::runtime_error(
+          "trial exceeded trial.max_duration_s = " + std::to_string(tr.max_duration_s) + " s");
     if (progress && step % 2000 == 0) progress(t, t_expected);
 
     plant.PlaceProxies();
@@ -473,8 +481,15 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
       first_contact = true;
       tl.t_first_contact = t;
       const double* pos = plant.pos();
-      tl.events.push_back({t, "first_contact", std::string(scenarios::ClassName(scene.above_ground)),
-                           pos[0], pos[1], pos[2], smp.bumper_force_n});
+      tl.events.push_back({t, "first_contact",
+                           std::string(scenarios::ClassName(scene.above_ground)), pos[0], pos[1],
+                           pos[2], smp.bumper_force_n});
+    }
+    if (plant.TakeTrunkOnset()) {
+      // The bumper meets a trunk: its closing speed sets the impact (sensors' trunk_impact).
+      const double* pos = plant.pos();
+      tl.events.push_back(
+          {t, "trunk_impact", "treeBig", pos[0], pos[1], pos[2], std::max(0.0, pre.v_fwd)});
     }
     ctl.OnBumper(t, smp.bumper_force_n, plant.Pos(), &tl);
 
@@ -495,12 +510,18 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
 
 const char* PhaseName(Phase p) {
   switch (p) {
-    case Phase::kIdle: return "idle";
-    case Phase::kMoving: return "moving";
-    case Phase::kStopped: return "stopped";
-    case Phase::kFinalDrive: return "final_drive";
-    case Phase::kBraking: return "braking";
-    case Phase::kDone: return "done";
+    case Phase::kIdle:
+      return "idle";
+    case Phase::kMoving:
+      return "moving";
+    case Phase::kStopped:
+      return "stopped";
+    case Phase::kFinalDrive:
+      return "final_drive";
+    case Phase::kBraking:
+      return "braking";
+    case Phase::kDone:
+      return "done";
   }
   return "?";
 }

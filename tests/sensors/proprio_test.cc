@@ -669,6 +669,53 @@ TEST(ProprioTest, RollingSoundRollsOff6DbPerOctaveBelowTheWheelsRadiatorFrequenc
   fs::remove_all(b.dir);
 }
 
+TEST(ProprioTest, TrunkImpactIsAHalfSineWhosePeakFollowsTheImpulse) {
+  // The sim reports a trunk_impact with the closing speed v; the bumper's impact mass m stops in
+  // a half-sine of duration T: impulse J = m v, peak pi J / (2 T) (impulse-momentum; e.g.
+  // Goldsmith, Impact, 1960). Its part below 30 Hz is MuJoCo's (the contact forces' rigid band is
+  // split off by a 2nd-order high-pass), so the probe at the bumper's end (a node of every bumper
+  // mode) reads HP30(F(t)) / (m_bumper g). Two impacts, at 0.5 and 0.25 m/s.
+  Fixture f = Thesis("trunk_impact");
+  Quiet(&f.sc);
+  const double w = f.sc.vehicle.bumper_width_m;
+  f.sc.vehicle.mounts.push_back({"b-end", "chassis", "bumper", {0.36, -w / 2, 0.26}});
+  f.suite.boards = {{"probe-board", 51200, 0, 0, 24}};
+  auto type = ProbeType();
+  type.bandwidth_hz = 10000;
+  f.suite.types = {type};
+  f.suite.sensors = {Probe("end", "b-end", {1, 0, 0})};
+  auto tl = MakeTimeline(3.5, [](double) { return Act{}; });
+  tl.events.push_back({2.0, "trunk_impact", "treeBig", 0, 0, 0, 0.5});
+  tl.events.push_back({2.6, "trunk_impact", "treeBig", 0, 0, 0, 0.25});
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
+  const Sig sig = Load(f, "end");
+  auto peak_of = [](const std::vector<double>& x) {
+    double p = 0;
+    for (double a : x) p = std::max(p, a);
+    return p;
+  };
+  const double p1 = peak_of(sig.Between(1.99, 2.05)), p2 = peak_of(sig.Between(2.59, 2.65));
+  // The model's pulse through the same high-pass.
+  const auto& st = f.sc.proprio.structure;
+  const double g = 9.81, f_peak = kPi * st.impact_mass_kg * 0.5 / (2 * st.impact_contact_s);
+  core::dsp::Chain hp;
+  hp.AddButterworthHighPass(51200, 30.0, 2);
+  double expect = 0;
+  for (int k = 0; k < 51200 / 20; ++k) {
+    const double t = k / 51200.0;
+    const double fx =
+        t < st.impact_contact_s ? f_peak * std::sin(kPi * t / st.impact_contact_s) : 0.0;
+    expect = std::max(expect, hp.Step(fx) / (st.bumper_mass_kg * g));
+  }
+  std::printf(
+      "trunk impact at 0.5 m/s: peak %.2f g (model %.2f g; %.2f g before the rigid-band "
+      "split); at 0.25 m/s %.2f g\n",
+      p1, expect, f_peak / (st.bumper_mass_kg * g), p2);
+  EXPECT_NEAR(p1, expect, 0.08 * expect);
+  EXPECT_NEAR(p2 / p1, 0.5, 0.03);
+  fs::remove_all(f.dir);
+}
+
 TEST(ProprioTest, SameSeedSameSignalsAtOneAndTwoThreads) {
   Fixture a = Thesis("det1"), b = Thesis("det2");
   const auto tl = MakeTimeline(5, [](double t) { return Act{t > 2 ? 0.5 : 0.0, true, 1}; });
