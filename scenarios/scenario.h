@@ -206,7 +206,9 @@ struct StemClassParams {
     v.Field("radius_m", radius_m, {"[min, max] stem radius", "m", Positive()});
     v.Field("lean_deg", lean_deg, {"maximum lean of a stem from vertical", "deg", Between(0, 80)});
     v.Field("stiffness_n_per_m", stiffness_n_per_m,
-            {"bending stiffness of one stem against the bumper", "N/m", NonNegative()});
+            {"bending stiffness against the bumper of a stem of the class's reference radius "
+             "sqrt(r_min r_max), vertical, pushed at the bumper's mid height; others scale as a "
+             "cantilever's r^4 / L^3 (L: base to contact)", "N/m", NonNegative()});
     v.Field("override_deflection_m", override_deflection_m,
             {"deflection at which a stem slips under the vehicle", "m", Positive()});
     v.Field("scrape_drag_ratio", scrape_drag_ratio,
@@ -217,7 +219,7 @@ struct StemClassParams {
     v.Field("entangle_stiffness_n_per_m", entangle_stiffness_n_per_m,
             {"stiffness of a hooked stem's pull-back", "N/m", NonNegative()});
     v.Field("entangle_break_n", entangle_break_n,
-            {"pull at which a hooked stem snaps (0 = never)", "N", NonNegative()});
+            {"pull at which a hooked stem snaps (0 = only when taut: drawn out by its own length)", "N", NonNegative()});
     v.Require(height_m[0] <= height_m[1], "height_m", "min must be <= max");
     v.Require(radius_m[0] <= radius_m[1], "radius_m", "min must be <= max");
   }

@@ -8,6 +8,9 @@
 namespace lagr::sim {
 
 using scenarios::TerrainClass;
+namespace {
+constexpr double kNoOverlap = -1e9;  // a bumper line beside an outline
+}  // namespace
 
 VegetationModel::VegetationModel(const scenarios::Scenario& sc, const scenes::Scene& scene)
     : sc_(sc), scene_(scene), stems_(scene.stems.size()) {
@@ -26,6 +29,50 @@ VegetationModel::VegetationModel(const scenarios::Scenario& sc, const scenes::Sc
   }
   bush_prev_pen_.assign(scene.bushes.size(), 0.0);
   bush_touched_.assign(scene.bushes.size(), false);
+  // A stem is a cantilever clamped at its base: k = 3 E I / L^3 with I = pi r^4 / 4 at the lever
+  // L from the base to the bumper contact. The class's stiffness_n_per_m holds for its reference
+  // radius sqrt(r_min r_max) loaded at the bumper's mid height (a vertical stem).
+  const auto& v = sc.vehicle;
+  const double zc = 0.5 * (v.bumper_z_m[0] + v.bumper_z_m[1]) + 0.02;
+  stem_k_.resize(scene.stems.size());
+  for (size_t i = 0; i < scene.stems.size(); ++i) {
+    const auto& st = scene.stems[i];
+    const auto& sp = sc.classes.Stems(st.cls);
+    const double r_ref = std::sqrt(sp.radius_m[0] * sp.radius_m[1]);
+    const double h = st.tip[2] - st.base[2];
+    const double len = std::hypot(st.tip[0] - st.base[0], st.tip[1] - st.base[1], h);
+    const double u = std::clamp(zc / std::max(h, 1e-3), 0.0, 1.0);
+    const double lever = std::max(0.05, u * len);
+    stem_k_[i] = sp.stiffness_n_per_m * std::pow(st.radius / r_ref, 4) * std::pow(zc / lever, 3);
+  }
+}
+
+void VegetationModel::BushPenetration(size_t b, double xb, double hw, double zb,
+                                      const std::array<double, 2>& q_base, double c, double s,
+                                      double px, double py, double* pen_outline,
+                                      double* pen_core) const {
+  const auto& bush = scene_.bushes[b];
+  // Penetration of the bumper line into a circle of radius rad centred at q (V).
+  auto circle = [&](const std::array<double, 2>& q, double rad) {
+    const double dy = std::max(0.0, std::abs(q[1]) - hw);
+    if (rad <= 0 || dy >= rad) return kNoOverlap;
+    return xb - (q[0] - std::sqrt(rad * rad - dy * dy));
+  };
+  *pen_core = circle(q_base, bush.core_radius);
+  if (bush.lobes.empty()) {  // no rendered outline: the bush's cylinder
+    *pen_outline = circle(q_base, bush.radius);
+    return;
+  }
+  // Each lobe's horizontal cross-section at the bumper's height: an ellipse with semi-axes
+  // (rx, ry) s, taken as the circle of the same area.
+  *pen_outline = kNoOverlap;
+  for (const auto& lobe : bush.lobes) {
+    const double dz = (zb - lobe.center[2]) / std::max(1e-6, lobe.radii[2]);
+    if (std::abs(dz) >= 1) continue;
+    const double rad = std::sqrt(lobe.radii[0] * lobe.radii[1] * (1 - dz * dz));
+    const double dx = lobe.center[0] - px, dy = lobe.center[1] - py;
+    *pen_outline = std::max(*pen_outline, circle({c * dx + s * dy, -s * dx + c * dy}, rad));
+  }
 }
 
 void VegetationModel::QueryStems(const PlanarPose& p, std::vector<int>* out) const {
@@ -88,8 +135,8 @@ VegetationForce VegetationModel::Update(double t, const PlanarPose& p, double tr
     const auto& sp = sc_.classes.Stems(st.cls);
     const double h = st.tip[2] - st.base[2];
     const double u = std::clamp((zb + 0.02) / std::max(h, 1e-3), 0.0, 1.0);
-    const auto q = to_v(st.base[0] + u * (st.tip[0] - st.base[0]),
-                        st.base[1] + u * (st.tip[1] - st.base[1]));
+    const auto q =
+        to_v(st.base[0] + u * (st.tip[0] - st.base[0]), st.base[1] + u * (st.tip[1] - st.base[1]));
     double force = 0, arm_y = q[1];
     bool on_bumper = false;
     switch (rt.state) {
@@ -98,18 +145,20 @@ VegetationForce VegetationModel::Update(double t, const PlanarPose& p, double tr
         if (std::abs(q[1]) > hw + 0.05 || defl < 0) {
           rt.state = StemState::kGone;
         } else if (defl > sp.override_deflection_m) {
-          rt.peak = sp.stiffness_n_per_m * sp.override_deflection_m;
+          rt.peak = stem_k_[id] * sp.override_deflection_m;
           core::Rng r(sc_.seed, "sim.vegetation.entangle", static_cast<uint64_t>(id));
           if (r.Uniform() < sp.entangle_probability) {
             rt.state = StemState::kEntangled;
             rt.anchor_s = travelled;
-            add_event("stem_entangle", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2], rt.peak);
+            add_event("stem_entangle", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2],
+                      rt.peak);
           } else {
             rt.state = StemState::kScraping;
-            add_event("stem_override", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2], rt.peak);
+            add_event("stem_override", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2],
+                      rt.peak);
           }
         } else {
-          force = sp.stiffness_n_per_m * defl;
+          force = stem_k_[id] * defl;
           on_bumper = true;
           ++f.bent;
         }
@@ -125,10 +174,15 @@ VegetationForce VegetationModel::Update(double t, const PlanarPose& p, double tr
         }
         break;
       case StemState::kEntangled: {
-        const double pull = sp.entangle_stiffness_n_per_m * (travelled - rt.anchor_s);
-        if (sp.entangle_break_n > 0 && pull > sp.entangle_break_n) {
+        // A hooked stem can be drawn out by no more than its own length: then it is taut and
+        // snaps (or its pull exceeds the break force first).
+        const double stretch = travelled - rt.anchor_s;
+        const double pull = sp.entangle_stiffness_n_per_m * stretch;
+        const double len = std::hypot(st.tip[0] - st.base[0], st.tip[1] - st.base[1], h);
+        if ((sp.entangle_break_n > 0 && pull > sp.entangle_break_n) || stretch > len) {
           rt.state = StemState::kGone;
-          add_event("stem_snap", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2], pull);
+          add_event("stem_snap", static_cast<int>(st.cls), st.base[0], st.base[1], st.base[2],
+                    pull);
         } else {
           force = std::max(0.0, pull);
           ++f.entangled;
@@ -153,22 +207,24 @@ VegetationForce VegetationModel::Update(double t, const PlanarPose& p, double tr
     const auto& bush = scene_.bushes[b];
     const auto q = to_v(bush.base[0], bush.base[1]);
     if (q[0] - bush.radius > xb + 0.05 || q[0] + bush.radius < xb - 1.0) continue;
-    const double dy = std::max(0.0, std::abs(q[1]) - hw);
-    if (dy >= bush.radius) continue;
-    const double pen = xb - (q[0] - std::sqrt(bush.radius * bush.radius - dy * dy));
+    double pen = kNoOverlap, pen_core = kNoOverlap;
+    BushPenetration(b, xb, hw, zb, q, c, s, p.x, p.y, &pen, &pen_core);
+    pen = std::max(pen, pen_core);
+    if (pen == kNoOverlap) continue;  // beside it
     const double rate = (pen - bush_prev_pen_[b]);
     bush_prev_pen_[b] = pen;
     if (pen <= 0) continue;
     if (!bush_touched_[b]) {
       bush_touched_[b] = true;
-      add_event("stem_contact", static_cast<int>(TerrainClass::kBush), bush.base[0], bush.base[1], bush.base[2], 0);
+      add_event("stem_contact", static_cast<int>(TerrainClass::kBush), bush.base[0], bush.base[1],
+                bush.base[2], 0);
     }
     const auto& bp = sc_.classes.bush;
-    const double shell = bush.radius - bush.core_radius;
-    double force = bp.foliage_stiffness_n_per_m * std::min(pen, shell) +
-                   bp.core_stiffness_n_per_m * std::max(0.0, pen - shell);
+    // The foliage yields until the bumper reaches the core, then the core's stiff spring.
+    const double core = std::max(0.0, pen_core);
+    double force = bp.foliage_stiffness_n_per_m * (pen - core) + bp.core_stiffness_n_per_m * core;
     const double vel = rate / sc_.physics.timestep_s;
-    force += bp.damping_ns_per_m * vel * (pen > shell ? 1.0 : 0.2);
+    force += bp.damping_ns_per_m * vel * (core > 0 ? 1.0 : 0.2);
     force = std::max(0.0, force);
     const double arm = std::clamp(q[1], -hw, hw);
     fx -= force;

@@ -21,11 +21,11 @@ struct PlanarPose {
 
 /// Vegetation forces for one step.
 struct VegetationForce {
-  std::array<double, 2> force_v = {0, 0};  ///< total force on the vehicle in V (x, y), N
-  double bumper_push_n = 0;                ///< part of it on the bumper, along -x of V, N
+  std::array<double, 2> force_v = {0, 0};     ///< total force on the vehicle in V (x, y), N
+  double bumper_push_n = 0;                   ///< part of it on the bumper, along -x of V, N
   std::array<double, 3> point_v = {0, 0, 0};  ///< application point in V, m
   int bent = 0, scraping = 0, entangled = 0;
-  int cls = kNoClass;                      ///< class in contact, kNoClass when none
+  int cls = kNoClass;  ///< class in contact, kNoClass when none
 };
 
 class VegetationModel {
@@ -41,15 +41,21 @@ class VegetationModel {
   enum class StemState : uint8_t { kFree, kBent, kScraping, kEntangled, kGone };
   struct StemRuntime {
     StemState state = StemState::kFree;
-    double peak = 0;        ///< peak bending force, N
-    double anchor_s = 0;    ///< travelled distance when it hooked, m
+    double peak = 0;      ///< peak bending force, N
+    double anchor_s = 0;  ///< travelled distance when it hooked, m
   };
   void QueryStems(const PlanarPose& pose, std::vector<int>* out) const;
   const scenarios::Scenario& sc_;
   const scenes::Scene& scene_;
   std::vector<StemRuntime> stems_;
-  std::vector<double> stem_z_bumper_;      // 0/1 fraction at bumper height, per stem
-  std::vector<int> active_;                // stems not free and not gone
+  std::vector<double> stem_z_bumper_;  // 0/1 fraction at bumper height, per stem
+  std::vector<double> stem_k_;         // bending stiffness at the bumper contact, per stem
+  // Penetration of the bumper line (x = xb, |y| <= hw in V) into bush b's foliage outline at the
+  // bumper's height (the union of its lobes' cross-sections) and into its woody core.
+  void BushPenetration(size_t b, double xb, double hw, double zb,
+                       const std::array<double, 2>& q_base, double c, double s, double px,
+                       double py, double* pen_outline, double* pen_core) const;
+  std::vector<int> active_;  // stems not free and not gone
   // Spatial hash of stem bases.
   double hash_cell_ = 0.5, hx0_ = 0, hy0_ = 0;
   int hnx_ = 0, hny_ = 0;

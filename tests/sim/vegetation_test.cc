@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -23,9 +24,15 @@ scenes::Scene FlatScene() {
   return s;
 }
 
-// A vertical stem of height 1 m at x on the centre line.
-scenes::Stem VerticalStem(TerrainClass cls, double x, double radius = 0.004) {
-  return {cls, {x, 0, 0}, {x, 0, 1.0}, radius};
+// The radius at which a class's stems have its stiffness_n_per_m: sqrt(r_min r_max).
+double RefRadius(TerrainClass cls) {
+  const auto& sp = scenarios::ClassParams().Stems(cls);
+  return std::sqrt(sp.radius_m[0] * sp.radius_m[1]);
+}
+
+// A vertical stem of height 1 m at x on the centre line (of the class's reference radius).
+scenes::Stem VerticalStem(TerrainClass cls, double x, double radius = -1) {
+  return {cls, {x, 0, 0}, {x, 0, 1.0}, radius > 0 ? radius : RefRadius(cls)};
 }
 
 // Drives the vehicle forward along x in steps of `dx` from x0 to x1 (V at (x, 0), heading +x).
@@ -78,29 +85,36 @@ TEST(VegetationTest, BendingForceGrowsLinearlyWithDeflection) {
   EXPECT_EQ(d.Count("stem_contact"), 1);
 }
 
-TEST(VegetationTest, StiffnessIsPerClassNotPerStemRadius) {
-  // The model gives every stem of a class the class's bending stiffness, whatever its radius.
-  scenarios::Scenario sc;
-  double force[2];
-  const double radii[2] = {0.002, 0.008};
-  for (int k = 0; k < 2; ++k) {
-    scenes::Scene scene = FlatScene();
-    scene.stems.push_back(VerticalStem(TerrainClass::kBramble, 3.0, radii[k]));
-    Drive d(sc, scene);
-    d.At(XForDeflection(sc.vehicle, 3.0, -0.01));
-    d.At(XForDeflection(sc.vehicle, 3.0, 0.0));
-    force[k] = d.At(XForDeflection(sc.vehicle, 3.0, 0.05)).bumper_push_n;
-  }
-  EXPECT_GT(force[0], 0);
-  EXPECT_EQ(force[0], force[1]);
-  // A stiffer class pushes back harder at the same deflection.
-  auto& bramble = sc.classes.bramble;
-  bramble.stiffness_n_per_m = 2 * bramble.stiffness_n_per_m;
+// The bending force at 5 cm deflection of one bramble stem.
+double BrambleForceAt5Cm(const scenarios::Scenario& sc, const scenes::Stem& stem) {
   scenes::Scene scene = FlatScene();
-  scene.stems.push_back(VerticalStem(TerrainClass::kBramble, 3.0));
+  scene.stems.push_back(stem);
   Drive d(sc, scene);
+  d.At(XForDeflection(sc.vehicle, 3.0, -0.01));
   d.At(XForDeflection(sc.vehicle, 3.0, 0.0));
-  EXPECT_NEAR(d.At(XForDeflection(sc.vehicle, 3.0, 0.05)).bumper_push_n, 2 * force[0], 1e-9);
+  return d.At(XForDeflection(sc.vehicle, 3.0, 0.05)).bumper_push_n;
+}
+
+TEST(VegetationTest, StemStiffnessIsACantileversRadiusToTheFourthOverLeverCubed) {
+  // A stem clamped at its base and pushed at lever L: k = 3 E I / L^3, I = pi r^4 / 4
+  // (Euler-Bernoulli). The class's stiffness holds at its reference radius, vertical.
+  scenarios::Scenario sc;
+  const auto& sp = sc.classes.bramble;
+  const double r0 = RefRadius(TerrainClass::kBramble);
+  const double f0 = BrambleForceAt5Cm(sc, VerticalStem(TerrainClass::kBramble, 3.0));
+  EXPECT_NEAR(f0, sp.stiffness_n_per_m * 0.05, 1e-9);
+  // Twice the radius: 16 times the force.
+  const double f2 = BrambleForceAt5Cm(sc, VerticalStem(TerrainClass::kBramble, 3.0, 2 * r0));
+  EXPECT_NEAR(f2 / f0, 16.0, 1e-9);
+  // Leaning sideways by atan(0.5): the lever to the bumper contact grows by 1 / cos, the force
+  // falls by cos^3.
+  scenes::Stem lean = VerticalStem(TerrainClass::kBramble, 3.0);
+  lean.tip = {3.0, 0.5, 1.0};
+  const double cos3 = std::pow(1.0 / std::hypot(1.0, 0.5), 3);
+  EXPECT_NEAR(BrambleForceAt5Cm(sc, lean) / f0, cos3, 1e-9);
+  // A stiffer class pushes back harder at the same deflection.
+  sc.classes.bramble.stiffness_n_per_m *= 2;
+  EXPECT_NEAR(BrambleForceAt5Cm(sc, VerticalStem(TerrainClass::kBramble, 3.0)), 2 * f0, 1e-9);
 }
 
 TEST(VegetationTest, StemSlipsUnderThenScrapesTheUndersideUntilItIsBehind) {
@@ -161,6 +175,57 @@ TEST(VegetationTest, HookedStemPullsBackElasticallyUntilItSnaps) {
   EXPECT_EQ(f3.force_v[0], 0.0);
   EXPECT_NEAR(d.events.back().value, 35.0, 1e-9);
   EXPECT_EQ(d.At(x_hook + 0.5).force_v[0], 0.0);
+}
+
+TEST(VegetationTest, HookedStemSnapsOnceDrawnOutByItsOwnLength) {
+  // A cane cannot be pulled out further than its length (1 m here): even with an unbreakable
+  // pull-back it snaps once taut, not after break_n / stiffness (3 m for the defaults).
+  scenarios::Scenario sc;
+  auto& bp = sc.classes.bramble;
+  bp.entangle_probability = 1.0;
+  bp.entangle_stiffness_n_per_m = 30.0;
+  bp.entangle_break_n = 0;  // never by force
+  scenes::Scene scene = FlatScene();
+  scene.stems.push_back(VerticalStem(TerrainClass::kBramble, 3.0));
+  Drive d(sc, scene);
+  d.At(XForDeflection(sc.vehicle, 3.0, 0.0));
+  const double x_hook = XForDeflection(sc.vehicle, 3.0, bp.override_deflection_m + 0.01);
+  d.At(x_hook);
+  ASSERT_EQ(d.Count("stem_entangle"), 1);
+  EXPECT_EQ(d.At(x_hook + 0.95).entangled, 1);
+  EXPECT_EQ(d.Count("stem_snap"), 0);
+  EXPECT_EQ(d.At(x_hook + 1.05).entangled, 0);
+  EXPECT_EQ(d.Count("stem_snap"), 1);
+  EXPECT_NEAR(d.events.back().value, 30.0 * 1.05, 1e-9);
+}
+
+TEST(VegetationTest, BushForceActsOnTheRenderedOutlineAtBumperHeight) {
+  // A bush of radius 0.8 m whose only foliage lobe is 0.6 m wide at the bumper's height: the
+  // bumper meets the foliage 0.2 m later than the old 0.8 m cylinder, and the woody core (0.3 m)
+  // after 0.3 m of foliage.
+  scenarios::Scenario sc;
+  const auto& v = sc.vehicle;
+  const auto& bp = sc.classes.bush;
+  const double zb = 0.5 * (v.bumper_z_m[0] + v.bumper_z_m[1]);
+  scenes::Scene scene = FlatScene();
+  scenes::Bush b;
+  b.base = {4.0, 0, 0};
+  b.radius = 0.8;
+  b.height = 1.2;
+  b.core_radius = 0.3;
+  b.lobes.push_back({{4.0, 0, zb}, {0.6, 0.6, 0.5}});
+  scene.bushes.push_back(b);
+  auto force = [&](double pen_cylinder) {  // static, pen into the 0.8 m cylinder
+    Drive d(sc, scene);
+    const double x = 4.0 - 0.8 - v.bumper_front_x_m + pen_cylinder;
+    d.At(x);
+    return d.At(x).bumper_push_n;
+  };
+  EXPECT_EQ(force(0.1), 0.0);
+  EXPECT_EQ(force(0.19), 0.0);
+  EXPECT_NEAR(force(0.3), bp.foliage_stiffness_n_per_m * 0.1, 1e-6);
+  EXPECT_NEAR(force(0.52), bp.foliage_stiffness_n_per_m * 0.3 + bp.core_stiffness_n_per_m * 0.02,
+              1e-6);
 }
 
 TEST(VegetationTest, StemOutsideTheBumperWidthOrTooShortIsNotTouched) {
