@@ -206,9 +206,9 @@ struct StemClassParams {
     v.Field("radius_m", radius_m, {"[min, max] stem radius", "m", Positive()});
     v.Field("lean_deg", lean_deg, {"maximum lean of a stem from vertical", "deg", Between(0, 80)});
     v.Field("stiffness_n_per_m", stiffness_n_per_m,
-            {"bending stiffness against the bumper of a stem of the class's reference radius "
-             "sqrt(r_min r_max), vertical, pushed at the bumper's mid height; others scale as a "
-             "cantilever's r^4 / L^3 (L: base to contact)", "N/m", NonNegative()});
+            {"mean bending stiffness of the class's stems against the bumper (vertical, pushed at "
+             "the bumper's mid height); each stem's scales as a cantilever's r^4 / L^3 (L: base to "
+             "contact) about the radius with r^4 = E[r^4]", "N/m", NonNegative()});
     v.Field("override_deflection_m", override_deflection_m,
             {"deflection at which a stem slips under the vehicle", "m", Positive()});
     v.Field("scrape_drag_ratio", scrape_drag_ratio,

@@ -12,6 +12,13 @@ namespace {
 constexpr double kNoOverlap = -1e9;  // a bumper line beside an outline
 }  // namespace
 
+double StemReferenceRadius(const scenarios::StemClassParams& sp) {
+  const double a = sp.radius_m[0], b = sp.radius_m[1];
+  const double m4 =
+      b - a < 1e-12 ? std::pow(a, 4) : (std::pow(b, 5) - std::pow(a, 5)) / (5 * (b - a));
+  return std::pow(m4, 0.25);
+}
+
 VegetationModel::VegetationModel(const scenarios::Scenario& sc, const scenes::Scene& scene)
     : sc_(sc), scene_(scene), stems_(scene.stems.size()) {
   const auto& g = scene.ground;
@@ -30,15 +37,16 @@ VegetationModel::VegetationModel(const scenarios::Scenario& sc, const scenes::Sc
   bush_prev_pen_.assign(scene.bushes.size(), 0.0);
   bush_touched_.assign(scene.bushes.size(), false);
   // A stem is a cantilever clamped at its base: k = 3 E I / L^3 with I = pi r^4 / 4 at the lever
-  // L from the base to the bumper contact. The class's stiffness_n_per_m holds for its reference
-  // radius sqrt(r_min r_max) loaded at the bumper's mid height (a vertical stem).
+  // L from the base to the bumper contact. The class's stiffness_n_per_m is the mean over its
+  // stems' radii (uniform in [r_min, r_max]) of a vertical stem loaded at the bumper's mid
+  // height: r_ref^4 = E[r^4] = (r_max^5 - r_min^5) / (5 (r_max - r_min)).
   const auto& v = sc.vehicle;
   const double zc = 0.5 * (v.bumper_z_m[0] + v.bumper_z_m[1]) + 0.02;
   stem_k_.resize(scene.stems.size());
   for (size_t i = 0; i < scene.stems.size(); ++i) {
     const auto& st = scene.stems[i];
     const auto& sp = sc.classes.Stems(st.cls);
-    const double r_ref = std::sqrt(sp.radius_m[0] * sp.radius_m[1]);
+    const double r_ref = StemReferenceRadius(sp);
     const double h = st.tip[2] - st.base[2];
     const double len = std::hypot(st.tip[0] - st.base[0], st.tip[1] - st.base[1], h);
     const double u = std::clamp(zc / std::max(h, 1e-3), 0.0, 1.0);

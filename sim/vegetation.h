@@ -28,6 +28,10 @@ struct VegetationForce {
   int cls = kNoClass;  ///< class in contact, kNoClass when none
 };
 
+/// The radius at which a stem has its class's stiffness_n_per_m: the fourth-power mean of the
+/// class's (uniform) radii, so that the class's mean stem stiffness is that value.
+double StemReferenceRadius(const scenarios::StemClassParams& sp);
+
 class VegetationModel {
  public:
   VegetationModel(const scenarios::Scenario& scenario, const scenes::Scene& scene);

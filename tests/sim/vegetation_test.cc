@@ -24,10 +24,14 @@ scenes::Scene FlatScene() {
   return s;
 }
 
-// The radius at which a class's stems have its stiffness_n_per_m: sqrt(r_min r_max).
+// The radius at which a class's stems have its stiffness_n_per_m: E[r^4]^(1/4) for radii
+// uniform in [r_min, r_max] (the class's value is its mean stem stiffness).
 double RefRadius(TerrainClass cls) {
   const auto& sp = scenarios::ClassParams().Stems(cls);
-  return std::sqrt(sp.radius_m[0] * sp.radius_m[1]);
+  const double a = sp.radius_m[0], b = sp.radius_m[1];
+  const double r = std::pow((std::pow(b, 5) - std::pow(a, 5)) / (5 * (b - a)), 0.25);
+  EXPECT_NEAR(StemReferenceRadius(sp), r, 1e-12);
+  return r;
 }
 
 // A vertical stem of height 1 m at x on the centre line (of the class's reference radius).
