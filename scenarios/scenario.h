@@ -173,8 +173,13 @@ struct GroundClassParams {
   double roughness_gd_n0_cm3 = 256.0;
   double roughness_w = 2.0;
   double friction = 0.8;
+  double rolling_resistance = 0.05;
   template <class V>
   void Visit(V& v) {
+    v.Field("rolling_resistance", rolling_resistance,
+            {"rolling-resistance coefficient: resisting wheel torque = coefficient x normal load x "
+             "wheel radius (pneumatic tyres: asphalt ~0.015, grass 0.05-0.15; Wong, Theory of "
+             "Ground Vehicles)", "", Between(0, 0.5)});
     v.Field("roughness_gd_n0_cm3", roughness_gd_n0_cm3,
             {"ISO 8608 displacement PSD level Gd(n0) at n0 = 0.1 cycles/m (1 cm^3 = 1e-6 m^3; "
              "class A 16, B 64, C 256, D 1024)",
@@ -274,9 +279,9 @@ struct TreeParams {
 
 /// Per-class geometry and mechanics. Defaults documented per class in docs/scenario_reference.md.
 struct ClassParams {
-  GroundClassParams grass{400.0, 2.0, 0.75};
-  GroundClassParams grass_leaves{450.0, 2.0, 0.65};
-  GroundClassParams pavement{32.0, 2.0, 0.9};
+  GroundClassParams grass{400.0, 2.0, 0.75, 0.08};
+  GroundClassParams grass_leaves{450.0, 2.0, 0.65, 0.10};
+  GroundClassParams pavement{32.0, 2.0, 0.9, 0.015};
   StemClassParams veg_soft{60.0, 0.0, {0.5, 1.1}, {0.002, 0.004}, 25.0, 6.0, 0.12, 0.25,
                            0.0,  0.0, 0.0};
   StemClassParams bramble{12.0, 8.0, {0.6, 1.4}, {0.003, 0.007}, 35.0, 60.0, 0.22, 0.5,

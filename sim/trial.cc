@@ -90,6 +90,7 @@ class Plant {
   double TrunkPush(StateSample* smp);
   const scenarios::VehicleSpec& v_;
   const scenarios::TrialSpec& tr_;
+  const scenarios::ClassParams& sc_classes_;
   const scenes::Scene& scene_;
   const double dt_;
   std::unique_ptr<MujocoEnv> env_;
@@ -105,11 +106,13 @@ class Plant {
   double prev_axle_v_[2][3] = {{0, 0, 0}, {0, 0, 0}};
   bool mallet_done_[2] = {false, false};
   bool trunk_touch_ = false, trunk_touch_prev_ = false;
+  double last_normal_[2] = {0, 0};  // each wheel's normal force at the last step, N
 };
 
 Plant::Plant(const scenarios::Scenario& sc, const scenes::Scene& scene, double yaw0)
     : v_(sc.vehicle),
       tr_(sc.trial),
+      sc_classes_(sc.classes),
       scene_(scene),
       dt_(sc.physics.timestep_s),
       env_(MujocoEnv::FromXml(BuildMjcf(sc, scene, StartPose{yaw0}))),
@@ -254,6 +257,11 @@ void Plant::Drive(const ControllerCommand& cmd, double torque[2]) {
                              -v.motor_max_torque_nm, v.motor_max_torque_nm);
     }
     d_->ctrl[id_.act[s]] = torque[s];
+    // Rolling resistance of the ground under the wheel: a torque c_rr N r against its rotation
+    // (smoothed through zero speed), so the motors' load and stalls feel the ground.
+    const auto cls = scene_.ground.GroundAt(proxy_xy_[s][0], proxy_xy_[s][1]);
+    const double crr = sc_classes_.Ground(cls).rolling_resistance;
+    d_->qfrc_applied[id_.wheel_jnt_dof[s]] = -crr * last_normal_[s] * r * std::tanh(w / 0.2);
   }
 }
 
@@ -370,6 +378,7 @@ StateSample Plant::Record(double t, const PreStep& pre, const double torque[2],
   }
   const double trunk_push = TrunkPush(&smp);
   trunk_touch_ = trunk_push > 1.0;
+  for (int s = 0; s < 2; ++s) last_normal_[s] = smp.contact[s].normal_n;
   for (int s = 0; s < 2; ++s) {
     // Slip: forward speed of the wheel centre minus its rolling speed.
     mjtNum vel[6];

@@ -105,6 +105,53 @@ TEST(TrialTest, BrambleSlowsAndStopsTheRobotWithinAFewMetres) {
   }
 }
 
+// Mean wheel torque and normal force over the constant-velocity parts of the moves.
+void CruiseLoad(const Timeline& tl, double* torque, double* normal) {
+  double t = 0, n = 0;
+  int k = 0;
+  for (const auto& mv : tl.moves) {
+    if (mv.to_waypoint < 0) continue;
+    for (const auto& s : tl.samples) {
+      if (s.t < mv.t_cv_start || s.t > mv.t_cv_end) continue;
+      t += 0.5 * (s.torque[0] + s.torque[1]);
+      n += 0.5 * (s.contact[0].normal_n + s.contact[1].normal_n);
+      ++k;
+    }
+  }
+  *torque = t / std::max(1, k);
+  *normal = n / std::max(1, k);
+}
+
+TEST(TrialTest, RollingResistanceOfTheGroundLoadsTheMotors) {
+  // At constant speed each wheel's motor supplies the rolling resistance c_rr N r on top of the
+  // rest: grass (0.08) against pavement (0.015) adds (0.08 - 0.015) N r per wheel. Measured as
+  // the difference of that difference with the resistance on and off (the two grounds differ in
+  // roughness too).
+  auto run = [](TerrainClass ground, bool resist, double* torque, double* normal) {
+    scenarios::Scenario sc = Short(TerrainClass::kVegSoft);
+    sc.locale.ground = {{ground, 0}};
+    if (!resist)
+      for (auto* g : {&sc.classes.grass, &sc.classes.grass_leaves, &sc.classes.pavement})
+        g->rolling_resistance = 0;
+    const TrialRun r = Simulate(sc);
+    CruiseLoad(r.tl, torque, normal);
+  };
+  double tg, ng, tp, np, tg0, ng0, tp0, np0;
+  run(TerrainClass::kGrass, true, &tg, &ng);
+  run(TerrainClass::kPavement, true, &tp, &np);
+  run(TerrainClass::kGrass, false, &tg0, &ng0);
+  run(TerrainClass::kPavement, false, &tp0, &np0);
+  const scenarios::ClassParams cp;
+  const double r = scenarios::VehicleSpec().wheel_radius_m;
+  const double expect =
+      (cp.grass.rolling_resistance * ng - cp.pavement.rolling_resistance * np) * r;
+  std::printf(
+      "cruise torque per wheel: grass %.2f, pavement %.2f N m (without rolling resistance "
+      "%.2f, %.2f); extra %.2f N m, model %.2f (N %.0f, %.0f N)\n",
+      tg, tp, tg0, tp0, (tg - tp) - (tg0 - tp0), expect, ng, np);
+  EXPECT_NEAR((tg - tp) - (tg0 - tp0), expect, 0.25 * expect);
+}
+
 TEST(TrialTest, SameSeedGivesTheSameTimeline) {
   const auto sc = Short(TerrainClass::kBramble);
   const TrialRun a = Simulate(sc), b = Simulate(sc);
