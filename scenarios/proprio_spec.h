@@ -132,17 +132,20 @@ struct StructureSpec {
   void Visit(V& v) {
     v.Field("impact_mass_kg", impact_mass_kg,
             {"mass brought to rest in the first, short impact of the bumper on a trunk (the bumper "
-             "and its mounts; the rest of the vehicle follows in MuJoCo's slower contact)", "kg", Positive()});
+             "and its mounts; the rest of the vehicle follows in MuJoCo's slower contact)",
+             "kg", Positive()});
     v.Field("impact_contact_s", impact_contact_s,
             {"duration of that impact, a half-sine of peak pi J / (2 T) for impulse J = mass x "
-             "closing speed (rubber-faced bumper on bark: a guess)", "s", Between(0.0002, 0.05)});
-    v.Field("impact_air_pa_per_n", impact_air_pa_per_n,
-            {"knock of the impact in the air at 1 m per N of peak force (the mallet's 2 Pa per 400 N)",
-             "Pa/N", NonNegative()});
+             "closing speed (rubber-faced bumper on bark: a guess)",
+             "s", Between(0.0002, 0.05)});
+    v.Field(
+        "impact_air_pa_per_n", impact_air_pa_per_n,
+        {"knock of the impact in the air at 1 m per N of peak force (the mallet's 2 Pa per 400 N)",
+         "Pa/N", NonNegative()});
     v.Field("chassis_ref_distance_m", chassis_ref_distance_m,
             {"distance from an axle's attachment at which isolation_db holds; farther, the bending "
-             "waves spread in the chassis plate and fall as r^-1/2 (Cremer, Heckl & Petersson)", "m",
-             Between(0.01, 5)});
+             "waves spread in the chassis plate and fall as r^-1/2 (Cremer, Heckl & Petersson)",
+             "m", Between(0.01, 5)});
     v.Field("unsprung_mass_kg", unsprung_mass_kg, {"axle + wheel mass feeling the tyre force directly (SIGNALS.md §2)", "kg", Positive()});
     v.Field("bumper_mass_kg", bumper_mass_kg, {"effective mass of the bumper for contact forces", "kg", Positive()});
     v.Field("chassis_mass_kg", chassis_mass_kg, {"mass of the chassis for forces reaching it", "kg", Positive()});
@@ -198,11 +201,13 @@ struct AirSpec {
   void Visit(V& v) {
     v.Field("screen_diameter_m", screen_diameter_m,
             {"diameter D of the microphones' wind screens: Strasberg's third-octave wind noise "
-             "L = 40 log V - 23 log(f D / V) + 15 dB holds for 0.1 < f D / V < 5", "m", Between(0.005, 0.5)});
-    v.Field("rolling_radiator_m", rolling_radiator_m,
-            {"size (radius) of the tyre and wheel radiating the rolling sound: below c / (2 pi a) "
-             "a compact vibrating body radiates 6 dB/octave less (small-radiator efficiency); 0 = flat",
-             "m", Between(0, 2)});
+             "L = 40 log V - 23 log(f D / V) + 15 dB holds for 0.1 < f D / V < 5",
+             "m", Between(0.005, 0.5)});
+    v.Field(
+        "rolling_radiator_m", rolling_radiator_m,
+        {"size (radius) of the tyre and wheel radiating the rolling sound: below c / (2 pi a) "
+         "a compact vibrating body radiates 6 dB/octave less (small-radiator efficiency); 0 = flat",
+         "m", Between(0, 2)});
     v.Field("wind_ref_height_m", wind_ref_height_m,
             {"height at which wind_mps holds; below it the wind follows the log profile", "m", Positive()});
     v.Field("roughness_length_m", roughness_length_m,
@@ -214,7 +219,8 @@ struct AirSpec {
     v.Field("wind_mps", wind_mps, {"mean wind speed at the microphones", "m/s", NonNegative()});
     v.Field("wind_screen_db", wind_screen_db,
             {"wind-noise reduction beyond the foam screen of diameter screen_diameter_m that "
-             "Strasberg's fit already includes (0 for these mics' plain screens)", "dB", Between(-60, 0)});
+             "Strasberg's fit already includes (0 for these mics' plain screens)",
+             "dB", Between(-60, 0)});
     v.Field("ground_reflection_grass", ground_reflection_grass,
             {"reflection coefficient of soft ground (grass, leaves) for the image source", "", Between(0, 1)});
     v.Field("ground_reflection_pavement", ground_reflection_pavement, {"reflection coefficient of pavement", "", Between(0, 1)});

@@ -179,7 +179,8 @@ struct GroundClassParams {
     v.Field("rolling_resistance", rolling_resistance,
             {"rolling-resistance coefficient: resisting wheel torque = coefficient x normal load x "
              "wheel radius (pneumatic tyres: asphalt ~0.015, grass 0.05-0.15; Wong, Theory of "
-             "Ground Vehicles)", "", Between(0, 0.5)});
+             "Ground Vehicles)",
+             "", Between(0, 0.5)});
     v.Field("roughness_gd_n0_cm3", roughness_gd_n0_cm3,
             {"ISO 8608 displacement PSD level Gd(n0) at n0 = 0.1 cycles/m (1 cm^3 = 1e-6 m^3; "
              "class A 16, B 64, C 256, D 1024)",
@@ -213,7 +214,8 @@ struct StemClassParams {
     v.Field("stiffness_n_per_m", stiffness_n_per_m,
             {"mean bending stiffness of the class's stems against the bumper (vertical, pushed at "
              "the bumper's mid height); each stem's scales as a cantilever's r^4 / L^3 (L: base to "
-             "contact) about the radius with r^4 = E[r^4]", "N/m", NonNegative()});
+             "contact) about the radius with r^4 = E[r^4]",
+             "N/m", NonNegative()});
     v.Field("override_deflection_m", override_deflection_m,
             {"deflection at which a stem slips under the vehicle", "m", Positive()});
     v.Field("scrape_drag_ratio", scrape_drag_ratio,
@@ -224,7 +226,8 @@ struct StemClassParams {
     v.Field("entangle_stiffness_n_per_m", entangle_stiffness_n_per_m,
             {"stiffness of a hooked stem's pull-back", "N/m", NonNegative()});
     v.Field("entangle_break_n", entangle_break_n,
-            {"pull at which a hooked stem snaps (0 = only when taut: drawn out by its own length)", "N", NonNegative()});
+            {"pull at which a hooked stem snaps (0 = only when taut: drawn out by its own length)",
+             "N", NonNegative()});
     v.Require(height_m[0] <= height_m[1], "height_m", "min must be <= max");
     v.Require(radius_m[0] <= radius_m[1], "radius_m", "min must be <= max");
   }

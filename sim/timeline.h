@@ -31,7 +31,7 @@ struct StateSample {
   float gyro_z = 0;           ///< true body angular rate about V's z, rad/s
   float acc_v[3] = {0, 0, 0}; ///< chassis acceleration at V's origin in V (kinematic), m/s^2
   float acc_axle[2][3] = {{0, 0, 0}, {0, 0, 0}};  ///< axle accelerations in V, m/s^2
-  float omega_v[3] = {0, 0, 0};  ///< chassis angular velocity in V, rad/s
+  float omega_v[3] = {0, 0, 0};                   ///< chassis angular velocity in V, rad/s
   float alpha_v[3] = {0, 0, 0};  ///< chassis angular acceleration in V (over the step), rad/s^2
   double wheel_angle[2] = {0, 0};                 ///< rad
   float wheel_omega[2] = {0, 0};                  ///< rad/s
