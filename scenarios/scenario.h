@@ -236,8 +236,14 @@ struct GroundClassParams {
   double roughness_gd_n0_cm3 = 256.0;
   double roughness_w = 2.0;
   double friction = 0.8;
+  double rolling_resistance = 0.05;
   template <class V>
   void Visit(V& v) {
+    v.Field("rolling_resistance", rolling_resistance,
+            {"rolling-resistance coefficient: resisting wheel torque = coefficient x normal load x "
+             "wheel radius (pneumatic tyres: asphalt ~0.015, grass 0.05-0.15; Wong, Theory of "
+             "Ground Vehicles)",
+             "", Between(0, 0.5)});
     v.Field("roughness_gd_n0_cm3", roughness_gd_n0_cm3,
             {"ISO 8608 displacement PSD level Gd(n0) at n0 = 0.1 cycles/m (1 cm^3 = 1e-6 m^3; "
              "class A 16, B 64, C 256, D 1024)",
@@ -269,7 +275,10 @@ struct StemClassParams {
     v.Field("radius_m", radius_m, {"[min, max] stem radius", "m", Positive()});
     v.Field("lean_deg", lean_deg, {"maximum lean of a stem from vertical", "deg", Between(0, 80)});
     v.Field("stiffness_n_per_m", stiffness_n_per_m,
-            {"bending stiffness of one stem against the bumper", "N/m", NonNegative()});
+            {"mean bending stiffness of the class's stems against the bumper (vertical, pushed at "
+             "the bumper's mid height); each stem's scales as a cantilever's r^4 / L^3 (L: base to "
+             "contact) about the radius with r^4 = E[r^4]",
+             "N/m", NonNegative()});
     v.Field("override_deflection_m", override_deflection_m,
             {"deflection at which a stem slips under the vehicle", "m", Positive()});
     v.Field("scrape_drag_ratio", scrape_drag_ratio,
@@ -280,7 +289,8 @@ struct StemClassParams {
     v.Field("entangle_stiffness_n_per_m", entangle_stiffness_n_per_m,
             {"stiffness of a hooked stem's pull-back", "N/m", NonNegative()});
     v.Field("entangle_break_n", entangle_break_n,
-            {"pull at which a hooked stem snaps (0 = never)", "N", NonNegative()});
+            {"pull at which a hooked stem snaps (0 = only when taut: drawn out by its own length)",
+             "N", NonNegative()});
     v.Require(height_m[0] <= height_m[1], "height_m", "min must be <= max");
     v.Require(radius_m[0] <= radius_m[1], "radius_m", "min must be <= max");
   }
@@ -335,9 +345,9 @@ struct TreeParams {
 
 /// Per-class geometry and mechanics. Defaults documented per class in docs/scenario_reference.md.
 struct ClassParams {
-  GroundClassParams grass{400.0, 2.0, 0.75};
-  GroundClassParams grass_leaves{450.0, 2.0, 0.65};
-  GroundClassParams pavement{32.0, 2.0, 0.9};
+  GroundClassParams grass{400.0, 2.0, 0.75, 0.08};
+  GroundClassParams grass_leaves{450.0, 2.0, 0.65, 0.10};
+  GroundClassParams pavement{32.0, 2.0, 0.9, 0.015};
   StemClassParams veg_soft{60.0, 0.0, {0.5, 1.1}, {0.002, 0.004}, 25.0, 6.0, 0.12, 0.25,
                            0.0,  0.0, 0.0};
   StemClassParams bramble{12.0, 8.0, {0.6, 1.4}, {0.003, 0.007}, 35.0, 60.0, 0.22, 0.5,

@@ -125,8 +125,9 @@ struct Excitation::State {
     std::vector<uint8_t> cls;  // ground class under the wheel per sample, from the scene
   } wheel[2];
   RingBank bumper_rings, bumper_air_rings, mallet_air_bumper, mallet_air_axle;
-  std::vector<std::pair<double, bool>> mallets;  // time, at the bumper suite
-  dsp::Chain bump_hp_fwd, bump_hp_up;            // contact forces above the rigid-body band
+  std::vector<std::pair<double, bool>> mallets;    // time, at the bumper suite
+  std::vector<std::pair<double, double>> impacts;  // trunk impacts: time, peak force (N)
+  dsp::Chain bump_hp_fwd, bump_hp_up;              // contact forces above the rigid-body band
   Rng veg_rng{seed, "proprio.vegetation_events"};
   BandNoise scrape_noise[3] = {
       BandNoise(fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
@@ -154,10 +155,6 @@ struct Excitation::State {
   Rng amb_rng{seed, "proprio.ambient"};
   dsp::Chain amb_shape;
   const double amb_gain = pm.air.ambient_pa / std::sqrt(400.0 * kPi / 2 / (fm / 2));
-  const double wind_rms =
-      20e-6 * Db(40 * std::log10(std::max(0.1, pm.air.wind_mps)) + 15 + pm.air.wind_screen_db);
-  const double wind_gain =
-      wind_rms / std::sqrt(std::min(pm.air.wind_corner_hz, 0.45 * fm) / (fm / 2));
   // Gusts: the wind-noise level wanders in time, the same gust at every microphone.
   Rng gust_rng{seed, "proprio.wind_gusts"};
   double gust_z = gust_rng.Normal();
@@ -187,6 +184,13 @@ struct Excitation::State {
                       axle_mallet = std::vector<double>(B);
   std::vector<std::array<double, 3>> gravity = std::vector<std::array<double, 3>>(B);
   std::vector<double> wheel_air[2];  // this block's wheel sound, Pa
+  // Small-radiator efficiency of the wheels: a compact body radiates 6 dB/octave less below
+  // ka = 1 (first-order high-pass at c / (2 pi a)).
+  const double rad_hz = pm.air.rolling_radiator_m > 0
+                            ? pm.air.speed_of_sound_mps / (2 * kPi * pm.air.rolling_radiator_m)
+                            : 0.0;
+  dsp::Biquad rolling_rad[2] = {dsp::Biquad::HighPass1(fm, std::max(rad_hz, 1.0)),
+                                dsp::Biquad::HighPass1(fm, std::max(rad_hz, 1.0))};
 };
 
 void Excitation::State::Init() {
@@ -205,8 +209,12 @@ void Excitation::State::Init() {
     wheel[w].motor.assign(B, 0.0);
     wheel[w].cls.assign(B, 0);
   }
-  for (const auto& e : tl.events)
+  for (const auto& e : tl.events) {
     if (e.kind == "mallet") mallets.push_back({e.t, e.detail == "bumper-suite"});
+    // A half-sine of impulse J = m v over T peaks at pi J / (2 T).
+    if (e.kind == "trunk_impact")
+      impacts.push_back({e.t, kPi * st.impact_mass_kg * e.value / (2 * st.impact_contact_s)});
+  }
   bump_hp_fwd.AddButterworthHighPass(fm, 30.0, 2);
   bump_hp_up.AddButterworthHighPass(fm, 30.0, 2);
   amb_shape.Add(dsp::Biquad::LowPass1(fm, 400.0));
@@ -238,6 +246,10 @@ void Excitation::State::Events(int64_t j0, size_t n) {
     } else if (e.kind == "stem_entangle" && ci >= 0) {
       const auto& vs = veg_spec(ci);
       bumper_rings.Add(at, 0.5 * vs.snap_force_n, veg_rng.Uniform(300, 800), 0.02, fm);
+    } else if (e.kind == "trunk_impact") {
+      // The knock of the impact in the air (a wooden trunk and the bumper, low and short).
+      const double peak = kPi * st.impact_mass_kg * e.value / (2 * st.impact_contact_s);
+      bumper_air_rings.Add(at, st.impact_air_pa_per_n * peak, veg_rng.Uniform(400, 900), 0.008, fm);
     } else if (e.kind == "mallet") {
       // The force pulse is rendered below from its time; its knock in the air as a ring.
       if (e.detail == "bumper-suite")
@@ -335,7 +347,8 @@ void Excitation::State::Wheels(int64_t j0, size_t n) {
     ws.rings.Render(j0, n, ev.data());
     for (size_t i = 0; i < n; ++i) {
       ws.tex[i] += ev[i];
-      wheel_air[w][i] = pm.Texture(ws.cls[i]).air_pa * ws.tex[i];
+      const double air = pm.Texture(ws.cls[i]).air_pa * ws.tex[i];
+      wheel_air[w][i] = rad_hz > 0 ? rolling_rad[w].Step(air) : air;
     }
   }
 }
@@ -384,7 +397,10 @@ void Excitation::State::Bumper(int64_t j0, size_t n, const std::vector<double>& 
     double mallet_b = 0, mallet_a = 0;
     for (const auto& [tm, at_bumper] : mallets)
       (at_bumper ? mallet_b : mallet_a) += pm.mallet_force_n * HalfSine(t - tm, 0.001);
-    bump_fwd[i] = fb + scrape + mallet_b * 0.7;
+    // Trunk impacts: horizontal, along the bumper's forward axis.
+    double impact = 0;
+    for (const auto& [ti, fpk] : impacts) impact += fpk * HalfSine(t - ti, st.impact_contact_s);
+    bump_fwd[i] = fb + scrape + mallet_b * 0.7 + impact;
     bump_up[i] = 0.35 * scrape + mallet_b * 0.7;
     axle_mallet[i] = mallet_a;
     air_src[kAirBumper].block()[i] = rustle;
@@ -433,7 +449,9 @@ void Excitation::State::Finish(int64_t j0, size_t n) {
 
   for (size_t i = 0; i < n; i += 64) {
     gust_z = gust_rho * gust_z + gust_q * gust_rng.Normal();
-    const double gv = Db(pm.air.gust_db * gust_z);
+    // Log-normal gusts around Strasberg's mean level: E[gv^2] = 1.
+    const double a = pm.air.gust_db * std::log(10.0) / 20;
+    const double gv = Db(pm.air.gust_db * gust_z) * std::exp(-a * a);
     for (size_t k = i; k < std::min(n, i + 64); ++k) gust[k] = gv;
   }
 }
@@ -474,7 +492,7 @@ TransferInputs Excitation::Inputs(const BlockTimeline& bt) const {
 
 const std::vector<uint8_t>& Excitation::WheelClasses(int w) const { return s_->wheel[w].cls; }
 
-TransferParams Excitation::Params() const { return {&s_->pm, s_->iso, s_->cross, s_->wind_gain}; }
+TransferParams Excitation::Params() const { return {&s_->pm, s_->iso, s_->cross}; }
 
 double Excitation::AmbientStep() {
   State& s = *s_;

@@ -67,15 +67,21 @@ struct MountState {
   bool axle = false;
   int side = 0;  // for axle mounts: 0 left, 1 right
   scenarios::Vec3 pos;
-  std::vector<AirPath> air;  // per AirSource
-  core::dsp::ModalBank panel, mast;
+  // Site relative to the rigid body's reference point (V's origin, or the axle's centre for
+  // axle mounts), for the lever-arm terms of the rigid-body acceleration.
+  scenarios::Vec3 lever = {0, 0, 0};
+  double chassis_w[2] = {1, 1};   // structure-borne spreading from each axle's attachment
+  std::vector<AirPath> air;       // per AirSource
+  core::dsp::ModalBank panel;     // bumper modes, scaled by their beam shapes at the site
+  core::dsp::ModalBank mast[2];   // the mast's first two cantilever modes
+  double mast_shape[2] = {0, 0};  // their relative response at the site's height
   core::dsp::Chain rigid_lp2[3];  // smooths the 500 Hz rigid-body signal
   core::Rng wind_rng{0, "unused"};
-  core::dsp::Chain wind_lp;
-  double wind_height_gain = 1;  // log wind profile at the mount's height, squared (noise ~ V^2)
-  std::vector<double> a[3];     // block: fwd, lat, up (g) — solid
-  std::vector<double> p;        // block: pressure (Pa) — air
-  std::vector<double> grav[3];  // block: static gravity part of the specific force (g)
+  std::vector<core::dsp::Biquad> wind_shape;  // Strasberg's spectrum at the mount's wind speed
+  double wind_gain = 0;                       // Pa per unit of the shaped noise
+  std::vector<double> a[3];                   // block: fwd, lat, up (g) — solid
+  std::vector<double> p;                      // block: pressure (Pa) — air
+  std::vector<double> grav[3];              // block: static gravity part of the specific force (g)
   bool any_air = false, any_solid = false;  // which media its sensors measure
 };
 
@@ -110,12 +116,31 @@ struct TransferInputs {
 struct TransferParams {
   const scenarios::ProprioSpec* pm;
   double iso, cross;  // suspension isolation, bumper-to-chassis cross-coupling (linear)
-  double wind_gain;   // wind noise, Pa per unit of the filtered noise
 };
 
 /// The air paths, structural modes, wind and block buffers (B samples) of every mount.
 void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm, double fm,
                     uint64_t seed, size_t B, std::vector<MountState>* mounts);
+
+/// Shape of the n-th (1 or 2) bending mode of a clamped-free beam at xi = height / length in
+/// [0, 1] (Euler-Bernoulli; Blevins 1979, Table 8-1), 2 at the free end.
+double CantileverShape(int n, double xi);
+/// The response at height xi of a cantilever's mode n (1 or 2) to base acceleration, relative to
+/// mode 1's at the free end: participation factor x shape.
+double CantileverResponse(int n, double xi);
+/// Shape of the k-th (1-based) bending mode of a beam of length w simply supported at both ends,
+/// at y (centre 0), scaled by sqrt(2) so that its mean square along the beam is 1.
+double BeamShape(int k, double y, double w);
+/// Strasberg's third-octave wind-noise level (dB re 20 uPa) of a screened microphone of screen
+/// diameter d at wind speed v and frequency f: 40 log v - 23 log(f d / v) + 15.
+double StrasbergThirdOctaveDb(double v, double d, double f);
+/// The filters (into `secs`) and gain turning unit-variance white noise at fm into wind noise
+/// with Strasberg's spectrum at speed v (flat below f d / v = 0.1, falling as a 2nd-order
+/// low-pass beyond 5); gain 0 when v is below 0.05 m/s.
+double DesignWindNoise(double fm, double v, double d, std::vector<core::dsp::Biquad>* secs);
+/// Rigid-body acceleration (V frame, m/s^2) at mount m's site at one state sample:
+/// a_o + alpha x r + omega x (omega x r), with a_o the chassis origin's or the axle's.
+std::array<double, 3> SiteAcceleration(const sim::StateSample& s, const MountState& m);
 
 /// Mount m's signals of the block's n samples (m->a, m->grav for solid, m->p for air sensors).
 void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n, MountState* mp);

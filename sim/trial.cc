@@ -52,6 +52,7 @@ struct PreStep {
   double roll = 0, pitch = 0, yaw = 0;
   double vw[3] = {0, 0, 0};  // free joint's world linear velocity
   double v_fwd = 0, v_lat = 0, gyro_z = 0;
+  double w_body[3] = {0, 0, 0};  // free joint's angular velocity, in the body frame V
 };
 
 // The MuJoCo side of a trial: the LAGR in its locale, the terrain proxies under its wheels, the
@@ -73,6 +74,12 @@ class Plant {
   StateSample Record(double t, const PreStep& pre, const double torque[2],
                      const VegetationForce& vf);
   const double* pos() const { return d_->xpos + 3 * id_.chassis; }
+  // True once when a trunk first touches the bumper or body after being clear of it.
+  bool TakeTrunkOnset() {
+    const bool onset = trunk_touch_ && !trunk_touch_prev_;
+    trunk_touch_prev_ = trunk_touch_;
+    return onset;
+  }
   std::array<double, 3> Pos() const { return {pos()[0], pos()[1], pos()[2]}; }
   double yaw_rate_body() const { return d_->qvel[5]; }
 
@@ -83,6 +90,7 @@ class Plant {
   double TrunkPush(StateSample* smp);
   const scenarios::VehicleSpec& v_;
   const scenarios::TrialSpec& tr_;
+  const scenarios::ClassParams& sc_classes_;
   const scenes::Scene& scene_;
   const double dt_;
   std::unique_ptr<MujocoEnv> env_;
@@ -97,11 +105,14 @@ class Plant {
   double wheel_angle0_[2] = {0, 0};
   double prev_axle_v_[2][3] = {{0, 0, 0}, {0, 0, 0}};
   bool mallet_done_[2] = {false, false};
+  bool trunk_touch_ = false, trunk_touch_prev_ = false;
+  double last_normal_[2] = {0, 0};  // each wheel's normal force at the last step, N
 };
 
 Plant::Plant(const scenarios::Scenario& sc, const scenes::Scene& scene, double yaw0)
     : v_(sc.vehicle),
       tr_(sc.trial),
+      sc_classes_(sc.classes),
       scene_(scene),
       dt_(sc.physics.timestep_s),
       env_(MujocoEnv::FromXml(BuildMjcf(sc, scene, StartPose{yaw0}))),
@@ -219,6 +230,7 @@ PreStep Plant::ReadState() const {
   ps.v_fwd = R[0] * vxw + R[3] * vyw + R[6] * vzw;
   ps.v_lat = R[1] * vxw + R[4] * vyw + R[7] * vzw;
   ps.gyro_z = d_->qvel[5];  // free joint angular velocity is in the body frame
+  for (int k = 0; k < 3; ++k) ps.w_body[k] = d_->qvel[3 + k];
   return ps;
 }
 
@@ -232,8 +244,9 @@ void Plant::Drive(const ControllerCommand& cmd, double torque[2]) {
       const double ang = d_->qpos[id_.wheel_jnt_qpos[s]];
       if (!braking_[s]) braking_[s] = true, brake_lock_[s] = ang;
       integ_[s] = 0;
-      torque[s] = std::clamp(-v.brake_stiffness_nm_per_rad * (ang - brake_lock_[s]) - v.brake_damping_nms_per_rad * w,
-                             -v.brake_torque_nm, v.brake_torque_nm);
+      torque[s] = std::clamp(
+          -v.brake_stiffness_nm_per_rad * (ang - brake_lock_[s]) - v.brake_damping_nms_per_rad * w,
+          -v.brake_torque_nm, v.brake_torque_nm);
     } else {
       braking_[s] = false;
       const double ref = (cmd.v_cmd + (s == 0 ? -1 : 1) * cmd.w_cmd * half_track) / r;
@@ -244,6 +257,11 @@ void Plant::Drive(const ControllerCommand& cmd, double torque[2]) {
                              -v.motor_max_torque_nm, v.motor_max_torque_nm);
     }
     d_->ctrl[id_.act[s]] = torque[s];
+    // Rolling resistance of the ground under the wheel: a torque c_rr N r against its rotation
+    // (smoothed through zero speed), so the motors' load and stalls feel the ground.
+    const auto cls = scene_.ground.GroundAt(proxy_xy_[s][0], proxy_xy_[s][1]);
+    const double crr = sc_classes_.Ground(cls).rolling_resistance;
+    d_->qfrc_applied[id_.wheel_jnt_dof[s]] = -crr * last_normal_[s] * r * std::tanh(w / 0.2);
   }
 }
 
@@ -329,6 +347,11 @@ StateSample Plant::Record(double t, const PreStep& pre, const double torque[2],
     for (int k = 0; k < 3; ++k) aw[k] = (d->qvel[k] - pre.vw[k]) / dt;
     for (int k = 0; k < 3; ++k)
       smp.acc_v[k] = static_cast<float>(R[k] * aw[0] + R[3 + k] * aw[1] + R[6 + k] * aw[2]);
+    // The body's rotation, for the rigid-body acceleration at every mount site (lever arms).
+    for (int k = 0; k < 3; ++k) {
+      smp.omega_v[k] = static_cast<float>(d->qvel[3 + k]);
+      smp.alpha_v[k] = static_cast<float>((d->qvel[3 + k] - pre.w_body[k]) / dt);
+    }
     for (int s = 0; s < 2; ++s) {
       mjtNum vel[6];
       mj_objectVelocity(m_, d, mjOBJ_BODY, id_.axle_body[s], vel, 0);
@@ -338,8 +361,7 @@ StateSample Plant::Record(double t, const PreStep& pre, const double torque[2],
         aw[k] = a;
       }
       for (int k = 0; k < 3; ++k)
-        smp.acc_axle[s][k] =
-            static_cast<float>(R[k] * aw[0] + R[3 + k] * aw[1] + R[6 + k] * aw[2]);
+        smp.acc_axle[s][k] = static_cast<float>(R[k] * aw[0] + R[3 + k] * aw[1] + R[6 + k] * aw[2]);
     }
   }
   for (int s = 0; s < 2; ++s) {
@@ -355,6 +377,8 @@ StateSample Plant::Record(double t, const PreStep& pre, const double torque[2],
     smp.contact[p].y = static_cast<float>(proxy_xy_[p][1]);
   }
   const double trunk_push = TrunkPush(&smp);
+  trunk_touch_ = trunk_push > 1.0;
+  for (int s = 0; s < 2; ++s) last_normal_[s] = smp.contact[s].normal_n;
   for (int s = 0; s < 2; ++s) {
     // Slip: forward speed of the wheel centre minus its rolling speed.
     mjtNum vel[6];
@@ -402,13 +426,13 @@ void MarkConstantVelocity(const scenarios::TrialSpec& tr, Timeline* tl) {
 double ExpectedDuration(const scenarios::Scenario& sc, const scenes::Scene& scene) {
   const auto& tr = sc.trial;
   const double drive = scene.path.length_m / tr.speed_mps +
-                      scene.path.waypoints_x.size() * (tr.speed_mps / tr.accel_mps2 + 0.5);
+                       scene.path.waypoints_x.size() * (tr.speed_mps / tr.accel_mps2 + 0.5);
   return tr.start_idle_s + drive + scene.path.waypoints_x.size() * (tr.stop_duration_s + 0.3) +
          tr.final_drive_m / tr.speed_mps + tr.end_idle_s + 2.0;
 }
 
-Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
-                  OnboardEstimator& est, const ProgressFn& progress) {
+Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene, OnboardEstimator& est,
+                  const ProgressFn& progress) {
   const auto& tr = sc.trial;
   const double dt = sc.physics.timestep_s;
 
@@ -431,8 +455,8 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
   for (int64_t step = 0;; ++step) {
     const double t = step * dt;
     if (step > max_steps)
-      throw std::runtime_error("trial exceeded trial.max_duration_s = " +
-                               std::to_string(tr.max_duration_s) + " s");
+      throw std::runtime_error(
+          "trial exceeded trial.max_duration_s = " + std::to_string(tr.max_duration_s) + " s");
     if (progress && step % 2000 == 0) progress(t, t_expected);
 
     plant.PlaceProxies();
@@ -466,8 +490,15 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
       first_contact = true;
       tl.t_first_contact = t;
       const double* pos = plant.pos();
-      tl.events.push_back({t, "first_contact", std::string(scenarios::ClassName(scene.above_ground)),
-                           pos[0], pos[1], pos[2], smp.bumper_force_n});
+      tl.events.push_back({t, "first_contact",
+                           std::string(scenarios::ClassName(scene.above_ground)), pos[0], pos[1],
+                           pos[2], smp.bumper_force_n});
+    }
+    if (plant.TakeTrunkOnset()) {
+      // The bumper meets a trunk: its closing speed sets the impact (sensors' trunk_impact).
+      const double* pos = plant.pos();
+      tl.events.push_back(
+          {t, "trunk_impact", "treeBig", pos[0], pos[1], pos[2], std::max(0.0, pre.v_fwd)});
     }
     ctl.OnBumper(t, smp.bumper_force_n, plant.Pos(), &tl);
 
@@ -488,12 +519,18 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene,
 
 const char* PhaseName(Phase p) {
   switch (p) {
-    case Phase::kIdle: return "idle";
-    case Phase::kMoving: return "moving";
-    case Phase::kStopped: return "stopped";
-    case Phase::kFinalDrive: return "final_drive";
-    case Phase::kBraking: return "braking";
-    case Phase::kDone: return "done";
+    case Phase::kIdle:
+      return "idle";
+    case Phase::kMoving:
+      return "moving";
+    case Phase::kStopped:
+      return "stopped";
+    case Phase::kFinalDrive:
+      return "final_drive";
+    case Phase::kBraking:
+      return "braking";
+    case Phase::kDone:
+      return "done";
   }
   return "?";
 }

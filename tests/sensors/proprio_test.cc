@@ -1,13 +1,13 @@
 // Physics checks of the proprioceptive synthesis on hand-made state timelines, where each test
 // controls exactly what happens: rolling on one class, a trunk impact, bramble, the mallet bangs.
-#include "sensors/proprio_synth.h"
 #include "core/dsp.h"
 #include "pipeline/proprio_sinks.h"
+#include "sensors/proprio_synth.h"
 #include "triallog/wav.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/core.hpp>
 #include <unistd.h>
+#include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -25,12 +25,12 @@ constexpr double kPi = 3.14159265358979323846;
 
 // What the robot does at time t in a hand-made timeline.
 struct Act {
-  double v = 0;                 // forward speed, m/s
-  bool right_wheel = true;      // does the right wheel roll too
-  int cls = 0;                  // ground class under the wheels
-  double bumper_n = 0;          // push-back on the bumper
+  double v = 0;             // forward speed, m/s
+  bool right_wheel = true;  // does the right wheel roll too
+  int cls = 0;              // ground class under the wheels
+  double bumper_n = 0;      // push-back on the bumper
   int veg_class = sim::kNoClass;
-  int stems = 0;                // stems bent against the bumper
+  int stems = 0;  // stems bent against the bumper
 };
 
 sim::Timeline MakeTimeline(double duration, const std::function<Act(double)>& act,
@@ -135,7 +135,8 @@ std::vector<double> Psd(const std::vector<double>& x, int nfft) {
   int segs = 0;
   cv::Mat in(1, nfft, CV_64F), out;
   for (size_t s = 0; s + nfft <= x.size(); s += nfft / 2, ++segs) {
-    for (int i = 0; i < nfft; ++i) in.at<double>(0, i) = x[s + i] * 0.5 * (1 - std::cos(2 * kPi * i / nfft));
+    for (int i = 0; i < nfft; ++i)
+      in.at<double>(0, i) = x[s + i] * 0.5 * (1 - std::cos(2 * kPi * i / nfft));
     cv::dft(in, out, cv::DFT_COMPLEX_OUTPUT);
     for (int k = 0; k <= nfft / 2; ++k) {
       const auto c = out.at<cv::Vec2d>(0, k);
@@ -248,9 +249,11 @@ TEST(ProprioTest, GroundTextureIsStrongerAtTheAxleThanAtTheBumper) {
     const auto tl = MakeTimeline(7, [cls](double t) { return Act{t > 2 ? 0.5 : 0.0, true, cls}; });
     SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
     for (const char* kind : {"iepe10g", "adxl", "contact"}) {
-      const std::string axle = std::string(kind) + "-axle-up", bumper = std::string(kind) + "-bumper-up";
+      const std::string axle = std::string(kind) + "-axle-up",
+                        bumper = std::string(kind) + "-bumper-up";
       const Sig a = Load(f, axle), b = Load(f, bumper);
-      const double ra = HighPassRms(a.Between(3, 6.5), a.rate, 20), rb = HighPassRms(b.Between(3, 6.5), b.rate, 20);
+      const double ra = HighPassRms(a.Between(3, 6.5), a.rate, 20),
+                   rb = HighPassRms(b.Between(3, 6.5), b.rate, 20);
       EXPECT_GT(Db(ra / rb), 6.0) << axle << " vs " << bumper << " on class " << cls;
     }
     fs::remove_all(f.dir);
@@ -261,18 +264,25 @@ TEST(ProprioTest, AboveGroundContactsDominateTheBumperForwardAxis) {
   Fixture f = Thesis("bramble");
   const auto tl = MakeTimeline(8, [](double t) {
     Act a{t > 2 ? 0.5 : 0.0};
-    if (t > 4) a.veg_class = static_cast<int>(TerrainClass::kBramble), a.stems = 5, a.bumper_n = 40, a.v = 0.3;
+    if (t > 4)
+      a.veg_class = static_cast<int>(TerrainClass::kBramble), a.stems = 5, a.bumper_n = 40,
+      a.v = 0.3;
     return a;
   });
   auto events = tl;
-  for (double t = 4.02; t < 8; t += 0.07) events.events.push_back({t, "stem_contact", "bramble", 0, 0, 0, 0});
-  for (double t = 4.05; t < 8; t += 0.21) events.events.push_back({t, "stem_override", "bramble", 0, 0, 0, 0});
+  for (double t = 4.02; t < 8; t += 0.07)
+    events.events.push_back({t, "stem_contact", "bramble", 0, 0, 0, 0});
+  for (double t = 4.05; t < 8; t += 0.21)
+    events.events.push_back({t, "stem_override", "bramble", 0, 0, 0, 0});
   std::sort(events.events.begin(), events.events.end(), [](auto& x, auto& y) { return x.t < y.t; });
   SynthesizeProprio(f.sc, f.suite, events, pipeline::WavSinks(f.dir.string()), 2);
   const Sig bf = Load(f, "iepe10g-bumper-forward"), au = Load(f, "iepe10g-axle-up");
   const double in_bramble = HighPassRms(bf.Between(4.5, 7.5), bf.rate, 100);
   const double axle = HighPassRms(au.Between(4.5, 7.5), au.rate, 100);
-  EXPECT_GT(Db(in_bramble / axle), 3.0);
+  std::printf("bumper-forward over axle-up in bramble: %.2f dB\n", Db(in_bramble / axle));
+  // 3.0 dB before the bumper's modes had shapes (docs/proprio_model.md): the bumper suite at the
+  // centre sits on the even modes' nodes, 0.03 dB less.
+  EXPECT_GT(Db(in_bramble / axle), 2.5);
   // And the bumper's forward axis rises well above its own level on plain ground.
   EXPECT_GT(Db(in_bramble / HighPassRms(bf.Between(2.5, 3.8), bf.rate, 100)), 10.0);
   fs::remove_all(f.dir);
@@ -289,6 +299,7 @@ TEST(ProprioTest, AirMicrophoneTwiceAsFarHearsASourceAbout6DbQuieter) {
   pm.air.wind_mps = 0;
   pm.air.ground_reflection_grass = pm.air.ground_reflection_pavement = 0;
   pm.drivetrain.motor_air_pa = 0;
+  pm.drivetrain.brush_noise_pa = 0;  // the motors sit near the wheel too
   scenarios::SuiteSpec suite;
   suite.boards = {{"audio", 44100, 0, 0, 24}};
   scenarios::SensorTypeSpec mic;
@@ -305,7 +316,8 @@ TEST(ProprioTest, AirMicrophoneTwiceAsFarHearsASourceAbout6DbQuieter) {
   f.suite = suite;
   const auto tl = MakeTimeline(6, [](double t) { return Act{t > 2 ? 0.5 : 0.0, false, 1}; });
   SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
-  const double near = Rms(Load(f, "near").Between(3, 5.5)), far = Rms(Load(f, "far").Between(3, 5.5));
+  const double near = Rms(Load(f, "near").Between(3, 5.5)),
+               far = Rms(Load(f, "far").Between(3, 5.5));
   EXPECT_NEAR(Db(far / near), -6.0, 1.0);
   fs::remove_all(f.dir);
 }
@@ -346,7 +358,8 @@ TEST(ProprioTest, MalletBangRecoversEveryBoardClockWithin1Ms) {
     const auto& ty = f.suite.Type(sen->type);
     core::dsp::Chain chain;
     if (ty.highpass_hz > 0) chain.AddButterworthHighPass(s.rate, ty.highpass_hz, 2);
-    chain.AddButterworthLowPass(s.rate, sen->bandwidth_hz > 0 ? sen->bandwidth_hz : ty.bandwidth_hz, ty.lowpass_order);
+    chain.AddButterworthLowPass(s.rate, sen->bandwidth_hz > 0 ? sen->bandwidth_hz : ty.bandwidth_hz,
+                                ty.lowpass_order);
     std::vector<double> pulse(static_cast<size_t>(0.05 * s.rate));
     double ppeak = 0;
     for (size_t k = 0; k < pulse.size(); ++k) {
@@ -359,11 +372,347 @@ TEST(ProprioTest, MalletBangRecoversEveryBoardClockWithin1Ms) {
     // Recovered offset: board time of the onset, less that latency, minus the bang's robot time
     // (drift over 1 s is < 0.1 ms).
     const double recovered = onset / s.rate - lat / s.rate - (1.0 + delay);
-    std::printf("board %s via %s: clock offset recovered to %.3f ms\n", b.name.c_str(), sen->name.c_str(),
-                1e3 * std::abs(recovered - b.clock_offset_s));
-    EXPECT_NEAR(recovered, b.clock_offset_s, 1e-3) << b.name << " via " << sen->name << " onset " << onset
-                                                   << " peak " << peak;
+    std::printf("board %s via %s: clock offset recovered to %.3f ms\n", b.name.c_str(),
+                sen->name.c_str(), 1e3 * std::abs(recovered - b.clock_offset_s));
+    EXPECT_NEAR(recovered, b.clock_offset_s, 1e-3)
+        << b.name << " via " << sen->name << " onset " << onset << " peak " << peak;
   }
+  fs::remove_all(f.dir);
+}
+
+// ---- Where a vibration sensor sits (docs/proprio_model.md "Where a sensor sits") ----
+
+// A wide-band, noiseless accelerometer for probing the structural paths.
+scenarios::SensorTypeSpec ProbeType() {
+  scenarios::SensorTypeSpec t;
+  t.name = "probe";
+  t.medium = "solid";
+  t.bandwidth_hz = 2000;
+  t.lowpass_order = 4;
+  t.highpass_hz = 0.5;
+  t.noise_density = 0;
+  t.range = 50;
+  t.unit = "g";
+  return t;
+}
+
+scenarios::SensorSpec Probe(const std::string& name, const std::string& mount,
+                            std::array<double, 3> axis) {
+  return {name, "probe", mount, "probe-board", axis, 0, 0, 0};
+}
+
+// Amplitude of the f Hz component of x (sampled at rate), over a whole number of periods.
+double ToneAmplitude(const std::vector<double>& x, double rate, double f) {
+  double re = 0, im = 0;
+  for (size_t k = 0; k < x.size(); ++k) {
+    re += x[k] * std::cos(2 * kPi * f * k / rate);
+    im += x[k] * std::sin(2 * kPi * f * k / rate);
+  }
+  return 2 * std::hypot(re, im) / std::max<size_t>(1, x.size());
+}
+
+std::string FileBytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Pitch rocking at 2 Hz (rate amplitude w0) on top of a timeline.
+void AddPitchRocking(sim::Timeline* tl, double w0, double f) {
+  for (auto& s : tl->samples) {
+    s.omega_v[1] = static_cast<float>(w0 * std::sin(2 * kPi * f * s.t));
+    s.alpha_v[1] = static_cast<float>(w0 * 2 * kPi * f * std::cos(2 * kPi * f * s.t));
+  }
+}
+
+TEST(ProprioTest, MovingAnAccelerometerToTheMastTopScalesItsRigidPartByTheLeverArmAndNothingElse) {
+  // The thesis suite plus one probe, first on the chassis at (0, 0, 0.5), then at the mast top
+  // (-0.30, 0, 1.25). The body pitches at 2 Hz: the 2 Hz part of a_x at the site is alpha_y r_z,
+  // of a_z -alpha_y r_x (omega x (omega x r) has no 2 Hz part).
+  const double z_a = 0.5, z_b = 1.25, x_b = -0.30;
+  auto tl = MakeTimeline(6, [](double t) { return Act{t > 0.5 ? 0.5 : 0.0, true, 0}; });
+  AddPitchRocking(&tl, 0.1, 2.0);
+  Fixture a = Thesis("move_a"), b = Thesis("move_b");
+  for (Fixture* f : {&a, &b}) {
+    f->suite.boards.push_back({"probe-board", 12800, 0, 0, 24});
+    f->suite.types.push_back(ProbeType());
+    f->suite.sensors.push_back(Probe("probe-x", "probe-site", {1, 0, 0}));
+    f->suite.sensors.push_back(Probe("probe-z", "probe-site", {0, 0, 1}));
+  }
+  a.sc.vehicle.mounts.push_back({"probe-site", "chassis", "chassis", {0.0, 0.0, z_a}});
+  b.sc.vehicle.mounts.push_back({"probe-site", "chassis", "mast", {x_b, 0.0, z_b}});
+  SynthesizeProprio(a.sc, a.suite, tl, pipeline::WavSinks(a.dir.string()), 2);
+  SynthesizeProprio(b.sc, b.suite, tl, pipeline::WavSinks(b.dir.string()), 2);
+  // Every other signal is byte-identical.
+  for (const auto& s : a.suite.sensors) {
+    if (s.mount == "probe-site") continue;
+    const std::string x = FileBytes(a.dir / (s.name + ".wav")),
+                      y = FileBytes(b.dir / (s.name + ".wav"));
+    EXPECT_GT(x.size(), 44u) << s.name;
+    EXPECT_TRUE(x == y) << s.name << " changed when the probe moved";
+  }
+  const double ax_a = ToneAmplitude(Load(a, "probe-x").Between(3, 5), 12800, 2.0);
+  const double ax_b = ToneAmplitude(Load(b, "probe-x").Between(3, 5), 12800, 2.0);
+  const double az_b = ToneAmplitude(Load(b, "probe-z").Between(3, 5), 12800, 2.0);
+  const double alpha = 0.1 * 2 * kPi * 2.0 / 9.81;  // g per m of lever arm
+  std::printf(
+      "2 Hz a_x: chassis %.4f g (lever arm %.4f), mast top %.4f g (%.4f); a_z %.4f (%.4f)\n", ax_a,
+      alpha * z_a, ax_b, alpha * z_b, az_b, alpha * -x_b);
+  // The sensor's 0.5 Hz high-pass and anti-alias filter act alike on both: compare ratios.
+  EXPECT_NEAR(ax_b / ax_a, z_b / z_a, 0.03 * z_b / z_a);
+  EXPECT_NEAR(az_b / ax_a, -x_b / z_a, 0.03 * -x_b / z_a);
+  EXPECT_NEAR(ax_a, alpha * z_a, 0.05 * alpha * z_a);
+  fs::remove_all(a.dir);
+  fs::remove_all(b.dir);
+}
+
+// Band rms of a - b (same length) in [f0, f1] Hz.
+double DiffBandRms(const std::vector<double>& a, const std::vector<double>& b, double rate,
+                   int nfft, double f0, double f1) {
+  std::vector<double> d(std::min(a.size(), b.size()));
+  for (size_t k = 0; k < d.size(); ++k) d[k] = a[k] - b[k];
+  const auto psd = Psd(d, nfft);
+  double s = 0;
+  for (size_t k = 0; k < psd.size(); ++k) {
+    const double f = k * rate / nfft;
+    if (f >= f0 && f <= f1) s += psd[k];
+  }
+  return std::sqrt(s);
+}
+
+TEST(ProprioTest, MastSwayFollowsTheCantileverModeShapeAlongItsHeight) {
+  // Probes on the mast at its base (xi = 0), mid-height and top, the robot rolling on grass.
+  // Without rotation the rigid part and the base motion are the same at all three, so
+  // probe - base is the mast's modal response; around the first mode its ratio top / mid is
+  // phi_1(1) / phi_1(0.5) of a clamped-free Euler-Bernoulli beam (Blevins 1979, Table 8-1).
+  Fixture f = Thesis("mast_shape");
+  const auto& veh = f.sc.vehicle;
+  const double z0 = veh.chassis_z_m[1], len = veh.mast_height_m - z0;
+  f.sc.vehicle.mounts.push_back({"m-base", "chassis", "mast", {-0.3, 0, z0}});
+  f.sc.vehicle.mounts.push_back({"m-mid", "chassis", "mast", {-0.3, 0, z0 + 0.5 * len}});
+  f.sc.vehicle.mounts.push_back({"m-top", "chassis", "mast", {-0.3, 0, z0 + len}});
+  f.suite.boards = {{"probe-board", 12800, 0, 0, 24}};
+  f.suite.types = {ProbeType()};
+  f.suite.sensors = {Probe("base", "m-base", {1, 0, 0}), Probe("mid", "m-mid", {1, 0, 0}),
+                     Probe("top", "m-top", {1, 0, 0})};
+  const auto tl = MakeTimeline(8, [](double t) { return Act{t > 0.5 ? 0.5 : 0.0, true, 0}; });
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
+  const auto base = Load(f, "base").Between(2, 7.5), mid = Load(f, "mid").Between(2, 7.5),
+             top = Load(f, "top").Between(2, 7.5);
+  const double f1 = f.sc.proprio.structure.mast_mode_hz;
+  const double r_mid = DiffBandRms(mid, base, 12800, 16384, 0.6 * f1, 2 * f1);
+  const double r_top = DiffBandRms(top, base, 12800, 16384, 0.6 * f1, 2 * f1);
+  auto phi1 = [](double xi) {
+    const double b = 1.87510407 * xi, s = 0.734095514;
+    return std::cosh(b) - std::cos(b) - s * (std::sinh(b) - std::sin(b));
+  };
+  const double expect = phi1(1.0) / phi1(0.5);
+  std::printf(
+      "mast mode band rms (arb. units): mid %.3g, top %.3g, ratio %.3f (shape ratio %.3f)\n", r_mid,
+      r_top, r_top / r_mid, expect);
+  EXPECT_GT(r_mid, 1e-5);
+  EXPECT_NEAR(r_top / r_mid, expect, 0.05 * expect);
+  fs::remove_all(f.dir);
+}
+
+TEST(ProprioTest, BumperModesFollowTheBeamShapeAcrossItsWidth) {
+  // Probes on the bumper at its end (every simply supported mode has a node there), its centre
+  // and near its corner; the mallet bang at t = 1 s rings the modes. probe - end is the modal
+  // part; around mode k its ratio corner / centre is sin(k pi u_corner) / sin(k pi / 2).
+  Fixture f = Thesis("bumper_shape");
+  const double w = f.sc.vehicle.bumper_width_m, y_corner = 0.27;
+  f.sc.vehicle.mounts.push_back({"b-end", "chassis", "bumper", {0.36, -w / 2, 0.26}});
+  f.sc.vehicle.mounts.push_back({"b-centre", "chassis", "bumper", {0.36, 0, 0.26}});
+  f.sc.vehicle.mounts.push_back({"b-corner", "chassis", "bumper", {0.36, y_corner, 0.26}});
+  f.suite.boards = {{"probe-board", 12800, 0, 0, 24}};
+  f.suite.types = {ProbeType()};
+  f.suite.sensors = {Probe("end", "b-end", {1, 0, 0}), Probe("centre", "b-centre", {1, 0, 0}),
+                     Probe("corner", "b-corner", {1, 0, 0})};
+  const auto tl = MakeTimeline(2.5, [](double) { return Act{}; });
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
+  const auto end = Load(f, "end").Between(0.9, 1.45), centre = Load(f, "centre").Between(0.9, 1.45),
+             corner = Load(f, "corner").Between(0.9, 1.45);
+  const auto& st = f.sc.proprio.structure;
+  const double m1 = st.bumper_mode_hz, m2 = st.bumper_mode_hz + st.mode_spacing_hz * 1.07;
+  const double u = y_corner / w + 0.5;
+  const double c1 = DiffBandRms(centre, end, 12800, 2048, m1 - 15, m1 + 15);
+  const double k1 = DiffBandRms(corner, end, 12800, 2048, m1 - 15, m1 + 15);
+  const double c2 = DiffBandRms(centre, end, 12800, 2048, m2 - 15, m2 + 15);
+  const double k2 = DiffBandRms(corner, end, 12800, 2048, m2 - 15, m2 + 15);
+  const double expect1 = std::abs(std::sin(kPi * u));
+  std::printf(
+      "bumper band rms (arb. units), mode 1 (%.0f Hz): centre %.3g, corner %.3g, ratio %.3f (shape "
+      "%.3f); mode 2 "
+      "(%.0f Hz): centre %.3g, corner %.3g (shape %.3f vs node)\n",
+      m1, c1, k1, k1 / c1, expect1, m2, c2, k2, std::abs(std::sin(2 * kPi * u)));
+  EXPECT_NEAR(k1 / c1, expect1, 0.15 * expect1);
+  // The centre is a node of mode 2: what its mode-2 band holds is the skirts of modes 1 and 3.
+  // Relative to its mode-1 band, it lies > 12 dB below the corner's.
+  EXPECT_LT(c2 / c1, 0.25 * (k2 / k1));
+  fs::remove_all(f.dir);
+}
+
+// ---- Magnitudes against cited numbers (docs/proprio_model.md "Magnitudes") ----
+
+// A quiet world: only what a test turns on makes sound.
+void Quiet(scenarios::Scenario* sc) {
+  auto& pm = sc->proprio;
+  pm.air.ambient_pa = 0;
+  pm.air.wind_mps = 0;
+  pm.air.ground_reflection_grass = pm.air.ground_reflection_pavement = 0;
+  pm.drivetrain.motor_air_pa = 0;
+  pm.drivetrain.brush_noise_pa = 0;
+}
+
+scenarios::SuiteSpec OneMic(const std::string& mount, double highpass_hz) {
+  scenarios::SuiteSpec suite;
+  suite.boards = {{"audio", 44100, 0, 0, 24}};
+  scenarios::SensorTypeSpec mic;
+  mic.name = "mic";
+  mic.medium = "air";
+  mic.bandwidth_hz = 20000;
+  mic.highpass_hz = highpass_hz;
+  mic.noise_density = 0;
+  mic.range = 20;
+  mic.unit = "Pa";
+  suite.types = {mic};
+  suite.sensors = {{"mic", "mic", mount, "audio", {0, 0, 1}, 0, 0, 0}};
+  return suite;
+}
+
+// One-sided power in [f0, f1] Hz (units^2) from a Hann-windowed Welch estimate.
+double BandPower(const std::vector<double>& x, double rate, int nfft, double f0, double f1) {
+  const auto psd = Psd(x, nfft);
+  const double norm = 2.0 / (rate * 3.0 * nfft / 8.0);  // Hann: sum w^2 = 3 N / 8
+  double s = 0;
+  for (size_t k = 1; k < psd.size(); ++k) {
+    const double f = k * rate / nfft;
+    if (f >= f0 && f < f1) s += psd[k] * norm * rate / nfft;
+  }
+  return s;
+}
+
+double ThirdOctaveDb(const std::vector<double>& x, double rate, double fc) {
+  const double p =
+      BandPower(x, rate, 16384, fc * std::pow(2.0, -1.0 / 6), fc * std::pow(2.0, 1.0 / 6));
+  return 10 * std::log10(p / (20e-6 * 20e-6));
+}
+
+TEST(ProprioTest, WindNoiseFollowsStrasbergsThirdOctaveSpectrumAt5Mps) {
+  // Strasberg (SIGNALS.md §4): a screened mic of D = 5 cm at V = 5 m/s hears a third-octave
+  // level L = 40 log V - 23 log(f D / V) + 15 dB: 48 dB at 63 Hz, 34 dB at 250 Hz, for
+  // 0.1 < f D / V < 5. The mic sits at the wind's reference height, gusts off.
+  Fixture f = Thesis("wind");
+  Quiet(&f.sc);
+  auto& air = f.sc.proprio.air;
+  air.wind_mps = 5;
+  air.gust_db = 0;
+  air.wind_ref_height_m = 1.0;
+  air.screen_diameter_m = 0.05;
+  f.sc.vehicle.mounts.push_back({"wind-mic", "chassis", "chassis", {0.0, 0.0, 1.0}});
+  f.suite = OneMic("wind-mic", 5);
+  const auto tl = MakeTimeline(14, [](double) { return Act{}; });
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
+  const auto x = Load(f, "mic").Between(2, 14);
+  auto strasberg = [](double fc) {
+    return 40 * std::log10(5.0) - 23 * std::log10(fc * 0.05 / 5) + 15;
+  };
+  double meas_total = 0, pred_total = 0;
+  for (double fc : {20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0, 250.0,
+                    315.0, 400.0}) {
+    const double m = ThirdOctaveDb(x, 44100, fc), p = strasberg(fc);
+    std::printf("wind third octave %6.1f Hz: %5.1f dB (Strasberg %5.1f)\n", fc, m, p);
+    if (fc >= 25 && fc <= 315) {
+      EXPECT_NEAR(m, p, 1.5) << fc << " Hz";
+    }
+    meas_total += std::pow(10.0, m / 10), pred_total += std::pow(10.0, p / 10);
+  }
+  const double slope = ThirdOctaveDb(x, 44100, 63) - ThirdOctaveDb(x, 44100, 250);
+  std::printf("63 -> 250 Hz: %.1f dB down (Strasberg %.1f); 20-400 Hz total %.1f dB (%.1f)\n",
+              slope, 23 * std::log10(250.0 / 63), 10 * std::log10(meas_total),
+              10 * std::log10(pred_total));
+  EXPECT_NEAR(slope, 23 * std::log10(250.0 / 63), 1.0);
+  EXPECT_NEAR(10 * std::log10(meas_total), 10 * std::log10(pred_total), 1.0);
+  // The overall level is well above the third-octave level at f D / V = 1 (the old total).
+  EXPECT_GT(10 * std::log10(meas_total), strasberg(100) + 8);
+  fs::remove_all(f.dir);
+}
+
+TEST(ProprioTest, RollingSoundRollsOff6DbPerOctaveBelowTheWheelsRadiatorFrequency) {
+  // A compact vibrating body radiates less below ka = 1 (Kinsler et al., Fundamentals of
+  // Acoustics, oscillating sphere; Fahy & Gardonio 2007): pressure ~ ka, a first-order high-pass
+  // at f_c = c / (2 pi a), 273 Hz for a = 0.2 m. The same rolling with and without it: the ratio
+  // of band powers is |H|^2 = (f/f_c)^2 / (1 + (f/f_c)^2).
+  Fixture a = Thesis("rad_on"), b = Thesis("rad_off");
+  for (Fixture* f : {&a, &b}) {
+    Quiet(&f->sc);
+    f->sc.vehicle.mounts.push_back({"wheel-mic", "chassis", "chassis", {0.0, 0.33, 0.3}});
+    f->suite = OneMic("wheel-mic", 10);
+  }
+  a.sc.proprio.air.rolling_radiator_m = 0.2;
+  b.sc.proprio.air.rolling_radiator_m = 0;
+  const auto tl = MakeTimeline(8, [](double t) { return Act{t > 1 ? 0.5 : 0.0, false, 2}; });
+  SynthesizeProprio(a.sc, a.suite, tl, pipeline::WavSinks(a.dir.string()), 2);
+  SynthesizeProprio(b.sc, b.suite, tl, pipeline::WavSinks(b.dir.string()), 2);
+  const auto xa = Load(a, "mic").Between(2, 8), xb = Load(b, "mic").Between(2, 8);
+  const double fc = a.sc.proprio.air.speed_of_sound_mps / (2 * kPi * 0.2);
+  for (double k : {0.25, 0.5, 1.0, 4.0}) {
+    const double f = k * fc;
+    const double ratio = 10 * std::log10(BandPower(xa, 44100, 8192, f / 1.06, f * 1.06) /
+                                         BandPower(xb, 44100, 8192, f / 1.06, f * 1.06));
+    const double expect = 10 * std::log10(k * k / (1 + k * k));
+    std::printf("rolling sound at %.0f Hz (%.2f f_c): %.2f dB (model %.2f)\n", f, k, ratio, expect);
+    EXPECT_NEAR(ratio, expect, 0.7) << f << " Hz";
+  }
+  fs::remove_all(a.dir);
+  fs::remove_all(b.dir);
+}
+
+TEST(ProprioTest, TrunkImpactIsAHalfSineWhosePeakFollowsTheImpulse) {
+  // The sim reports a trunk_impact with the closing speed v; the bumper's impact mass m stops in
+  // a half-sine of duration T: impulse J = m v, peak pi J / (2 T) (impulse-momentum; e.g.
+  // Goldsmith, Impact, 1960). Its part below 30 Hz is MuJoCo's (the contact forces' rigid band is
+  // split off by a 2nd-order high-pass), so the probe at the bumper's end (a node of every bumper
+  // mode) reads HP30(F(t)) / (m_bumper g). Two impacts, at 0.5 and 0.25 m/s.
+  Fixture f = Thesis("trunk_impact");
+  Quiet(&f.sc);
+  const double w = f.sc.vehicle.bumper_width_m;
+  f.sc.vehicle.mounts.push_back({"b-end", "chassis", "bumper", {0.36, -w / 2, 0.26}});
+  f.suite.boards = {{"probe-board", 51200, 0, 0, 24}};
+  auto type = ProbeType();
+  type.bandwidth_hz = 10000;
+  f.suite.types = {type};
+  f.suite.sensors = {Probe("end", "b-end", {1, 0, 0})};
+  auto tl = MakeTimeline(3.5, [](double) { return Act{}; });
+  tl.events.push_back({2.0, "trunk_impact", "treeBig", 0, 0, 0, 0.5});
+  tl.events.push_back({2.6, "trunk_impact", "treeBig", 0, 0, 0, 0.25});
+  SynthesizeProprio(f.sc, f.suite, tl, pipeline::WavSinks(f.dir.string()), 2);
+  const Sig sig = Load(f, "end");
+  auto peak_of = [](const std::vector<double>& x) {
+    double p = 0;
+    for (double a : x) p = std::max(p, a);
+    return p;
+  };
+  const double p1 = peak_of(sig.Between(1.99, 2.05)), p2 = peak_of(sig.Between(2.59, 2.65));
+  // The model's pulse through the same high-pass.
+  const auto& st = f.sc.proprio.structure;
+  const double g = 9.81, f_peak = kPi * st.impact_mass_kg * 0.5 / (2 * st.impact_contact_s);
+  core::dsp::Chain hp;
+  hp.AddButterworthHighPass(51200, 30.0, 2);
+  double expect = 0;
+  for (int k = 0; k < 51200 / 20; ++k) {
+    const double t = k / 51200.0;
+    const double fx =
+        t < st.impact_contact_s ? f_peak * std::sin(kPi * t / st.impact_contact_s) : 0.0;
+    expect = std::max(expect, hp.Step(fx) / (st.bumper_mass_kg * g));
+  }
+  std::printf(
+      "trunk impact at 0.5 m/s: peak %.2f g (model %.2f g; %.2f g before the rigid-band "
+      "split); at 0.25 m/s %.2f g\n",
+      p1, expect, f_peak / (st.bumper_mass_kg * g), p2);
+  EXPECT_NEAR(p1, expect, 0.08 * expect);
+  EXPECT_NEAR(p2 / p1, 0.5, 0.03);
   fs::remove_all(f.dir);
 }
 
@@ -388,7 +737,8 @@ TEST(ProprioTest, SameSeedSameSignalsAtOneAndTwoThreads) {
     const std::string x = sa.str(), y = sb.str();
     size_t first = 0;
     while (first < std::min(x.size(), y.size()) && x[first] == y[first]) ++first;
-    EXPECT_TRUE(x == y) << s.name << " sizes " << x.size() << " " << y.size() << " first difference at byte " << first;
+    EXPECT_TRUE(x == y) << s.name << " sizes " << x.size() << " " << y.size()
+                        << " first difference at byte " << first;
   }
   fs::remove_all(a.dir);
   fs::remove_all(b.dir);
