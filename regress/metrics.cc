@@ -7,6 +7,8 @@
 
 #include "core/dsp.h"
 #include "core/format.h"
+#include "regress/extero_truth.h"
+#include "report/extero_figures.h"
 #include "triallog/camera_io.h"
 #include "triallog/lidar_io.h"
 #include "triallog/proprio_io.h"
@@ -130,6 +132,25 @@ Measured CameraFact(const triallog::TrialLog& log) {
   return Num(static_cast<double>(present) / static_cast<double>(log.extero.size()));
 }
 
+// `project --check` over every stop, left camera: agree / checked.
+Measured ProjectionFact(const triallog::TrialLog& log) {
+  if (log.extero.empty()) return Fail("the log has no lidar or cameras");
+  try {
+    const TruthVisibility vis(log.dir);
+    int64_t checked = 0, agree = 0;
+    for (const auto& e : log.extero) {
+      const auto v = vis.Visible(e.stop, "left");
+      const auto c = report::CheckProjection(log.dir, e.stop, "left", 3, &v);
+      checked += c.checked;
+      agree += c.agree;
+    }
+    if (checked == 0) return Fail("no lidar point checked against the left camera's mask");
+    return Num(static_cast<double>(agree) / static_cast<double>(checked));
+  } catch (const std::exception& e) {
+    return Fail(e.what());
+  }
+}
+
 }  // namespace
 
 bool ParseBand(const std::string& what, double* lo_hz, double* hi_hz) {
@@ -192,6 +213,8 @@ std::map<std::string, Measured> MeasureLog(const std::string& dir,
       out[m] = LidarFact(*lidar, m);
     } else if (m == "camera.images_present") {
       out[m] = CameraFact(log);
+    } else if (m == "camera.projection_agreement") {
+      out[m] = ProjectionFact(log);
     } else {
       out[m] = TrialFact(log, m, sim);
     }

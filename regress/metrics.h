@@ -11,7 +11,10 @@
 //                 the RMS in a band (BandRms)
 //   extero facts  extero_stops, lidar.points_per_stop_min / _mean (points of the stops' PLYs),
 //                 camera.images_present (fraction of extero stops whose left and right images
-//                 read)
+//                 read), camera.projection_agreement (of the lidar points the left camera sees
+//                 clearly — in the image, not hidden from it, on a surface, 3 px or more from a
+//                 class boundary — the fraction whose painted pixel shows their true class, over
+//                 every stop: `lagrsim project --check`; simulated logs only, reads truth/)
 #include <map>
 #include <optional>
 #include <stdexcept>

@@ -21,7 +21,8 @@ const char* const kPlainMetrics[] = {"stops",
                                      "extero_stops",
                                      "lidar.points_per_stop_min",
                                      "lidar.points_per_stop_mean",
-                                     "camera.images_present"};
+                                     "camera.images_present",
+                                     "camera.projection_agreement"};
 
 bool StartsWith(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
 

@@ -47,7 +47,7 @@ struct ProjectionCheck {
 /// Projects stop `stop`'s cloud into `camera`'s image with the log's calibration only and
 /// compares each point's true class with the painted mask at its (rounded) pixel, leaving out
 /// the pixels within `boundary_px` of a class boundary and, when `visible` is given (one flag
-/// per point: 0 hidden, 1 visible, 2 off any surface; tools/extero_truth.h), the points the
+/// per point: 0 hidden, 1 visible, 2 off any surface; regress/extero_truth.h), the points the
 /// camera cannot see and the mixed echoes. Throws
 /// std::runtime_error for a log without lidar, cameras or truth.
 ProjectionCheck CheckProjection(const std::string& dir, int stop,

@@ -1,4 +1,4 @@
-add_executable(lagrsim lagrsim_main.cc experiment_commands.cc extero_truth.cc import_commands.cc)
+add_executable(lagrsim lagrsim_main.cc experiment_commands.cc import_commands.cc)
 lagr_target_defaults(lagrsim)
 # Regression suites (issue 13 item 1).
 target_sources(lagrsim PRIVATE regress_commands.cc)

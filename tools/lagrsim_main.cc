@@ -35,7 +35,7 @@
 #include "tools/sweep_commands.h"
 #include "report/extero_figures.h"
 #include "report/html_report.h"
-#include "tools/extero_truth.h"
+#include "regress/extero_truth.h"
 #include "report/proprio_figures.h"
 #include "report/signal_table.h"
 
@@ -175,7 +175,7 @@ int Project(const std::string& log, int stop, const std::string& camera, const s
                   "|---|---|---|---|---|---|---|---|---|\n");
       int64_t checked = 0, agree = 0;
       std::string mismatches;
-      const lagr::tools::TruthVisibility vis(log);
+      const lagr::regress::TruthVisibility vis(log);
       for (int s = 0; s < lagr::report::ExteroStops(log); ++s) {
         const auto v = vis.Visible(s, camera);
         const auto c = lagr::report::CheckProjection(log, s, camera, 3, &v);

@@ -10,7 +10,11 @@
 # - signals: the bumper microphone and the axle accelerometer are live (RMS above 1e-4 of full
 #   scale, the order of their noise floor) and ranged (below 0.5 RMS, clipping under 1 %);
 # - lidar: every stop's window (3 s at 50 scans/s) returns at least 10 000 points; cameras: an
-#   image pair at every extero stop.
+#   image pair at every extero stop;
+# - projection: a lidar point the left camera sees clearly (not hidden, on a surface, 3 px from a
+#   class boundary) lands on a pixel painted with its own class: both come from the one scene
+#   and the calibration in trial.yaml, so only the cloud's range noise (a few cm) may move a
+#   point across a boundary; 0.95 (a 1 degree calibration error moves points by ~9 cm at 5 m).
 # Runs under ctest label `slow` (tests/regress/CMakeLists.txt).
 name: thesis
 cases:
@@ -32,6 +36,7 @@ cases:
       - {metric: lidar.points_per_stop_min, min: 10000}
       - {metric: lidar.points_per_stop_mean, min: 10000}
       - {metric: camera.images_present, equals: 1}
+      - {metric: camera.projection_agreement, min: 0.95}
   - name: bush4-1
     scenario: ../locales/bush4-1.yaml
     seeds: [401]
@@ -50,6 +55,7 @@ cases:
       - {metric: lidar.points_per_stop_min, min: 10000}
       - {metric: lidar.points_per_stop_mean, min: 10000}
       - {metric: camera.images_present, equals: 1}
+      - {metric: camera.projection_agreement, min: 0.95}
   - name: sea2-11
     scenario: ../locales/sea2-11.yaml
     seeds: [211]
@@ -68,6 +74,7 @@ cases:
       - {metric: lidar.points_per_stop_min, min: 10000}
       - {metric: lidar.points_per_stop_mean, min: 10000}
       - {metric: camera.images_present, equals: 1}
+      - {metric: camera.projection_agreement, min: 0.95}
   - name: tree2-1
     scenario: ../locales/tree2-1.yaml
     seeds: [201]
@@ -86,6 +93,7 @@ cases:
       - {metric: lidar.points_per_stop_min, min: 10000}
       - {metric: lidar.points_per_stop_mean, min: 10000}
       - {metric: camera.images_present, equals: 1}
+      - {metric: camera.projection_agreement, min: 0.95}
   - name: veg2-1
     scenario: ../locales/veg2-1.yaml
     seeds: [21]
@@ -104,6 +112,7 @@ cases:
       - {metric: lidar.points_per_stop_min, min: 10000}
       - {metric: lidar.points_per_stop_mean, min: 10000}
       - {metric: camera.images_present, equals: 1}
+      - {metric: camera.projection_agreement, min: 0.95}
   - name: wood1-7
     scenario: ../locales/wood1-7.yaml
     seeds: [107]
@@ -122,6 +131,7 @@ cases:
       - {metric: lidar.points_per_stop_min, min: 10000}
       - {metric: lidar.points_per_stop_mean, min: 10000}
       - {metric: camera.images_present, equals: 1}
+      - {metric: camera.projection_agreement, min: 0.95}
   - name: wood1-8
     scenario: ../locales/wood1-8.yaml
     seeds: [108]
@@ -140,3 +150,4 @@ cases:
       - {metric: lidar.points_per_stop_min, min: 10000}
       - {metric: lidar.points_per_stop_mean, min: 10000}
       - {metric: camera.images_present, equals: 1}
+      - {metric: camera.projection_agreement, min: 0.95}

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/config_io.h"
+#include "regress/metrics.h"
 #include "regress/run.h"
 #include "regress/suite.h"
 
@@ -329,4 +330,13 @@ TEST(BandRms, BandNamesParse) {
     EXPECT_FALSE(lagr::regress::ParseBand(bad, &lo, &hi)) << bad;
   EXPECT_TRUE(lagr::regress::KnownMetric("signal.adxl-axle-up.band_20_400_hz"));
   EXPECT_FALSE(lagr::regress::KnownMetric("signal.adxl-axle-up.band_400_20_hz"));
+}
+
+TEST(ProjectionAgreement, ALogWithoutCamerasSaysSo) {
+  const auto m = lagr::regress::MeasureLog((kData / "triallog_min").string(),
+                                           {"camera.projection_agreement"}, std::nullopt);
+  ASSERT_EQ(m.count("camera.projection_agreement"), 1u);
+  const auto& v = m.at("camera.projection_agreement");
+  EXPECT_FALSE(v.ok);
+  EXPECT_EQ(v.error, "the log has no lidar or cameras");
 }

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace lagr::tools {
+namespace lagr::regress {
 
 class TruthVisibility {
  public:
@@ -32,4 +32,4 @@ class TruthVisibility {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace lagr::tools
+}  // namespace lagr::regress

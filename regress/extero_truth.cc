@@ -1,4 +1,4 @@
-#include "tools/extero_truth.h"
+#include "regress/extero_truth.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -14,7 +14,7 @@
 #include "sensors/embree_caster.h"
 #include "sensors/lidar.h"
 
-namespace lagr::tools {
+namespace lagr::regress {
 
 struct TruthVisibility::Impl {
   std::string dir;
@@ -91,4 +91,4 @@ std::vector<uint8_t> TruthVisibility::Visible(int stop, const std::string& camer
   return vis;
 }
 
-}  // namespace lagr::tools
+}  // namespace lagr::regress
