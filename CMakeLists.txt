@@ -19,7 +19,7 @@ find_package(mujoco REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
-# libtorch 1.13 CPU (Debian libtorch-dev): the VAE of perception/vae_net.cc only.
+# libtorch 1.13 CPU (Debian libtorch-dev): the VAE plugin of perception/vae_net.cc only.
 find_package(Torch REQUIRED)
 find_package(benchmark QUIET)
 find_package(PkgConfig REQUIRED)
@@ -32,6 +32,8 @@ function(lagr_target_defaults tgt)
 endfunction()
 
 add_subdirectory(core)
+# The VAE plugin (perception/vae_plugin.h), a shared module, links static lagr_core objects.
+set_target_properties(lagr_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_subdirectory(scenarios)
 add_subdirectory(scenes)
 add_subdirectory(triallog)

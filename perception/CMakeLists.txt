@@ -31,12 +31,26 @@ target_sources(lagr_perception PRIVATE registration.cc vision_experiment.cc)
 # The semantic terrain map (issue 11 item 5).
 target_sources(lagr_perception PRIVATE terrain_map.cc)
 # Patch features (thesis §6.1): the Gabor bank (OpenCV imgproc) and the VAE. Only vae_net.cc sees
-# libtorch, in its own library (its header is free of torch).
+# libtorch, in the plugin lagr_vae_torch that the host side (vae_plugin.cc, library
+# lagr_perception_vae, no torch) loads with dlopen on first use (perception/vae_plugin.h), so
+# nothing else links or maps libtorch (tests/perception/no_torch.sh checks).
 target_sources(lagr_perception PRIVATE gabor.cc vae.cc)
 target_link_libraries(lagr_perception PUBLIC opencv_imgproc)
-add_library(lagr_perception_vae STATIC vae_net.cc)
+add_library(lagr_vae_torch MODULE vae_net.cc)
+lagr_target_defaults(lagr_vae_torch)
+# Only the C entry point is exported: the static copies of lagr_core (ParallelFor, Rng: no state)
+# and everything else stay private to the plugin.
+set_target_properties(lagr_vae_torch PROPERTIES CXX_VISIBILITY_PRESET hidden
+                                                VISIBILITY_INLINES_HIDDEN ON)
+target_link_options(lagr_vae_torch PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+target_link_libraries(lagr_vae_torch PRIVATE lagr_core torch ${CMAKE_DL_LIBS})
+add_library(lagr_perception_vae STATIC vae_plugin.cc)
 lagr_target_defaults(lagr_perception_vae)
-target_link_libraries(lagr_perception_vae PUBLIC lagr_core PRIVATE torch ${CMAKE_DL_LIBS})
+target_link_libraries(lagr_perception_vae PUBLIC lagr_core PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(lagr_perception_vae
+                           PRIVATE LAGR_VAE_PLUGIN_BUILD_PATH="$<TARGET_FILE:lagr_vae_torch>")
+# Whatever links the host side gets the plugin built too.
+add_dependencies(lagr_perception_vae lagr_vae_torch)
 target_link_libraries(lagr_perception PUBLIC lagr_perception_vae)
 
 get_target_property(_lagr_perception_libs lagr_perception LINK_LIBRARIES)

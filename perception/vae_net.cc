@@ -1,16 +1,19 @@
-#include "perception/vae_net.h"
-
+// The libtorch side of the VAE (perception/vae_net.h), built as the plugin lagr_vae_torch and
+// reached only through the C ABI of perception/vae_plugin.h (its entry point at the end).
 #include <dlfcn.h>
 #include <torch/torch.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/parallel.h"
 #include "core/rng.h"
+#include "perception/vae_net.h"
+#include "perception/vae_plugin.h"
 
 namespace lagr::perception {
 
@@ -143,20 +146,26 @@ torch::Tensor Eps(uint64_t seed, uint64_t index, int64_t n, int latent) {
   return e;
 }
 
-void CheckPatchBytes(const PatchBytes& p, const VaeConfig& c) {
+void CheckPatchBytes(const LagrVaePatches& p, const VaeConfig& c) {
   const int64_t per = int64_t{c.patch_px} * c.patch_px * c.channels;
-  if (p.n < 0 || static_cast<int64_t>(p.data.size()) != p.n * per)
-    throw std::invalid_argument("vae: " + std::to_string(p.data.size()) + " bytes are not " +
+  if (p.n < 0 || static_cast<int64_t>(p.size) != p.n * per)
+    throw std::invalid_argument("vae: " + std::to_string(p.size) + " bytes are not " +
                                 std::to_string(p.n) + " patches of " + std::to_string(c.patch_px) +
                                 "x" + std::to_string(c.patch_px) + "x" +
                                 std::to_string(c.channels));
 }
 
+// The host's on_batch asked to stop (its callback threw; the host rethrows that).
+struct Cancelled {};
+
 }  // namespace
 
-struct VaeNet::Impl {
-  VaeConfig config;
-  std::shared_ptr<Net> net;
+}  // namespace lagr::perception
+
+/// One network (the opaque handle of the C ABI).
+struct LagrVaeNet {
+  lagr::perception::VaeConfig config;
+  std::shared_ptr<lagr::perception::Net> net;
   bool channels_last = true;
 
   void SetMemoryFormat(bool cl) {
@@ -170,23 +179,22 @@ struct VaeNet::Impl {
   int64_t PatchLen() const { return int64_t{config.patch_px} * config.patch_px * config.channels; }
 };
 
-VaeNet::VaeNet(const VaeConfig& config, uint64_t seed) : impl_(std::make_unique<Impl>()) {
+namespace lagr::perception {
+
+namespace {
+
+std::unique_ptr<LagrVaeNet> Create(const VaeConfig& config, uint64_t seed) {
   if (config.patch_px < 4 || config.patch_px % 4 != 0 || config.channels < 1 || config.latent < 1)
     throw std::invalid_argument("vae: patch side must be a positive multiple of 4 (got " +
                                 std::to_string(config.patch_px) + ")");
-  impl_->config = config;
+  auto v = std::make_unique<LagrVaeNet>();
+  v->config = config;
   SerialTorch();
   torch::manual_seed(seed);
-  impl_->net = std::make_shared<Net>(config);
-  impl_->SetMemoryFormat(true);
+  v->net = std::make_shared<Net>(config);
+  v->SetMemoryFormat(true);
+  return v;
 }
-VaeNet::~VaeNet() = default;
-VaeNet::VaeNet(VaeNet&&) noexcept = default;
-VaeNet& VaeNet::operator=(VaeNet&&) noexcept = default;
-
-const VaeConfig& VaeNet::config() const { return impl_->config; }
-
-namespace {
 
 // Fisher-Yates order of epoch `e` (the remainder past the last full batch is skipped).
 std::vector<int64_t> EpochOrder(int64_t n, uint64_t seed, int e) {
@@ -226,10 +234,9 @@ double BatchGradients(Net& net, std::vector<torch::Tensor>& params, const uint8_
   return l;
 }
 
-}  // namespace
-
-std::vector<double> VaeNet::Train(const PatchBytes& patches, const VaeTrainOptions& opt) {
-  const VaeConfig& c = impl_->config;
+std::vector<double> Train(LagrVaeNet& v, const LagrVaePatches& patches,
+                          const VaeTrainOptions& opt) {
+  const VaeConfig& c = v.config;
   CheckPatchBytes(patches, c);
   if (opt.batch < 1 || patches.n < opt.batch)
     throw std::invalid_argument("vae: " + std::to_string(patches.n) +
@@ -237,7 +244,7 @@ std::vector<double> VaeNet::Train(const PatchBytes& patches, const VaeTrainOptio
                                 std::to_string(opt.batch));
   if (opt.grad_chunks < 1 || opt.grad_chunks > opt.batch)
     throw std::invalid_argument("vae: grad_chunks must be in [1, batch]");
-  impl_->SetMemoryFormat(opt.channels_last);
+  v.SetMemoryFormat(opt.channels_last);
   const int threads = core::ResolveThreads(opt.threads);
   if (opt.chunked) {
     SerialTorch();
@@ -245,9 +252,9 @@ std::vector<double> VaeNet::Train(const PatchBytes& patches, const VaeTrainOptio
     at::set_num_threads(threads);
     SetBlasThreads(threads);
   }
-  std::vector<torch::Tensor> params = impl_->net->parameters();
+  std::vector<torch::Tensor> params = v.net->parameters();
   torch::optim::Adam adam(params, torch::optim::AdamOptions(opt.learning_rate));
-  const int64_t nb = patches.n / opt.batch, len = impl_->PatchLen();
+  const int64_t nb = patches.n / opt.batch, len = v.PatchLen();
   std::vector<uint8_t> buf(static_cast<size_t>(opt.batch * len));
   std::vector<double> epoch_loss;
   for (int e = 0; e < opt.epochs; ++e) {
@@ -255,9 +262,9 @@ std::vector<double> VaeNet::Train(const PatchBytes& patches, const VaeTrainOptio
     double sum = 0;
     for (int64_t b = 0; b < nb; ++b) {
       for (int i = 0; i < opt.batch; ++i)
-        std::memcpy(&buf[i * len], &patches.data[order[b * opt.batch + i] * len], len);
+        std::memcpy(&buf[i * len], patches.data + order[b * opt.batch + i] * len, len);
       const torch::Tensor eps = Eps(opt.seed, uint64_t(e) * nb + b, opt.batch, c.latent);
-      const double l = BatchGradients(*impl_->net, params, buf.data(), eps, c, opt, threads);
+      const double l = BatchGradients(*v.net, params, buf.data(), eps, c, opt, threads);
       adam.step();
       sum += l;
       if (opt.on_batch) opt.on_batch(int64_t(e) * nb + b + 1, int64_t(opt.epochs) * nb, l);
@@ -268,68 +275,64 @@ std::vector<double> VaeNet::Train(const PatchBytes& patches, const VaeTrainOptio
   return epoch_loss;
 }
 
-std::vector<float> VaeNet::Encode(const PatchBytes& patches, int threads) const {
-  const VaeConfig& c = impl_->config;
+void Encode(const LagrVaeNet& v, const LagrVaePatches& patches, int threads, float* out) {
+  const VaeConfig& c = v.config;
   CheckPatchBytes(patches, c);
-  std::vector<float> out(static_cast<size_t>(patches.n * c.latent));
-  const int64_t tasks = (patches.n + kEncodeChunk - 1) / kEncodeChunk, len = impl_->PatchLen();
+  const int64_t tasks = (patches.n + kEncodeChunk - 1) / kEncodeChunk, len = v.PatchLen();
   core::ParallelFor(tasks, threads, [&](int64_t t, int) {
     SerialTorch();
     torch::NoGradGuard ng;
     const int64_t i0 = t * kEncodeChunk, n = std::min(kEncodeChunk, patches.n - i0);
-    const torch::Tensor x = ToTensor(&patches.data[i0 * len], n, c, impl_->channels_last);
-    const torch::Tensor mean = impl_->net->Encode(x).first.contiguous();
+    const torch::Tensor x = ToTensor(patches.data + i0 * len, n, c, v.channels_last);
+    const torch::Tensor mean = v.net->Encode(x).first.contiguous();
     std::memcpy(&out[i0 * c.latent], mean.data_ptr<float>(), n * c.latent * sizeof(float));
   });
-  return out;
 }
 
-PatchBytes VaeNet::Reconstruct(const PatchBytes& patches, int threads) const {
-  const VaeConfig& c = impl_->config;
-  const std::vector<float> z = Encode(patches, threads);
-  PatchBytes r{patches.n, std::vector<uint8_t>(patches.data.size())};
+void Reconstruct(const LagrVaeNet& v, const LagrVaePatches& patches, int threads, uint8_t* out) {
+  const VaeConfig& c = v.config;
+  CheckPatchBytes(patches, c);
+  std::vector<float> z(static_cast<size_t>(patches.n * c.latent));
+  Encode(v, patches, threads, z.data());
   SerialTorch();
   torch::NoGradGuard ng;
-  if (patches.n == 0) return r;
-  const torch::Tensor zt =
-      torch::from_blob(const_cast<float*>(z.data()), {patches.n, c.latent}, torch::kFloat);
-  const torch::Tensor img = torch::sigmoid(impl_->net->Decode(zt, impl_->channels_last))
+  if (patches.n == 0) return;
+  const torch::Tensor zt = torch::from_blob(z.data(), {patches.n, c.latent}, torch::kFloat);
+  const torch::Tensor img = torch::sigmoid(v.net->Decode(zt, v.channels_last))
                                 .mul(255.0f)
                                 .round()
                                 .permute({0, 2, 3, 1})
                                 .contiguous()
                                 .to(torch::kUInt8);
-  std::memcpy(r.data.data(), img.data_ptr<uint8_t>(), r.data.size());
-  return r;
+  std::memcpy(out, img.data_ptr<uint8_t>(), patches.size);
 }
 
-double VaeNet::Loss(const PatchBytes& patches, uint64_t seed, int threads) const {
-  const VaeConfig& c = impl_->config;
+double Loss(const LagrVaeNet& v, const LagrVaePatches& patches, uint64_t seed, int threads) {
+  const VaeConfig& c = v.config;
   CheckPatchBytes(patches, c);
-  const int64_t tasks = (patches.n + kEncodeChunk - 1) / kEncodeChunk, len = impl_->PatchLen();
+  const int64_t tasks = (patches.n + kEncodeChunk - 1) / kEncodeChunk, len = v.PatchLen();
   std::vector<double> sums(tasks);
   core::ParallelFor(tasks, threads, [&](int64_t t, int) {
     SerialTorch();
     torch::NoGradGuard ng;
     const int64_t i0 = t * kEncodeChunk, n = std::min(kEncodeChunk, patches.n - i0);
-    const torch::Tensor x = ToTensor(&patches.data[i0 * len], n, c, impl_->channels_last);
-    sums[t] =
-        SumLoss(*impl_->net, x, Eps(seed, t, n, c.latent), impl_->channels_last).item<double>();
+    const torch::Tensor x = ToTensor(patches.data + i0 * len, n, c, v.channels_last);
+    sums[t] = SumLoss(*v.net, x, Eps(seed, t, n, c.latent), v.channels_last).item<double>();
   });
   double s = 0;
-  for (double v : sums) s += v;
+  for (double x : sums) s += x;
   return patches.n ? s / patches.n : 0.0;
 }
 
-std::string VaeNet::SerializeParameters() const {
+std::string SerializeParameters(const LagrVaeNet& v) {
   std::vector<torch::Tensor> t;
-  for (const auto& p : impl_->net->parameters()) t.push_back(p.detach().contiguous());
+  for (const auto& p : v.net->parameters()) t.push_back(p.detach().contiguous());
   std::ostringstream os;
   torch::save(t, os);
   return os.str();
 }
 
-void VaeNet::DeserializeParameters(const std::string& bytes) {
+void DeserializeParameters(LagrVaeNet& v, const std::string& bytes) {
   std::vector<torch::Tensor> t;
   try {
     std::istringstream is(bytes);
@@ -338,7 +341,7 @@ void VaeNet::DeserializeParameters(const std::string& bytes) {
     throw std::runtime_error(std::string("not a torch parameter archive (") +
                              e.what_without_backtrace() + ")");
   }
-  std::vector<torch::Tensor> params = impl_->net->parameters();
+  std::vector<torch::Tensor> params = v.net->parameters();
   if (t.size() != params.size())
     throw std::runtime_error("the archive holds " + std::to_string(t.size()) +
                              " tensors; the architecture has " + std::to_string(params.size()));
@@ -350,28 +353,26 @@ void VaeNet::DeserializeParameters(const std::string& bytes) {
   }
 }
 
-std::string VaeNet::ParameterBytes() const {
+std::string ParameterBytes(const LagrVaeNet& v) {
   std::string s;
-  for (const auto& p : impl_->net->parameters()) {
+  for (const auto& p : v.net->parameters()) {
     const torch::Tensor c = p.detach().contiguous();
     s.append(static_cast<const char*>(c.data_ptr()), c.numel() * c.element_size());
   }
   return s;
 }
 
-double VaeNet::EncodeFlopsPerPatch() const {
-  const VaeConfig& c = impl_->config;
+double EncodeFlopsPerPatch(const VaeConfig& c) {
   const double h = c.patch_px / 2, q = c.patch_px / 4;
   return 2 * (h * h * kConv1 * 9 * c.channels + q * q * kConv2 * 9 * kConv1 +
               kConv2 * q * q * 2 * c.latent);
 }
 
-double VaeNet::TrainFlopsPerPatch() const {
-  const VaeConfig& c = impl_->config;
+double TrainFlopsPerPatch(const VaeConfig& c) {
   const double p = c.patch_px, h = p / 2, q = p / 4;
   const double decode = 2 * (c.latent * kDense * q * q + q * q * kDense * kConv2 * 9 +
                              h * h * kConv2 * kConv1 * 9 + p * p * kConv1 * c.channels * 9);
-  const double forward = EncodeFlopsPerPatch() + decode;
+  const double forward = EncodeFlopsPerPatch(c) + decode;
   // Backward: the gradients of the weights and of the inputs, each as costly as the forward
   // product, except the input gradient of the first layer (the patches need none).
   const double conv1 = 2 * h * h * kConv1 * 9 * c.channels;
@@ -406,4 +407,119 @@ double MeasureGemmGflops(int n, int threads, double min_seconds) {
   return 2.0 * n * n * double(n) * reps / s / 1e9;
 }
 
+// ---- The C ABI (perception/vae_plugin.h): no exception leaves these functions ----
+
+char* Dup(const char* s) {
+  const size_t n = std::strlen(s) + 1;
+  char* d = static_cast<char*>(std::malloc(n));
+  if (d) std::memcpy(d, s, n);
+  return d;
+}
+
+// Runs `f`, turning an exception into a status and a message for the host.
+template <class F>
+int Guard(char** error, F&& f) {
+  const char* msg = nullptr;
+  int status = LAGR_VAE_RUNTIME_ERROR;
+  try {
+    f();
+    return LAGR_VAE_OK;
+  } catch (const Cancelled&) {
+    return LAGR_VAE_CALLBACK_FAILED;
+  } catch (const std::invalid_argument& e) {
+    status = LAGR_VAE_INVALID_ARGUMENT;
+    if (error) *error = Dup(e.what());
+    return status;
+  } catch (const c10::Error& e) {
+    if (error) *error = Dup(e.what_without_backtrace());
+    return status;
+  } catch (const std::exception& e) {
+    if (error) *error = Dup(e.what());
+    return status;
+  } catch (...) {
+    msg = "vae plugin: unknown exception";
+  }
+  if (error) *error = Dup(msg);
+  return status;
+}
+
+LagrVaeBuffer ToBuffer(const std::string& s) {
+  LagrVaeBuffer b{static_cast<char*>(std::malloc(std::max<size_t>(1, s.size()))), s.size()};
+  if (!b.data) throw std::bad_alloc();
+  std::memcpy(b.data, s.data(), s.size());
+  return b;
+}
+
+VaeTrainOptions FromAbi(const LagrVaeTrainOptions& o) {
+  VaeTrainOptions opt;
+  opt.epochs = o.epochs;
+  opt.batch = o.batch;
+  opt.learning_rate = o.learning_rate;
+  opt.grad_chunks = o.grad_chunks;
+  opt.channels_last = o.channels_last != 0;
+  opt.chunked = o.chunked != 0;
+  opt.threads = o.threads;
+  opt.seed = o.seed;
+  if (o.on_batch)
+    opt.on_batch = [fn = o.on_batch, ctx = o.on_batch_ctx](int64_t d, int64_t t, double l) {
+      if (fn(ctx, d, t, l) != 0) throw Cancelled{};
+    };
+  return opt;
+}
+
+const LagrVaeApi kApi = {
+    LAGR_VAE_ABI_VERSION,
+    sizeof(LagrVaeApi),
+    [](char* error) { std::free(error); },
+    [](LagrVaeBuffer* b) {
+      std::free(b->data);
+      *b = {nullptr, 0};
+    },
+    [](const LagrVaeConfig* c, uint64_t seed, LagrVaeNet** out, char** error) {
+      return Guard(error, [&] {
+        *out = Create(VaeConfig{c->patch_px, c->channels, c->latent}, seed).release();
+      });
+    },
+    [](LagrVaeNet* net) { delete net; },
+    [](LagrVaeNet* net, const LagrVaePatches* p, const LagrVaeTrainOptions* o, double* loss,
+       char** error) {
+      return Guard(error, [&] {
+        const std::vector<double> l = Train(*net, *p, FromAbi(*o));
+        std::copy(l.begin(), l.end(), loss);
+      });
+    },
+    [](const LagrVaeNet* net, const LagrVaePatches* p, int threads, float* out, char** error) {
+      return Guard(error, [&] { Encode(*net, *p, threads, out); });
+    },
+    [](const LagrVaeNet* net, const LagrVaePatches* p, int threads, uint8_t* out, char** error) {
+      return Guard(error, [&] { Reconstruct(*net, *p, threads, out); });
+    },
+    [](const LagrVaeNet* net, const LagrVaePatches* p, uint64_t seed, int threads, double* out,
+       char** error) { return Guard(error, [&] { *out = Loss(*net, *p, seed, threads); }); },
+    [](const LagrVaeNet* net, LagrVaeBuffer* out, char** error) {
+      return Guard(error, [&] { *out = ToBuffer(SerializeParameters(*net)); });
+    },
+    [](LagrVaeNet* net, const char* bytes, size_t size, char** error) {
+      return Guard(error, [&] { DeserializeParameters(*net, std::string(bytes, size)); });
+    },
+    [](const LagrVaeNet* net, LagrVaeBuffer* out, char** error) {
+      return Guard(error, [&] { *out = ToBuffer(ParameterBytes(*net)); });
+    },
+    [](const LagrVaeNet* net) { return TrainFlopsPerPatch(net->config); },
+    [](const LagrVaeNet* net) { return EncodeFlopsPerPatch(net->config); },
+    [](uint64_t seed, double* out, char** error) {
+      return Guard(error, [&] { *out = DecoderFormsMaxDifference(seed); });
+    },
+    [](int n, int threads, double min_seconds, double* out, char** error) {
+      return Guard(error, [&] { *out = MeasureGemmGflops(n, threads, min_seconds); });
+    },
+};
+
+}  // namespace
+
 }  // namespace lagr::perception
+
+extern "C" __attribute__((visibility("default"))) const LagrVaeApi* lagr_vae_plugin_api(
+    uint32_t host_abi_version) {
+  return host_abi_version == LAGR_VAE_ABI_VERSION ? &lagr::perception::kApi : nullptr;
+}

@@ -1,6 +1,9 @@
 #pragma once
 // The convolutional VAE of thesis §6.1 (SPEC.md §8) in libtorch, behind a header free of torch:
-// only perception/vae_net.cc (library lagr_perception_vae) compiles against libtorch.
+// only perception/vae_net.cc compiles against libtorch, as the plugin lagr_vae_torch that the
+// host side (perception/vae_plugin.cc) loads with dlopen when the first VaeNet is made. Without
+// the plugin, VaeNet's constructor, DecoderFormsMaxDifference and MeasureGemmGflops throw
+// std::runtime_error ("VAE features need the libtorch plugin: PATH not found").
 //
 // Network (28 x 28 x 3 patches, values in [0, 1]):
 //   inference  conv 32 (3x3, stride 2, pad 1) ReLU -> conv 64 (3x3, stride 2, pad 1) ReLU ->
