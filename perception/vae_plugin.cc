@@ -99,6 +99,14 @@ void Check(const LagrVaeApi& api, int status, char* error) {
   throw std::runtime_error(msg);
 }
 
+// Runs f(&error), a call into the plugin returning a status, and throws on failure.
+template <class F>
+void Call(const LagrVaeApi& api, F&& f) {
+  char* error = nullptr;
+  const int status = f(&error);
+  Check(api, status, error);
+}
+
 LagrVaePatches View(const PatchBytes& p) { return {p.n, p.data.data(), p.data.size()}; }
 
 std::string Take(const LagrVaeApi& api, LagrVaeBuffer& b) {
@@ -138,8 +146,7 @@ VaeNet::VaeNet(const VaeConfig& config, uint64_t seed) : impl_(std::make_unique<
   impl_->api = &VaePlugin();
   impl_->config = config;
   const LagrVaeConfig c{config.patch_px, config.channels, config.latent};
-  char* error = nullptr;
-  Check(*impl_->api, impl_->api->create(&c, seed, &impl_->net, &error), error);
+  Call(*impl_->api, [&](char** e) { return impl_->api->create(&c, seed, &impl_->net, e); });
 }
 VaeNet::~VaeNet() = default;
 VaeNet::VaeNet(VaeNet&&) noexcept = default;
@@ -175,45 +182,43 @@ std::vector<float> VaeNet::Encode(const PatchBytes& patches, int threads) const 
   std::vector<float> out(
       static_cast<size_t>(std::max<int64_t>(0, patches.n) * impl_->config.latent));
   const LagrVaePatches p = View(patches);
-  char* error = nullptr;
-  Check(*impl_->api, impl_->api->encode(impl_->net, &p, threads, out.data(), &error), error);
+  Call(*impl_->api,
+       [&](char** e) { return impl_->api->encode(impl_->net, &p, threads, out.data(), e); });
   return out;
 }
 
 PatchBytes VaeNet::Reconstruct(const PatchBytes& patches, int threads) const {
   PatchBytes r{patches.n, std::vector<uint8_t>(patches.data.size())};
   const LagrVaePatches p = View(patches);
-  char* error = nullptr;
-  Check(*impl_->api, impl_->api->reconstruct(impl_->net, &p, threads, r.data.data(), &error),
-        error);
+  Call(*impl_->api, [&](char** e) {
+    return impl_->api->reconstruct(impl_->net, &p, threads, r.data.data(), e);
+  });
   return r;
 }
 
 double VaeNet::Loss(const PatchBytes& patches, uint64_t seed, int threads) const {
   const LagrVaePatches p = View(patches);
   double out = 0;
-  char* error = nullptr;
-  Check(*impl_->api, impl_->api->loss(impl_->net, &p, seed, threads, &out, &error), error);
+  Call(*impl_->api,
+       [&](char** e) { return impl_->api->loss(impl_->net, &p, seed, threads, &out, e); });
   return out;
 }
 
 std::string VaeNet::SerializeParameters() const {
   LagrVaeBuffer b{nullptr, 0};
-  char* error = nullptr;
-  Check(*impl_->api, impl_->api->serialize(impl_->net, &b, &error), error);
+  Call(*impl_->api, [&](char** e) { return impl_->api->serialize(impl_->net, &b, e); });
   return Take(*impl_->api, b);
 }
 
 void VaeNet::DeserializeParameters(const std::string& bytes) {
-  char* error = nullptr;
-  Check(*impl_->api, impl_->api->deserialize(impl_->net, bytes.data(), bytes.size(), &error),
-        error);
+  Call(*impl_->api, [&](char** e) {
+    return impl_->api->deserialize(impl_->net, bytes.data(), bytes.size(), e);
+  });
 }
 
 std::string VaeNet::ParameterBytes() const {
   LagrVaeBuffer b{nullptr, 0};
-  char* error = nullptr;
-  Check(*impl_->api, impl_->api->parameter_bytes(impl_->net, &b, &error), error);
+  Call(*impl_->api, [&](char** e) { return impl_->api->parameter_bytes(impl_->net, &b, e); });
   return Take(*impl_->api, b);
 }
 
@@ -226,16 +231,14 @@ double VaeNet::EncodeFlopsPerPatch() const {
 double DecoderFormsMaxDifference(uint64_t seed) {
   const LagrVaeApi& api = VaePlugin();
   double out = 0;
-  char* error = nullptr;
-  Check(api, api.decoder_forms_max_difference(seed, &out, &error), error);
+  Call(api, [&](char** e) { return api.decoder_forms_max_difference(seed, &out, e); });
   return out;
 }
 
 double MeasureGemmGflops(int n, int threads, double min_seconds) {
   const LagrVaeApi& api = VaePlugin();
   double out = 0;
-  char* error = nullptr;
-  Check(api, api.measure_gemm_gflops(n, threads, min_seconds, &out, &error), error);
+  Call(api, [&](char** e) { return api.measure_gemm_gflops(n, threads, min_seconds, &out, e); });
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "perception/experiment_suite.h"
 #include "perception/proprio_experiment.h"
 #include "perception/terrain_map.h"
+#include "perception/vae_plugin.h"
 #include "perception/vision_experiment.h"
 #include "pipeline/locale_cache.h"
 #include "report/experiment_report.h"
@@ -340,9 +341,16 @@ void WriteRegistrationFigures(const VisionData& d, int stops, const fs::path& di
   }
 }
 
+// VAE features: a missing libtorch plugin fails before anything is simulated or written.
+void RequireFeatures(const ExperimentArgs& a) {
+  if (perception::LoadExperimentSuite(a.suite_file).vision.features == "vae")
+    perception::VaePlugin();
+}
+
 }  // namespace
 
 int ExperimentVision(const ExperimentArgs& a, const std::string& which) {
+  RequireFeatures(a);
   core::AtomicDir out(a.out_dir, a.force);
   const Loaded l = LoadSuiteLocales(a, {"train", "test"});
   const VisionData d = LoadVision(a, l, which == "selfsup", which == "floor");
@@ -357,6 +365,7 @@ int ExperimentVision(const ExperimentArgs& a, const std::string& which) {
 }
 
 int ExperimentAll(const ExperimentArgs& a) {
+  RequireFeatures(a);
   core::AtomicDir out(a.out_dir, a.force);
   const Loaded l = LoadSuiteLocales(a, {"train", "test"});
   const VisionData d = LoadVision(a, l, true, true);

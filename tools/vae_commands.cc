@@ -11,6 +11,7 @@
 #include "core/rng.h"
 #include "perception/experiment_suite.h"
 #include "perception/vae.h"
+#include "perception/vae_plugin.h"
 #include "pipeline/locale_cache.h"
 #include "triallog/trial_log.h"
 
@@ -81,6 +82,7 @@ int TrainVae(const TrainVaeArgs& a) {
   if (a.patches < 100 || a.epochs < 1 || a.stops < 1)
     throw std::invalid_argument("train-vae: need --patches >= 100, --epochs >= 1, --stops >= 1");
   const perception::ExperimentSuite suite = perception::LoadExperimentSuite(a.suite_file);
+  perception::VaePlugin();  // a missing libtorch plugin fails before anything is simulated
   core::AtomicDir out(a.out_dir, a.force);
   const auto logs = NonTestLogs(a, suite);
   perception::VaeDataOptions d;

@@ -38,7 +38,17 @@ if(TARGET lagrsim)
 endif()
 
 # Patch features of thesis §6.1: the Gabor bank and the VAE (libtorch, via lagr_perception).
-add_executable(perception_vae_test gabor_test.cc vae_test.cc)
+add_executable(perception_vae_test vae_plugin_test.cc gabor_test.cc vae_test.cc)
 lagr_target_defaults(perception_vae_test)
 target_link_libraries(perception_vae_test PRIVATE lagr_perception opencv_imgcodecs GTest::gtest_main)
 lagr_gtest(perception_vae_test LABELS perception TIMEOUT 600)
+
+# Only the VAE plugin links libtorch; lagrsim runs without it and refuses VAE work clearly
+# (perception/vae_plugin.h).
+if(TARGET lagrsim)
+  add_test(NAME perception_no_torch
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_torch.sh $<TARGET_FILE:lagrsim>
+                   $<TARGET_FILE:lagr_vae_torch> $<TARGET_FILE:perception_test>
+                   $<TARGET_FILE:perception_vae_test>)
+  set_tests_properties(perception_no_torch PROPERTIES LABELS "perception;boundary" TIMEOUT 120)
+endif()
