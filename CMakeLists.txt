@@ -45,6 +45,16 @@ add_subdirectory(regress)
 add_subdirectory(perception)
 add_subdirectory(report)
 add_subdirectory(tools)
+# The benchmarks run from the release build only (tools/run_tests.sh): the sanitizer build leaves
+# tools/lagrsim_bench* out of its default target (build one by name when wanted).
+if(LAGR_SANITIZE)
+  get_property(_lagr_tools_targets DIRECTORY tools PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(_tgt IN LISTS _lagr_tools_targets)
+    if(_tgt MATCHES "^lagrsim_bench")
+      set_target_properties(${_tgt} PROPERTIES EXCLUDE_FROM_ALL ON)
+    endif()
+  endforeach()
+endif()
 
 enable_testing()
 add_subdirectory(tests)
