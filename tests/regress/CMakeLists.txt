@@ -15,7 +15,7 @@ foreach(mode broken bad)
   add_test(NAME regress_cli_${mode}
            COMMAND bash ${regress_cli} $<TARGET_FILE:lagrsim> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_${mode} ${mode})
-  set_tests_properties(regress_cli_${mode} PROPERTIES LABELS "regress;cli" TIMEOUT 600)
+  set_tests_properties(regress_cli_${mode} PROPERTIES LABELS "regress;cli" TIMEOUT 120)
 endforeach()
 add_test(NAME regress_ci_suite
          COMMAND bash ${regress_cli} $<TARGET_FILE:lagrsim> ${PROJECT_SOURCE_DIR}

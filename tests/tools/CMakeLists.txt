@@ -22,7 +22,7 @@ add_test(NAME docs_experiment_reference_up_to_date
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_reference_test.sh $<TARGET_FILE:lagrsim>
                  ${PROJECT_SOURCE_DIR}/docs/experiment_reference.md --experiment)
 set_tests_properties(docs_scenario_reference_up_to_date docs_experiment_reference_up_to_date
-  PROPERTIES LABELS "docs;cli" TIMEOUT 300)
+  PROPERTIES LABELS "docs;cli" TIMEOUT 60)
 
 # Figures and audio of proprioceptive signals, confusion figures (report/).
 add_executable(figures_test proprio_figures_test.cc confusion_figure_test.cc)
