@@ -3,6 +3,7 @@
 // starts with it (ctest runs every case in a fresh process).
 #include "perception/vae_plugin.h"
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -31,6 +32,10 @@ TEST(VaePlugin, LibtorchIsMappedOnlyOnceAVaeNetIsMade) {
   EXPECT_NE(after.find("liblagr_vae_torch"), std::string::npos);
   EXPECT_NE(after.find("libtorch_cpu"), std::string::npos);
   EXPECT_EQ(net.config().latent, 50);
+  // The plugin's libraries joined the global scope (RTLD_GLOBAL), so vae_net.cc's lookup of
+  // OpenBLAS's thread setter finds it as when the executables linked libtorch.
+  if (after.find("libopenblas") != std::string::npos)
+    EXPECT_NE(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"), nullptr);
 }
 
 TEST(VaePlugin, CandidatesAreTheEnvironmentsOrTheBuildTreeThenNextToTheExecutable) {
