@@ -34,8 +34,9 @@ TEST(VaePlugin, LibtorchIsMappedOnlyOnceAVaeNetIsMade) {
   EXPECT_EQ(net.config().latent, 50);
   // The plugin's libraries joined the global scope (RTLD_GLOBAL), so vae_net.cc's lookup of
   // OpenBLAS's thread setter finds it as when the executables linked libtorch.
-  if (after.find("libopenblas") != std::string::npos)
+  if (after.find("libopenblas") != std::string::npos) {
     EXPECT_NE(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"), nullptr);
+  }
 }
 
 TEST(VaePlugin, CandidatesAreTheEnvironmentsOrTheBuildTreeThenNextToTheExecutable) {
