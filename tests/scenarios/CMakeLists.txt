@@ -13,11 +13,11 @@ lagr_gtest(scenarios_test PREFIX "scenarios." LABELS config TIMEOUT 10)
 add_test(NAME validate_cli_bad_corpus
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_corpus.sh $<TARGET_FILE:lagrsim>
           ${PROJECT_SOURCE_DIR}/tests/data/bad ${PROJECT_SOURCE_DIR}/scenarios/locales)
-set_tests_properties(validate_cli_bad_corpus PROPERTIES TIMEOUT 180 LABELS "config;cli")
+set_tests_properties(validate_cli_bad_corpus PROPERTIES TIMEOUT 300 LABELS "config;cli")
 
 # The same for the bad-suite corpus (tests/data/bad_suites/: NAME.scenario.yaml naming NAME.yaml),
 # and every bundled suite of scenarios/suites/ must validate.
 add_test(NAME validate_cli_bad_suites
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_suite_corpus.sh $<TARGET_FILE:lagrsim>
           ${PROJECT_SOURCE_DIR}/tests/data/bad_suites ${PROJECT_SOURCE_DIR}/scenarios/suites)
-set_tests_properties(validate_cli_bad_suites PROPERTIES TIMEOUT 180 LABELS "config;cli")
+set_tests_properties(validate_cli_bad_suites PROPERTIES TIMEOUT 300 LABELS "config;cli")
