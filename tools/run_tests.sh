@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command of the README and of CI: installs the dependencies, builds a release and an
-# ASan+UBSan build, runs the whole suite on the first and all but the `slow` label on the second.
+# ASan+UBSan build, runs all but the `full` label on the first and all but `slow` and `full` on the
+# second.
 # LAGR_SKIP_ASAN=1 skips the sanitizer build.
 # Every phase prints its wall time ("[run_tests] PHASE: N s"), so CI logs show where time goes.
 # The ASan build leaves out the benchmarks (run from the release build only; top CMakeLists.txt).
