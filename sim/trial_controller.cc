@@ -34,6 +34,7 @@ void TrialController::StartMove(double t, int to, Timeline* tl) {
   cur_move_.index = static_cast<int>(tl->moves.size());
   cur_move_.to_waypoint = to;
   cur_move_.t_start = t;
+  stall_since_ = -1;  // each leg judges its own stall
 }
 
 void TrialController::EndMove(double t, Timeline* tl) {
@@ -107,8 +108,10 @@ ControllerCommand TrialController::Drive(const ControllerInput& in, Timeline* tl
       AddEvent(tl, t, "final_distance", "", in.true_pos, 0);
     }
   }
-  if (phase_ != Phase::kFinalDrive) return cmd;
-  // Stall: commanded forward but the robot's speed output stays near zero.
+  if (phase_ != Phase::kFinalDrive && phase_ != Phase::kMoving) return cmd;
+  // Stall: commanded forward but the robot's speed output stays near zero — in the final drive
+  // (pushing into the class ahead) or on the way to a waypoint (held by growth on the strip: the
+  // operator stops the trial there, as on the real robot, rather than wait for ever).
   if (t - phase_t0_ > tr_.stall_grace_s && in.est_speed < tr_.stall_speed_mps) {
     if (stall_since_ < 0) stall_since_ = t;
     if (t - stall_since_ >= tr_.stall_time_s) {

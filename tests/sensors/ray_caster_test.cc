@@ -156,7 +156,9 @@ TEST(RayCasterTest, EmbreeAgreesWithBruteForceOnRandomRays) {
         "edge ties %zu, other %zu, max |dt| %.3g m\n",
         locale, p.mesh.TriangleCount(), g.rays, hits, g.hit_miss, g.same_tri, g.edge_ties, g.other,
         g.max_dt);
-    EXPECT_GT(hits, rays.size() / 6);
+    // Enough hits (2000 of 20000) for the agreement and the distances to mean something; the
+    // piece of wood1-7 with its seeded clumps and gaps of stems has about 16 %.
+    EXPECT_GT(hits, rays.size() / 10);
     EXPECT_EQ(g.hit_miss, 0u);
     EXPECT_EQ(g.other, 0u);
     EXPECT_LE(g.edge_ties, rays.size() / 10000);
@@ -369,7 +371,9 @@ TEST(RayCasterTest, EmbreeAgreesWithMuJoCoRayOnTheSceneItself) {
         "95th percentile %.3g mm\n",
         locale, rays.size(), hits, 100.0 * agree / rays.size(), median * 1e3,
         dd.empty() ? 0 : dd[dd.size() * 95 / 100] * 1e3);
-    EXPECT_GT(hits, rays.size() / 6);
+    // Enough hits (2000 of 20000) for the agreement and the distances to mean something; the
+    // piece of wood1-7 with its seeded clumps and gaps of stems has about 16 %.
+    EXPECT_GT(hits, rays.size() / 10);
     EXPECT_GE(agree, rays.size() * 999 / 1000);
     EXPECT_LE(median, 1e-3);
   }
@@ -407,7 +411,9 @@ TEST(RayCasterTest, EmbreeAgreesWithMuJoCoRayOnTheSameTriangles) {
     }
     std::printf("%s: %zu rays, %zu hits, hit/miss agree %zu, same part %zu, max |dd| %.3g mm\n",
                 locale, rays.size(), hits, agree, same_part, worst * 1e3);
-    EXPECT_GT(hits, rays.size() / 6);
+    // Enough hits (2000 of 20000) for the agreement and the distances to mean something; the
+    // piece of wood1-7 with its seeded clumps and gaps of stems has about 16 %.
+    EXPECT_GT(hits, rays.size() / 10);
     EXPECT_GE(agree, rays.size() - 2);
     EXPECT_GE(same_part, hits - 2);
     EXPECT_LT(worst, 1e-4);
