@@ -56,7 +56,7 @@ ControllerCommand TrialController::Command(const ControllerInput& in, Timeline* 
         v_cmd_ = 0;
         AddEvent(tl, in.t, "start", "", in.true_pos, 0);
         StartMove(in.t, nwp > 0 ? 0 : -1, tl);
-        if (nwp == 0) final_start_x_ = in.true_pos[0], final_est_start_ = in.est_x;
+        if (nwp == 0) final_start_x_ = in.true_pos[0], final_est_start_ = in.est_x, final_started_ = true;
       }
       break;
     case Phase::kMoving:
@@ -151,6 +151,7 @@ void TrialController::Stopped(const ControllerInput& in, Timeline* tl) {
     } else {
       phase_ = Phase::kFinalDrive;
       final_start_x_ = in.true_pos[0];
+      final_started_ = true;
       final_est_start_ = in.est_x;
       StartMove(t, -1, tl);
     }
@@ -174,7 +175,8 @@ bool TrialController::Finished(double t, double est_speed, double true_v_forward
     done_since_ = t;
     tl->t_rest = t;
     EndMove(t, tl);
-    tl->final_drive_m = pos[0] - final_start_x_;
+    // 0 when the trial ended before its final drive (a stall on the way to a waypoint).
+    tl->final_drive_m = final_started_ ? pos[0] - final_start_x_ : 0;
     AddEvent(tl, t, "end", tl->end_reason, pos, tl->final_drive_m);
   }
   return done_since_ >= 0 && t - done_since_ >= tr_.end_idle_s;

@@ -81,6 +81,7 @@ class TrialController {
   Phase phase_ = Phase::kIdle;
   int wp_ = 0;  // waypoint being driven to
   double v_cmd_ = 0, phase_t0_ = 0, rest_since_ = -1, final_start_x_ = 0, final_est_start_ = 0;
+  bool final_started_ = false;
   double stall_since_ = -1, done_since_ = -1;
   MovingInterval cur_move_;
   bool in_move_ = false;
