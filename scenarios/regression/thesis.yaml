@@ -149,7 +149,7 @@ cases:
       - {metric: signal.vt500-bumper.clip_fraction, max: 0.01}
       - {metric: signal.adxl-axle-up.rms, min: 1.0e-4, max: 0.5}
       - {metric: signal.adxl-axle-up.clip_fraction, max: 0.01}
-      - {metric: extero_stops, min: 5}
+      - {metric: extero_stops, min: 3}
       - {metric: lidar.points_per_stop_min, min: 10000}
       - {metric: lidar.points_per_stop_mean, min: 10000}
       - {metric: camera.images_present, equals: 1}

@@ -15,7 +15,10 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 torch='lib(torch|c10)[a-z_]*\.so'
 
-ldd "$plugin" | grep -qE "$torch" || fail "ldd $plugin lists no libtorch (the check sees nothing)"
+# ldd's output is captured first: `ldd | grep -q` under pipefail fails at random when grep exits
+# early and ldd gets SIGPIPE.
+plugin_libs=$(ldd "$plugin")
+grep -qE "$torch" <<< "$plugin_libs" || fail "ldd $plugin lists no libtorch (the check sees nothing)"
 for b in "$bin" "$@"; do
   bad=$(ldd "$b" | grep -E "$torch" || true)
   [ -z "$bad" ] || fail "$(basename "$b") links libtorch: $bad"

@@ -54,8 +54,16 @@ TEST_P(LocaleTest, RunsTheThesisProcedure) {
   EXPECT_NEAR(s.cv_window_speed_max, 0.5, 0.02);
   EXPECT_TRUE(e.end.count(s.end_reason)) << "ended by " << s.end_reason;
   EXPECT_EQ(s.label_classes, e.classes);
-  if (s.end_reason == "stall" || (std::string(e.id) != "tree2-1" && std::string(e.id) != "bush4-1" &&
-                                  std::string(e.id) != "sea2-11")) {
+  // A stall on the way to a waypoint ends the trial before its final drive (final drive 0):
+  // wood1-8 (seed 108) is held by a bramble brush patch on the path at 8 m, the only locale where
+  // the strips' growth does that today.
+  const bool completed_path = s.final_drive_m > 0;
+  EXPECT_TRUE(completed_path || std::string(e.id) == "wood1-8") << "stalled before the final drive";
+  if (!completed_path) {
+    EXPECT_EQ(s.end_reason, "stall");
+  } else if (s.end_reason == "stall" ||
+             (std::string(e.id) != "tree2-1" && std::string(e.id) != "bush4-1" &&
+              std::string(e.id) != "sea2-11")) {
     EXPECT_GT(s.final_drive_m, 0.3);   // drove into the bramble ...
     EXPECT_LT(s.final_drive_m, 3.9);   // ... and got stuck within a few metres
   }

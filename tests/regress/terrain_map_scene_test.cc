@@ -30,6 +30,9 @@ class TerrainMapScene : public ::testing::Test {
     fs::remove_all(*dir_);
     auto sc = lagr::scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) +
                                             "/scenarios/locales/wood1-8.yaml");
+    // Seed 109: the robot completes the path into the thicket (seed 108 stalls on a brush
+    // patch at 8 m, before the class changes).
+    sc.seed = 109;
     sc.lidar.enabled = false;
     sc.cameras.enabled = false;
     lagr::pipeline::SimulateToLog(sc, nullptr, (*dir_ / "log").string(), true, nullptr, 1);

@@ -204,19 +204,22 @@ TEST(RayCasterTest, HitsLieWithinTheRayInterval) {
 
 TEST(RayCasterTest, CastPastGoesThroughAStemToTheGround) {
   Piece p = MakePiece("wood1-7", 1.0, 0.0);
-  // A horizontal ray at 20 cm through the middle of a stem that stands inside the piece.
+  // A ray through a stem at 20 cm above its base, a stem that stands inside the piece and is
+  // taller than the ray's path over it (not a short brush stem).
   const scenes::Stem* stem = nullptr;
   for (const auto& s : p.scene.stems)
     if (s.base[0] > p.box[0] + 1 && s.base[0] < p.box[1] - 1 && s.base[1] > p.box[2] + 1 &&
-        s.base[1] < p.box[3] - 1 && s.radius > 0.004)
+        s.base[1] < p.box[3] - 1 && s.radius > 0.004 && s.tip[2] - s.base[2] > 0.4)
       stem = &s;
   ASSERT_NE(stem, nullptr);
   const double h = 0.2 / (stem->tip[2] - stem->base[2]);
   const double cx = stem->base[0] + h * (stem->tip[0] - stem->base[0]);
   const double cy = stem->base[1] + h * (stem->tip[1] - stem->base[1]);
   Ray r;
-  r.org = {float(cx - 0.5), float(cy + 0.0004), float(stem->base[2] + 0.2 + 0.4)};
-  const double d[3] = {0.5, -0.0004, -0.4 - 0.6};
+  // From 0.5 m before the stem, descending 0.2 m per 0.5 m: through the stem at 20 cm, then the
+  // ground about 0.5 m behind it.
+  r.org = {float(cx - 0.5), float(cy + 0.0004), float(stem->base[2] + 0.2 + 0.2)};
+  const double d[3] = {0.5, -0.0004, -0.2};
   const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   r.dir = {float(d[0] / len), float(d[1] / len), float(d[2] / len)};
   r.tmax = 10;
