@@ -2,6 +2,7 @@
 // imported, then a reduced cross-validated experiment through perception's own code (the same
 // LoadLocale and RunCrossValidation as `lagrsim experiment proprio` with proprio.protocol).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <set>
@@ -18,7 +19,9 @@ const fs::path kExcerpt = fs::path(LAGR_SOURCE_DIR) / "tests/data/borealtc_excer
 class BorealTcExcerpt : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    logs_ = new fs::path(fs::temp_directory_path() / "lagr_borealtc_excerpt_test");
+    // One folder per process: ctest runs each case in its own process, in parallel.
+    logs_ = new fs::path(fs::temp_directory_path() /
+                         ("lagr_borealtc_excerpt_test_" + std::to_string(::getpid())));
     fs::remove_all(*logs_);
     result_ =
         new BorealImportResult(ImportBorealTc(kExcerpt.string(), logs_->string(), {2, false}));

@@ -4,6 +4,7 @@
 // interval votes its label into the cell under the front axle): it must agree with the scene
 // wherever the robot drove, and a map shifted or mislabelled must not.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -26,7 +27,9 @@ constexpr double kRes = 0.5;  // m: coarse enough for the pose estimate's drift 
 class TerrainMapScene : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() / "lagr_terrain_map_scene_test");
+    // One folder per process: ctest runs each case in its own process, in parallel.
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("lagr_terrain_map_scene_test_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
     auto sc = lagr::scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) +
                                             "/scenarios/locales/wood1-8.yaml");

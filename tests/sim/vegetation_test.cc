@@ -27,7 +27,8 @@ scenes::Scene FlatScene() {
 // The radius at which a class's stems have its stiffness_n_per_m: E[r^4]^(1/4) for radii
 // uniform in [r_min, r_max] (the class's value is its mean stem stiffness).
 double RefRadius(TerrainClass cls) {
-  const auto& sp = scenarios::ClassParams().Stems(cls);
+  const auto params = scenarios::ClassParams();  // a value: Stems() refers into it
+  const auto& sp = params.Stems(cls);
   const double a = sp.radius_m[0], b = sp.radius_m[1];
   const double r = std::pow((std::pow(b, 5) - std::pow(a, 5)) / (5 * (b - a)), 0.25);
   EXPECT_NEAR(StemReferenceRadius(sp), r, 1e-12);
