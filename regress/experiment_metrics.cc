@@ -23,27 +23,6 @@ bool AnyWith(const std::vector<std::string>& metrics, const std::string& prefix)
                      [&](const std::string& m) { return StartsWith(m, prefix); });
 }
 
-Measured Number(double v) {
-  Measured m;
-  m.ok = true;
-  m.value = v;
-  return m;
-}
-
-Measured Text(const std::string& s) {
-  Measured m;
-  m.ok = true;
-  m.text = true;
-  m.str = s;
-  return m;
-}
-
-Measured Error(const std::string& why) {
-  Measured m;
-  m.error = why;
-  return m;
-}
-
 // The suite's locales of the given roles, resolved (simulated if need be) and loaded.
 std::vector<perception::LocaleData> LoadRoles(const perception::ExperimentSuite& suite,
                                               const std::vector<std::string>& roles,
@@ -69,14 +48,14 @@ std::vector<const perception::LocaleData*> With(const std::vector<perception::Lo
 void ProprioMetrics(const perception::ProprioResult& r, const std::vector<std::string>& metrics,
                     std::map<std::string, Measured>& out) {
   for (const auto& m : metrics) {
-    if (m == "proprio.min_of_min") out[m] = Number(r.filtered.metrics.min_of_min);
-    if (m == "proprio.mean_recall") out[m] = Number(r.filtered.metrics.mean_recall);
-    if (m == "proprio.by_move.min_of_min") out[m] = Number(r.by_move.metrics.min_of_min);
+    if (m == "proprio.min_of_min") out[m] = Measured::Number(r.filtered.metrics.min_of_min);
+    if (m == "proprio.mean_recall") out[m] = Measured::Number(r.filtered.metrics.mean_recall);
+    if (m == "proprio.by_move.min_of_min") out[m] = Measured::Number(r.by_move.metrics.min_of_min);
     if (!StartsWith(m, "proprio.recall.")) continue;
     const auto cls = triallog::ParseClass(m.substr(15));
     const perception::ClassMetrics* c = cls ? r.filtered.metrics.Find(*cls) : nullptr;
-    out[m] = c ? Number(c->recall)
-               : Error("class '" + m.substr(15) + "' is not labelled in the test locale");
+    out[m] = c ? Measured::Number(c->recall)
+               : Measured::Error("class '" + m.substr(15) + "' is not labelled in the test locale");
   }
 }
 
@@ -101,8 +80,9 @@ void RunProprioSide(const std::string& file, const perception::ExperimentSuite& 
     if (r.runs.empty()) throw std::runtime_error(file + ": the selection has no runs");
     spec = r.runs[0].spec;
     model = r.winner_model;
-    out["selection.min_of_min"] = Number(r.runs[0].metrics.min_of_min);
-    out["selection.winner"] = Text(spec.SensorLabel() + " " + core::Fixed(spec.window_s, 2) + " s");
+    out["selection.min_of_min"] = Measured::Number(r.runs[0].metrics.min_of_min);
+    out["selection.winner"] =
+        Measured::Text(spec.SensorLabel() + " " + core::Fixed(spec.window_s, 2) + " s");
   }
   if (!prop) return;
   const auto test = With(data, "test");
@@ -136,18 +116,19 @@ void RunRegistration(const perception::ExperimentSuite& suite,
   for (const auto& m : metrics) {
     if (m == "registration.quality_min") {
       if (quality.empty()) {
-        out[m] = Error("no locale with lidar and cameras (" + skipped + ")");
+        out[m] = Measured::Error("no locale with lidar and cameras (" + skipped + ")");
         continue;
       }
       double lo = 1;
       for (const auto& [name, q] : quality) lo = std::min(lo, q);
-      out[m] = Number(lo);
+      out[m] = Measured::Number(lo);
     } else if (StartsWith(m, "registration.quality.")) {
       const std::string name = m.substr(21);
       const auto it = quality.find(name);
-      out[m] = it != quality.end() ? Number(it->second)
-                                   : Error("locale '" + name + "' has no registration (" +
-                                           (skipped.empty() ? "not in the suite" : skipped) + ")");
+      out[m] = it != quality.end()
+                   ? Measured::Number(it->second)
+                   : Measured::Error("locale '" + name + "' has no registration (" +
+                                     (skipped.empty() ? "not in the suite" : skipped) + ")");
     }
   }
 }
@@ -180,7 +161,7 @@ std::map<std::string, Measured> MeasureExperiment(const std::string& suite_file,
     RunProprioSide(suite_file, suite, metrics, cache_dir, threads, out);
   if (AnyWith(metrics, "registration.")) RunRegistration(suite, metrics, cache_dir, threads, out);
   for (const auto& m : metrics)
-    if (!out.count(m)) out[m] = Error("not measured");
+    if (!out.count(m)) out[m] = Measured::Error("not measured");
   return out;
 }
 

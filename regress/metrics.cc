@@ -17,27 +17,6 @@
 namespace lagr::regress {
 namespace {
 
-Measured Num(double v) {
-  Measured m;
-  m.ok = true;
-  m.value = v;
-  return m;
-}
-
-Measured Text(const std::string& s) {
-  Measured m;
-  m.ok = true;
-  m.text = true;
-  m.str = s;
-  return m;
-}
-
-Measured Fail(const std::string& why) {
-  Measured m;
-  m.error = why;
-  return m;
-}
-
 double PoseFinalDrive(const triallog::TrialLog& log) {
   if (log.stops.empty() || log.pose.empty()) return 0;
   const auto& s = log.stops.back();
@@ -47,17 +26,17 @@ double PoseFinalDrive(const triallog::TrialLog& log) {
 
 Measured TrialFact(const triallog::TrialLog& log, const std::string& m,
                    const std::optional<SimFacts>& sim) {
-  if (m == "stops") return Num(static_cast<double>(log.stops.size()));
-  if (m == "end_reason") return Text(log.end_reason);
-  if (m == "stall") return Num(log.end_reason == "stall" ? 1 : 0);
-  if (m == "duration_s") return Num(log.duration_s);
-  if (m == "final_drive_m") return Num(sim ? sim->final_drive_m : PoseFinalDrive(log));
+  if (m == "stops") return Measured::Number(static_cast<double>(log.stops.size()));
+  if (m == "end_reason") return Measured::Text(log.end_reason);
+  if (m == "stall") return Measured::Number(log.end_reason == "stall" ? 1 : 0);
+  if (m == "duration_s") return Measured::Number(log.duration_s);
+  if (m == "final_drive_m") return Measured::Number(sim ? sim->final_drive_m : PoseFinalDrive(log));
   std::set<std::string> classes;
   for (const auto& l : log.labels) classes.insert(triallog::ClassLabel(log.classes, l.cls));
-  if (m == "classes_labelled") return Num(static_cast<double>(classes.size()));
-  if (m.rfind("labelled.", 0) == 0) return Num(classes.count(m.substr(9)) ? 1 : 0);
-  if (m == "extero_stops") return Num(static_cast<double>(log.extero.size()));
-  return Fail("not a trial fact");
+  if (m == "classes_labelled") return Measured::Number(static_cast<double>(classes.size()));
+  if (m.rfind("labelled.", 0) == 0) return Measured::Number(classes.count(m.substr(9)) ? 1 : 0);
+  if (m == "extero_stops") return Measured::Number(static_cast<double>(log.extero.size()));
+  return Measured::Error("not a trial fact");
 }
 
 // signal.<name>.<what> -> {name, what}.
@@ -68,15 +47,15 @@ std::pair<std::string, std::string> SplitSignal(const std::string& m) {
 
 Measured SignalFact(const triallog::ProprioLog& proprio, const std::string& name,
                     const std::string& what) {
-  if (!proprio.FindSensor(name)) return Fail("the log has no signal '" + name + "'");
+  if (!proprio.FindSensor(name)) return Measured::Error("the log has no signal '" + name + "'");
   const triallog::Signal s = triallog::LoadSignal(proprio, name);
-  if (s.samples.empty()) return Fail("signal '" + name + "' has no samples");
+  if (s.samples.empty()) return Measured::Error("signal '" + name + "' has no samples");
   double lo = 0, hi = 0;
   if (ParseBand(what, &lo, &hi)) {
     try {
-      return Num(BandRms(s.samples, s.rate_hz, lo, hi));
+      return Measured::Number(BandRms(s.samples, s.rate_hz, lo, hi));
     } catch (const std::invalid_argument& e) {
-      return Fail("signal '" + name + "': " + e.what());
+      return Measured::Error("signal '" + name + "': " + e.what());
     }
   }
   double sum2 = 0, peak = 0;
@@ -88,9 +67,9 @@ Measured SignalFact(const triallog::ProprioLog& proprio, const std::string& name
     if (a >= 1.0 - 1e-6) ++clipped;
   }
   const double n = static_cast<double>(s.samples.size());
-  if (what == "rms") return Num(std::sqrt(sum2 / n));
-  if (what == "peak") return Num(peak);
-  return Num(static_cast<double>(clipped) / n);
+  if (what == "rms") return Measured::Number(std::sqrt(sum2 / n));
+  if (what == "peak") return Measured::Number(peak);
+  return Measured::Number(static_cast<double>(clipped) / n);
 }
 
 // Points per lidar stop: {min, mean}; n == 0 when the log has no lidar stops.
@@ -114,12 +93,12 @@ LidarCounts CountLidar(const triallog::TrialLog& log) {
 }
 
 Measured LidarFact(const LidarCounts& c, const std::string& m) {
-  if (c.n == 0) return Fail("the log has no lidar stops");
-  return Num(m == "lidar.points_per_stop_min" ? c.lo : c.sum / c.n);
+  if (c.n == 0) return Measured::Error("the log has no lidar stops");
+  return Measured::Number(m == "lidar.points_per_stop_min" ? c.lo : c.sum / c.n);
 }
 
 Measured CameraFact(const triallog::TrialLog& log) {
-  if (log.extero.empty()) return Num(0);
+  if (log.extero.empty()) return Measured::Number(0);
   int present = 0;
   for (const auto& e : log.extero) {
     try {
@@ -129,12 +108,12 @@ Measured CameraFact(const triallog::TrialLog& log) {
     } catch (const triallog::TrialLogError&) {
     }
   }
-  return Num(static_cast<double>(present) / static_cast<double>(log.extero.size()));
+  return Measured::Number(static_cast<double>(present) / static_cast<double>(log.extero.size()));
 }
 
 // `project --check` over every stop, left camera: agree / checked.
 Measured ProjectionFact(const triallog::TrialLog& log) {
-  if (log.extero.empty()) return Fail("the log has no lidar or cameras");
+  if (log.extero.empty()) return Measured::Error("the log has no lidar or cameras");
   try {
     const TruthVisibility vis(log.dir);
     int64_t checked = 0, agree = 0;
@@ -144,10 +123,11 @@ Measured ProjectionFact(const triallog::TrialLog& log) {
       checked += c.checked;
       agree += c.agree;
     }
-    if (checked == 0) return Fail("no lidar point checked against the left camera's mask");
-    return Num(static_cast<double>(agree) / static_cast<double>(checked));
+    if (checked == 0)
+      return Measured::Error("no lidar point checked against the left camera's mask");
+    return Measured::Number(static_cast<double>(agree) / static_cast<double>(checked));
   } catch (const std::exception& e) {
-    return Fail(e.what());
+    return Measured::Error(e.what());
   }
 }
 

@@ -32,6 +32,10 @@ struct Measured {
   std::string error;  ///< when !ok
   /// The value as printed in tables ("9", "0.0123", "stall", "error: ...").
   std::string Show() const;
+  /// A measured number, a measured text, or why the metric could not be measured.
+  static Measured Number(double v) { return {true, false, v, "", ""}; }
+  static Measured Text(const std::string& s) { return {true, true, 0, s, ""}; }
+  static Measured Error(const std::string& why) { return {false, false, 0, "", why}; }
 };
 
 /// What the simulator knows about a simulated trial beyond its log.
