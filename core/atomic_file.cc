@@ -46,7 +46,8 @@ void WriteFileAtomic(const fs::path& path, std::string_view bytes) {
   const fs::path tmp = TempSibling(path, ".tmp-");
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) Fail(path, "cannot create " + tmp.filename().string() + ": " + std::strerror(errno));
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0;
+  const bool ok =
+      std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0;
   const int err = errno;
   const bool closed = std::fclose(f) == 0;
   if (!ok || !closed) {
@@ -56,10 +57,10 @@ void WriteFileAtomic(const fs::path& path, std::string_view bytes) {
   RenameIntoPlace(tmp, path);
 }
 
-AtomicDir::AtomicDir(const fs::path& dest, bool replace) : dest_(fs::absolute(dest).lexically_normal()) {
+AtomicDir::AtomicDir(const fs::path& dest, bool replace)
+    : dest_(fs::absolute(dest).lexically_normal()) {
   if (dest_.filename().empty()) dest_ = dest_.parent_path();
-  if (fs::exists(dest_) && !replace)
-    Fail(dest, "already exists (pass --force to replace it)");
+  if (fs::exists(dest_) && !replace) Fail(dest, "already exists (pass --force to replace it)");
   std::error_code ec;
   fs::create_directories(dest_.parent_path(), ec);
   if (ec) Fail(dest, "cannot create the parent folder: " + ec.message());

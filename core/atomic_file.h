@@ -16,7 +16,8 @@ class IoError : public std::runtime_error {
 };
 
 /// A hidden sibling of `dest` unique to this process and call: "<parent>/.<name><tag><pid>.<n>".
-std::filesystem::path TempSibling(const std::filesystem::path& dest, std::string_view tag = ".tmp-");
+std::filesystem::path TempSibling(const std::filesystem::path& dest,
+                                  std::string_view tag = ".tmp-");
 
 /// Writes `bytes` to `path` through a temporary sibling and a rename; creates the parent folder.
 /// On any failure the temporary file is removed, `path` is untouched and IoError is thrown.

@@ -225,8 +225,7 @@ bool YamlReader::ReadNumber(const YAML::Node& n, const std::string& path, double
   return true;
 }
 
-void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, int& v,
-                           const Meta& meta) {
+void YamlReader::ReadValue(const YAML::Node& n, const std::string& path, int& v, const Meta& meta) {
   if (!n.IsScalar()) {
     Fail(n, path, "expected an integer, got " + Describe(n));
     return;
@@ -313,8 +312,8 @@ void SchemaWriter::Add(const std::string& path, const char* type, const std::str
                        const Meta& m) {
   std::string doc = m.doc;
   std::replace(doc.begin(), doc.end(), '|', '/');
-  rows_.push_back("| `" + path + "` | " + type + " | " + (m.required ? "(required)" : def) +
-                  " | " + m.unit + " | " + m.range.Describe() + " | " + doc + " |");
+  rows_.push_back("| `" + path + "` | " + type + " | " + (m.required ? "(required)" : def) + " | " +
+                  m.unit + " | " + m.range.Describe() + " | " + doc + " |");
 }
 void SchemaWriter::Row(const std::string& p, double& v, const Meta& m) {
   Add(p, "number", Num(v), m);

@@ -175,8 +175,9 @@ class YamlReader {
     }
     const std::optional<E> e = EnumNames<E>::Parse(n.Scalar());
     if (!e) {
-      Fail(n, path, std::string("unknown ") + EnumNames<E>::kNoun + " '" + n.Scalar() +
-                        "' (expected one of: " + EnumNames<E>::AllNames() + ")");
+      Fail(n, path,
+           std::string("unknown ") + EnumNames<E>::kNoun + " '" + n.Scalar() +
+               "' (expected one of: " + EnumNames<E>::AllNames() + ")");
       return;
     }
     v = *e;
@@ -209,7 +210,7 @@ class YamlReader {
     }
   }
   template <class T>
-    requires requires(T& t, YamlReader& r) { t.Visit(r); }
+  requires requires(T& t, YamlReader& r) { t.Visit(r); }
   void ReadValue(const YAML::Node& n, const std::string& path, T& v, const Meta&) {
     ReadStruct(n, path, v);
   }
@@ -262,7 +263,7 @@ class YamlWriter {
     out_ << YAML::EndSeq;
   }
   template <class T>
-    requires requires(T& t, YamlWriter& w) { t.Visit(w); }
+  requires requires(T& t, YamlWriter& w) { t.Visit(w); }
   void Write(T& v) {
     out_ << YAML::BeginMap;
     v.Visit(*this);
@@ -312,7 +313,7 @@ class SchemaWriter {
   void Row(const std::string& p, std::vector<T>& v, const Meta& m) {
     Add(p, "list", std::to_string(v.size()) + " items", m);
     T element = v.empty() ? T{} : v.front();
-    if constexpr (requires(T& t, SchemaWriter& w) { t.Visit(w); }) {
+    if constexpr (requires(T & t, SchemaWriter & w) { t.Visit(w); }) {
       const std::string saved = prefix_;
       prefix_ = p + "[]";
       element.Visit(*this);
@@ -320,7 +321,7 @@ class SchemaWriter {
     }
   }
   template <class T>
-    requires requires(T& t, SchemaWriter& w) { t.Visit(w); }
+  requires requires(T& t, SchemaWriter& w) { t.Visit(w); }
   void Row(const std::string& p, T& v, const Meta&) {
     const std::string saved = prefix_;
     prefix_ = p;

@@ -16,20 +16,24 @@ Biquad Normalised(double b0, double b1, double b2, double a0, double a1, double 
 }  // namespace
 
 Biquad Biquad::LowPass(double fs, double f, double q) {
-  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w), a = std::sin(w) / (2 * q);
+  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w),
+               a = std::sin(w) / (2 * q);
   return Normalised((1 - c) / 2, 1 - c, (1 - c) / 2, 1 + a, -2 * c, 1 - a);
 }
 Biquad Biquad::HighPass(double fs, double f, double q) {
-  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w), a = std::sin(w) / (2 * q);
+  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w),
+               a = std::sin(w) / (2 * q);
   return Normalised((1 + c) / 2, -(1 + c), (1 + c) / 2, 1 + a, -2 * c, 1 - a);
 }
 Biquad Biquad::BandPass(double fs, double f, double q) {
-  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w), a = std::sin(w) / (2 * q);
+  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w),
+               a = std::sin(w) / (2 * q);
   return Normalised(a, 0, -a, 1 + a, -2 * c, 1 - a);
 }
 Biquad Biquad::Peak(double fs, double f, double q, double gain_db) {
   const double A = std::pow(10, gain_db / 40);
-  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w), a = std::sin(w) / (2 * q);
+  const double w = 2 * kPi * std::min(f, 0.49 * fs) / fs, c = std::cos(w),
+               a = std::sin(w) / (2 * q);
   return Normalised(1 + a * A, -2 * c, 1 - a * A, 1 + a / A, -2 * c, 1 - a / A);
 }
 Biquad Biquad::LowPass1(double fs, double f) {

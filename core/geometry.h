@@ -2,8 +2,8 @@
 // Rigid-body geometry, the one home: row-major 3x3 rotations, poses, boxes and the ray-box test.
 // Naming follows "X_AB": the pose of frame B in frame A, so p_A = X_AB * p_B. Euler angles are
 // R = Rz(yaw) Ry(pitch) Rx(roll) throughout (vehicle, lidar mount, cameras).
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -27,7 +27,9 @@ inline Vec3 Apply(const Mat3& m, const Vec3& v) {
   return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
           m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
 }
-inline Mat3 Transpose(const Mat3& a) { return {a[0], a[3], a[6], a[1], a[4], a[7], a[2], a[5], a[8]}; }
+inline Mat3 Transpose(const Mat3& a) {
+  return {a[0], a[3], a[6], a[1], a[4], a[7], a[2], a[5], a[8]};
+}
 inline Mat3 Rx(double a) {
   const double c = std::cos(a), s = std::sin(a);
   return {1, 0, 0, 0, c, -s, 0, s, c};
@@ -41,7 +43,9 @@ inline Mat3 Rz(double a) {
   return {c, -s, 0, s, c, 0, 0, 0, 1};
 }
 /// Rz(yaw) Ry(pitch) Rx(roll), angles in rad.
-inline Mat3 Rpy(double roll, double pitch, double yaw) { return Mul(Rz(yaw), Mul(Ry(pitch), Rx(roll))); }
+inline Mat3 Rpy(double roll, double pitch, double yaw) {
+  return Mul(Rz(yaw), Mul(Ry(pitch), Rx(roll)));
+}
 
 inline Vec3 Add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
 inline Vec3 Sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
@@ -76,7 +80,9 @@ struct Transform {
   Vec3 t{0, 0, 0};
   Vec3 operator*(const Vec3& p_B) const { return Add(Apply(R, p_B), t); }
   /// X_AB * X_BC = X_AC.
-  Transform operator*(const Transform& X_BC) const { return {Mul(R, X_BC.R), Add(Apply(R, X_BC.t), t)}; }
+  Transform operator*(const Transform& X_BC) const {
+    return {Mul(R, X_BC.R), Add(Apply(R, X_BC.t), t)};
+  }
   Transform Inverse() const {
     const Mat3 Rt = Transpose(R);
     const Vec3 ti = Apply(Rt, t);

@@ -11,7 +11,8 @@ class Progress {
  public:
   /// `what` names the work ("bramble1-1", "selection"); `unit` the counted things ("runs", "s").
   Progress(std::string what, std::string unit, int step_percent = 10);
-  /// Reports `done` of `total` (same unit). Thread-compatible, not thread-safe: call from one thread.
+  /// Reports `done` of `total` (same unit). Thread-compatible, not thread-safe: call from one
+  /// thread.
   void Update(double done, double total);
   /// Ends the terminal line.
   void Done();

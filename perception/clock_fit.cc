@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "core/config_io.h"
 #include "core/format.h"
 #include "perception/clock_sync_steps.h"
-#include "core/config_io.h"
 
 namespace lagr::perception::clock_sync_detail {
 

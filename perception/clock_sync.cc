@@ -14,10 +14,10 @@
 #include <span>
 #include <stdexcept>
 
+#include "core/config_io.h"
 #include "core/format.h"
 #include "core/parallel.h"
 #include "perception/clock_sync_steps.h"
-#include "core/config_io.h"
 
 namespace lagr::perception {
 namespace clock_sync_detail {
@@ -206,19 +206,18 @@ void Core::NoBangFound(size_t b) const {
       best = std::max(best, scans[s].best_rejected_snr);
     }
   const bool exact = b == ref && exact_ref;
-  throw TrialLogError(
-      BoardPosition(clocks_path, b) + ": error: board '" + pl.boards[b].name +
-      "': no mallet bang found in board time [" + Fixed(bs.search_begin_s, 3) + ", " +
-      Fixed(bs.search_end_s, 3) + "] s (robot time [0, " + Fixed(t_end, 3) +
-      "] s, up to motion_guard_s before the first moving interval" +
-      (exact ? ", on the robot's clock"
-             : ", widened by max_offset_s = " + core::FormatNumber(o.max_offset_s) +
-                   " s for its unknown offset") +
-      "; " +
-      (best > 0 ? "the strongest candidate had snr " + Fixed(best, 1) + " < min_snr " +
-                      core::FormatNumber(o.min_snr)
-                : std::string("no onset triggered")) +
-      "; signals: " + (sig.empty() ? "none" : sig) + ")");
+  throw TrialLogError(BoardPosition(clocks_path, b) + ": error: board '" + pl.boards[b].name +
+                      "': no mallet bang found in board time [" + Fixed(bs.search_begin_s, 3) +
+                      ", " + Fixed(bs.search_end_s, 3) + "] s (robot time [0, " + Fixed(t_end, 3) +
+                      "] s, up to motion_guard_s before the first moving interval" +
+                      (exact ? ", on the robot's clock"
+                             : ", widened by max_offset_s = " + core::FormatNumber(o.max_offset_s) +
+                                   " s for its unknown offset") +
+                      "; " +
+                      (best > 0 ? "the strongest candidate had snr " + Fixed(best, 1) +
+                                      " < min_snr " + core::FormatNumber(o.min_snr)
+                                : std::string("no onset triggered")) +
+                      "; signals: " + (sig.empty() ? "none" : sig) + ")");
 }
 
 void Core::MatchBoards() {

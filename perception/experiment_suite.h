@@ -80,9 +80,9 @@ struct ClassifierSpec {
 
 /// Windows and features of the proprioceptive pipeline (thesis §5.2–§5.5).
 struct ProprioPipelineSpec {
-  std::string features = "gianna+shape";     ///< gianna, shape, gianna+shape, raw400, logbins
-  std::string combination = "concatenate";   ///< concatenate, average or double-data
-  double overlap = 0.5;                      ///< window overlap fraction
+  std::string features = "gianna+shape";    ///< gianna, shape, gianna+shape, raw400, logbins
+  std::string combination = "concatenate";  ///< concatenate, average or double-data
+  double overlap = 0.5;                     ///< window overlap fraction
   /// Subtract each window's mean before scaling to [-1, 1] (see perception/features.h; the
   /// DC offset of the DC-coupled ADXLs).
   bool subtract_mean = true;
@@ -160,10 +160,10 @@ struct ProprioExperimentSpec {
 /// (perception/vision_experiment.h). The reduced defaults keep the experiment stage to minutes:
 /// at most max_train_per_class training patches per class, 3-fold grid search.
 struct VisionSpec {
-  std::string features = "rgb";                ///< patch features (perception/patch_features.h)
-  std::string vae_model;  ///< features: vae — the model file (lagrsim train-vae)
-  int patch_px = 28;                           ///< patch side, px
-  std::string camera = "left";                 ///< the camera used (the thesis: left only)
+  std::string features = "rgb";  ///< patch features (perception/patch_features.h)
+  std::string vae_model;         ///< features: vae — the model file (lagrsim train-vae)
+  int patch_px = 28;             ///< patch side, px
+  std::string camera = "left";   ///< the camera used (the thesis: left only)
   double min_range_m = 0.8, max_range_m = 50;  ///< lidar points used, m
   double lidar_window_s = 3;                   ///< lidar points centred on the image time, s
   double hard_extension_m = 0.3;  ///< forward extension of bush / treeBig footprints, m
@@ -180,7 +180,7 @@ struct VisionSpec {
   /// Where the floor is tested: outside (the same test set as ceiling and self-supervision)
   /// or whole (every patch of the test locale, thesis Table 7.6).
   std::string floor_test = "outside";
-  int overlay_stops = 3;  ///< test stops drawn with their predictions
+  int overlay_stops = 3;          ///< test stops drawn with their predictions
   double map_resolution_m = 0.2;  ///< cell size of the semantic terrain map, m
   ClassifierSpec classifier = [] {
     ClassifierSpec c;
@@ -192,8 +192,9 @@ struct VisionSpec {
     v.Field("features", features,
             {"patch features: rgb (mean R, G, B), gabor (144-D bank), gabor_rgb (147-D) or vae "
              "(50-D latent mean of vae_model)"});
-    v.Field("vae_model", vae_model,
-            {"features: vae — the model file written by lagrsim train-vae (relative to this file)"});
+    v.Field(
+        "vae_model", vae_model,
+        {"features: vae — the model file written by lagrsim train-vae (relative to this file)"});
     v.Field("patch_px", patch_px, {"patch side", "px", core::Between(2, 200)});
     v.Field("camera", camera, {"camera of the patches: left or right"});
     v.Field("min_range_m", min_range_m, {"nearest lidar point used", "m", core::Between(0, 100)});
@@ -219,9 +220,9 @@ struct VisionSpec {
             {"cell size of the semantic terrain map", "m", core::Between(0.01, 10)});
     v.Field("classifier", classifier, {"the binary classifiers of the vision DAGs"});
     // The names of perception/patch_features.h MakePatchFeatures (PatchFeatureNames).
-    v.Require(features == "rgb" || features == "gabor" || features == "gabor_rgb" ||
-                  features == "vae",
-              "features", "must be rgb, gabor, gabor_rgb or vae; got '" + features + "'");
+    v.Require(
+        features == "rgb" || features == "gabor" || features == "gabor_rgb" || features == "vae",
+        "features", "must be rgb, gabor, gabor_rgb or vae; got '" + features + "'");
     v.Require(features != "vae" || !vae_model.empty(), "vae_model",
               "features: vae needs the model file (lagrsim train-vae writes one)");
     v.Require(camera == "left" || camera == "right", "camera",

@@ -119,8 +119,7 @@ Metrics ComputeMetrics(const ConfusionMatrix& m);
 /// Metrics over the given classes (duplicates ignored; reported in enum order), e.g. the three
 /// classes of Tables 7.14–7.16. The normalisation still uses every present column. Throws
 /// std::invalid_argument when the list is empty or names a class absent from `m`.
-Metrics ComputeMetrics(const ConfusionMatrix& m,
-                       std::span<const triallog::TerrainClass> evaluated);
+Metrics ComputeMetrics(const ConfusionMatrix& m, std::span<const triallog::TerrainClass> evaluated);
 
 /// v rounded half away from zero to `decimals` decimal places (the tables' rounding): core's, so
 /// a binary value just below a printed half (0.885 stored as 0.88499999...) rounds up.

@@ -5,9 +5,11 @@
 
 namespace lagr::perception {
 
-std::vector<triallog::TerrainClass> ModeFilter(const std::vector<triallog::TerrainClass>& p, int width) {
+std::vector<triallog::TerrainClass> ModeFilter(const std::vector<triallog::TerrainClass>& p,
+                                               int width) {
   if (width < 1 || width % 2 == 0)
-    throw std::invalid_argument("mode filter width must be odd and >= 1, got " + std::to_string(width));
+    throw std::invalid_argument("mode filter width must be odd and >= 1, got " +
+                                std::to_string(width));
   const long n = static_cast<long>(p.size()), h = width / 2;
   std::vector<triallog::TerrainClass> out(p.size());
   for (long i = 0; i < n; ++i) {

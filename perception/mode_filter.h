@@ -11,7 +11,7 @@ namespace lagr::perception {
 /// odd and >= 1 (the thesis uses 5). Near the ends the window is truncated to the predictions
 /// that exist. Ties: the centre's own label wins if it is among the most voted; otherwise the
 /// tied label that occurs first in the window. Throws std::invalid_argument for an even width.
-std::vector<triallog::TerrainClass> ModeFilter(const std::vector<triallog::TerrainClass>& predictions,
-                                                int width = 5);
+std::vector<triallog::TerrainClass> ModeFilter(
+    const std::vector<triallog::TerrainClass>& predictions, int width = 5);
 
 }  // namespace lagr::perception

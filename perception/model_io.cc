@@ -138,8 +138,7 @@ class Reader {
     const std::string s = Scalar(n, key);
     const auto c = triallog::ParseClass(s);
     if (!c)
-      Fail(n, key,
-           "unknown class '" + s + "' (expected one of " + triallog::AllClassNames() + ")");
+      Fail(n, key, "unknown class '" + s + "' (expected one of " + triallog::AllClassNames() + ")");
     return *c;
   }
   void Seq(const YAML::Node& n, const std::string& key) const {

@@ -1,16 +1,16 @@
 #include "pipeline/assemble.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "core/format.h"
 #include "pipeline/extero.h"
 #include "pipeline/proprio_sinks.h"
 #include "scenes/top_view.h"
 #include "sensors/proprio_synth.h"
-#include "core/format.h"
 #include "triallog/writer.h"
 
 namespace lagr::pipeline {
@@ -19,8 +19,7 @@ namespace {
 using scenarios::ClassName;
 
 std::string ClassStr(uint8_t c) {
-  return c == sim::kNoClass ? ""
-                            : std::string(ClassName(static_cast<scenarios::TerrainClass>(c)));
+  return c == sim::kNoClass ? "" : std::string(ClassName(static_cast<scenarios::TerrainClass>(c)));
 }
 
 // Every `decim`-th timeline sample: the rate of the CSV files.
@@ -32,8 +31,8 @@ size_t Decimation(const scenarios::Scenario& sc, const sim::Timeline& tl) {
 // trial.yaml's header, stops and moving intervals.
 triallog::TrialLog Header(const scenarios::Scenario& sc, const sim::Timeline& tl) {
   auto sample_at = [&](double t) -> const sim::StateSample& {
-    const size_t i = std::min(tl.samples.size() - 1,
-                              static_cast<size_t>(std::max(0.0, std::round(t / tl.dt))));
+    const size_t i =
+        std::min(tl.samples.size() - 1, static_cast<size_t>(std::max(0.0, std::round(t / tl.dt))));
     return tl.samples[i];
   };
   triallog::TrialLog l;
@@ -54,8 +53,8 @@ triallog::TrialLog Header(const scenarios::Scenario& sc, const sim::Timeline& tl
   for (size_t i = 0; i < tl.stops.size(); ++i) {
     const auto& s = tl.stops[i];
     const auto& mid = sample_at(0.5 * (s.t_start + s.t_end));
-    l.stops.push_back({static_cast<int>(i), s.waypoint, s.t_start, s.t_end, mid.est_x, mid.est_y,
-                       mid.est_yaw});
+    l.stops.push_back(
+        {static_cast<int>(i), s.waypoint, s.t_start, s.t_end, mid.est_x, mid.est_y, mid.est_yaw});
   }
   for (const auto& m : tl.moves)
     l.moves.push_back({m.index, m.to_waypoint, m.t_start, m.t_end, m.t_cv_start, m.t_cv_end});
@@ -143,18 +142,20 @@ void WriteTruthTimeline(const TrialProducts& p, triallog::TrialLogWriter& w) {
       "stems_bent,stems_scraping,stems_entangled\n";
   for (size_t i = 0; i < tl.samples.size(); i += decim) {
     const auto& s = tl.samples[i];
-    o += core::Fixed(s.t, 3) + "," + sim::PhaseName(s.phase) + "," + std::to_string(int(s.waypoint)) +
-         "," + core::Fixed(s.v_forward, 4) + "," + core::Fixed(s.yaw_rate, 5) + "," +
-         core::Fixed(s.wheel_omega[0], 4) + "," + core::Fixed(s.wheel_omega[1], 4) + "," +
-         core::Fixed(s.torque[0], 3) + "," + core::Fixed(s.torque[1], 3) + "," +
-         core::Fixed(s.suspension[0], 5) + "," + core::Fixed(s.suspension[1], 5);
+    o += core::Fixed(s.t, 3) + "," + sim::PhaseName(s.phase) + "," +
+         std::to_string(int(s.waypoint)) + "," + core::Fixed(s.v_forward, 4) + "," +
+         core::Fixed(s.yaw_rate, 5) + "," + core::Fixed(s.wheel_omega[0], 4) + "," +
+         core::Fixed(s.wheel_omega[1], 4) + "," + core::Fixed(s.torque[0], 3) + "," +
+         core::Fixed(s.torque[1], 3) + "," + core::Fixed(s.suspension[0], 5) + "," +
+         core::Fixed(s.suspension[1], 5);
     // Appended piece by piece: GCC 12 misreports "," + std::string with -Wrestrict.
     for (const auto& c : s.contact) (o += ',') += ClassStr(c.cls);
     for (const auto& c : s.contact) (o += ',') += core::Fixed(c.normal_n, 2);
-    (o += ',') += core::Fixed(s.contact[0].slip_mps, 4) + "," + core::Fixed(s.contact[1].slip_mps, 4) +
-         "," + core::Fixed(s.bumper_force_n, 2) + "," + core::Fixed(s.veg_force[0], 2) + "," +
-         ClassStr(s.veg_class) + "," + std::to_string(s.stems_bent) + "," +
-         std::to_string(s.stems_scraping) + "," + std::to_string(s.stems_entangled) + "\n";
+    (o += ',') += core::Fixed(s.contact[0].slip_mps, 4) + "," +
+                  core::Fixed(s.contact[1].slip_mps, 4) + "," + core::Fixed(s.bumper_force_n, 2) +
+                  "," + core::Fixed(s.veg_force[0], 2) + "," + ClassStr(s.veg_class) + "," +
+                  std::to_string(s.stems_bent) + "," + std::to_string(s.stems_scraping) + "," +
+                  std::to_string(s.stems_entangled) + "\n";
   }
   w.WriteFile("truth/state.csv", o);
 }
@@ -170,21 +171,22 @@ void WriteTruthWorld(const TrialProducts& p, triallog::TrialLogWriter& w) {
   w.WriteFile("truth/events.csv", o);
   o = "kind,class,x,y,z,radius,height,tip_x,tip_y,tip_z\n";
   for (const auto& t : scene.trees)
-    o += std::string("trunk,treeBig,") + core::Fixed(t.base[0], 4) + "," + core::Fixed(t.base[1], 4) + "," +
-         core::Fixed(t.base[2], 4) + "," + core::Fixed(t.trunk_radius, 4) + "," +
-         core::Fixed(t.trunk_height, 4) + ",,,\n";
+    o += std::string("trunk,treeBig,") + core::Fixed(t.base[0], 4) + "," +
+         core::Fixed(t.base[1], 4) + "," + core::Fixed(t.base[2], 4) + "," +
+         core::Fixed(t.trunk_radius, 4) + "," + core::Fixed(t.trunk_height, 4) + ",,,\n";
   for (const auto& b : scene.bushes)
-    o += std::string("bush,bush,") + core::Fixed(b.base[0], 4) + "," + core::Fixed(b.base[1], 4) + "," +
-         core::Fixed(b.base[2], 4) + "," + core::Fixed(b.radius, 4) + "," + core::Fixed(b.height, 4) +
-         ",,,\n";
+    o += std::string("bush,bush,") + core::Fixed(b.base[0], 4) + "," + core::Fixed(b.base[1], 4) +
+         "," + core::Fixed(b.base[2], 4) + "," + core::Fixed(b.radius, 4) + "," +
+         core::Fixed(b.height, 4) + ",,,\n";
   for (const auto& s : scene.stems)
-    o += std::string("stem,") + std::string(ClassName(s.cls)) + "," + core::Fixed(s.base[0], 4) + "," +
-         core::Fixed(s.base[1], 4) + "," + core::Fixed(s.base[2], 4) + "," + core::Fixed(s.radius, 4) +
-         ",," + core::Fixed(s.tip[0], 4) + "," + core::Fixed(s.tip[1], 4) + "," +
-         core::Fixed(s.tip[2], 4) + "\n";
+    o += std::string("stem,") + std::string(ClassName(s.cls)) + "," + core::Fixed(s.base[0], 4) +
+         "," + core::Fixed(s.base[1], 4) + "," + core::Fixed(s.base[2], 4) + "," +
+         core::Fixed(s.radius, 4) + ",," + core::Fixed(s.tip[0], 4) + "," +
+         core::Fixed(s.tip[1], 4) + "," + core::Fixed(s.tip[2], 4) + "\n";
   w.WriteFile("truth/objects.csv", o);
-  w.WriteFile("truth/scenario.yaml", "# the effective scenario of this trial, every default included\n" +
-                                         scenarios::ScenarioToYaml(*p.scenario) + "\n");
+  w.WriteFile("truth/scenario.yaml",
+              "# the effective scenario of this trial, every default included\n" +
+                  scenarios::ScenarioToYaml(*p.scenario) + "\n");
   scenes::TopViewTrack truth{{}, cv::Scalar(0, 0, 0)}, est{{}, cv::Scalar(0, 0, 255)};
   for (size_t i = 0; i < tl.samples.size(); i += 50) {
     truth.points.push_back({tl.samples[i].x, tl.samples[i].y});

@@ -42,9 +42,9 @@ BatchResult RunBatch(const std::vector<std::string>& files, const std::string& o
     const size_t i = static_cast<size_t>(task);
     const auto& sc = scs[i];
     try {
-      const auto s = SimulateToLog(sc, sc.suite.empty() ? nullptr : &suites[i],
-                                   (std::filesystem::path(out) / sc.name).string(), force, nullptr,
-                                   1);
+      const auto s =
+          SimulateToLog(sc, sc.suite.empty() ? nullptr : &suites[i],
+                        (std::filesystem::path(out) / sc.name).string(), force, nullptr, 1);
       rows[i] = s.summary.Row(sc.name);
       std::lock_guard<std::mutex> lock(io);
       std::fprintf(stderr, "[%zu/%zu] %s: %.1f s simulated in %.2f s (%s)\n", i + 1, scs.size(),

@@ -9,9 +9,9 @@
 #include <stdexcept>
 
 #include "core/rng.h"
+#include "pipeline/simulate.h"
 #include "scenarios/scenario.h"
 #include "scenarios/suite.h"
-#include "pipeline/simulate.h"
 
 namespace lagr::pipeline {
 
@@ -26,8 +26,8 @@ std::string ExeIdentity() {
   buf[n] = 0;
   struct stat st {};
   if (stat(buf, &st) != 0) return buf;
-  return std::string(buf) + ":" + std::to_string(st.st_size) + ":" + std::to_string(st.st_mtim.tv_sec) +
-         "." + std::to_string(st.st_mtim.tv_nsec);
+  return std::string(buf) + ":" + std::to_string(st.st_size) + ":" +
+         std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec);
 }
 
 struct Loaded {
@@ -71,13 +71,16 @@ ResolvedLocale ResolveLocale(const perception::SuiteLocale& loc, const std::stri
   r.dir = (fs::path(cache_dir) / l.key).string();
   if (fs::exists(fs::path(r.dir) / "trial.yaml")) return r;
   fs::create_directories(cache_dir);
-  if (verbose) std::fprintf(stderr, "[%s] simulating %s into %s\n", loc.name.c_str(), loc.scenario.c_str(), r.dir.c_str());
+  if (verbose)
+    std::fprintf(stderr, "[%s] simulating %s into %s\n", loc.name.c_str(), loc.scenario.c_str(),
+                 r.dir.c_str());
   try {
     SimulateToLog(l.sc, l.sc.suite.empty() ? nullptr : &l.suite, r.dir, false, nullptr, threads);
   } catch (const std::exception& e) {
     // Another process may have simulated the same key meanwhile: its complete log is as good.
     if (fs::exists(fs::path(r.dir) / "trial.yaml")) return r;
-    throw std::runtime_error("locale '" + loc.name + "': simulating " + loc.scenario + ": " + e.what());
+    throw std::runtime_error("locale '" + loc.name + "': simulating " + loc.scenario + ": " +
+                             e.what());
   }
   r.simulated = true;
   return r;

@@ -17,8 +17,8 @@ namespace lagr::pipeline {
 struct ResolvedLocale {
   std::string name;
   std::string role;
-  std::string dir;        ///< TrialLog directory
-  bool simulated = false; ///< simulated by this call (false: cached or given as a log)
+  std::string dir;         ///< TrialLog directory
+  bool simulated = false;  ///< simulated by this call (false: cached or given as a log)
 };
 
 /// The TrialLog of `loc`. Simulates into `cache_dir`/<key>/ when needed (atomically, so a killed

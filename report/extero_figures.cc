@@ -28,7 +28,9 @@ struct StopFiles {
 std::vector<triallog::ExteroStop> Extero(const std::string& dir) {
   auto ex = triallog::ReadTrialLog(dir).extero;
   if (ex.empty())
-    throw std::runtime_error(dir + "/trial.yaml: no 'extero:' list (a TrialLog without lidar and cameras, or of version 1)");
+    throw std::runtime_error(
+        dir +
+        "/trial.yaml: no 'extero:' list (a TrialLog without lidar and cameras, or of version 1)");
   return ex;
 }
 
@@ -36,10 +38,12 @@ StopFiles FilesOf(const std::string& dir, int stop, const std::string& camera) {
   for (const auto& e : Extero(dir))
     if (e.stop == stop) {
       const std::string img = camera == "left" ? e.left : camera == "right" ? e.right : "";
-      const std::string lab = camera == "left" ? e.left_label : camera == "right" ? e.right_label : "";
+      const std::string lab = camera == "left"    ? e.left_label
+                              : camera == "right" ? e.right_label
+                                                  : "";
       if (img.empty() || lab.empty())
-        throw std::runtime_error(dir + "/trial.yaml: extero: stop " + std::to_string(stop) + " has no '" + camera +
-                                 "' image and label");
+        throw std::runtime_error(dir + "/trial.yaml: extero: stop " + std::to_string(stop) +
+                                 " has no '" + camera + "' image and label");
       return {dir + "/" + img, dir + "/" + lab};
     }
   throw std::runtime_error(dir + "/trial.yaml: extero: no stop " + std::to_string(stop));
@@ -99,7 +103,8 @@ cv::Mat DrawProjection(const std::string& dir, int stop, const ProjectionOptions
   cv::Mat img = ReadPng(opt.on_mask ? f.mask : f.image);
   const Projected p = Project(dir, stop, opt.camera);
   std::vector<triallog::LidarPoint> truth = p.pts;  // the truth fields are read when needed
-  if (opt.colour == PointColour::kClass) triallog::ReadLidarTruthPly(triallog::LidarTruthPlyPath(dir, stop), &truth);
+  if (opt.colour == PointColour::kClass)
+    triallog::ReadLidarTruthPly(triallog::LidarTruthPlyPath(dir, stop), &truth);
   std::vector<size_t> order(p.pts.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
@@ -118,7 +123,8 @@ cv::Mat DrawProjection(const std::string& dir, int stop, const ProjectionOptions
     cv::Scalar c;
     if (opt.colour == PointColour::kClass) {
       const auto k = triallog::ClassColorBgr(static_cast<TerrainClass>(truth[i].cls));
-      c = opt.on_mask ? cv::Scalar(255 - k[0], 255 - k[1], 255 - k[2]) : cv::Scalar(k[0], k[1], k[2]);
+      c = opt.on_mask ? cv::Scalar(255 - k[0], 255 - k[1], 255 - k[2])
+                      : cv::Scalar(k[0], k[1], k[2]);
     } else {
       const int b = std::clamp(static_cast<int>(255 * p.pts[i].range / opt.max_range_m), 0, 255);
       const cv::Vec3b v = lut.at<cv::Vec3b>(0, b);

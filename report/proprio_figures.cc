@@ -1,6 +1,5 @@
 #include "report/proprio_figures.h"
 
-
 #include <algorithm>
 #include <array>
 #include <cctype>

@@ -47,8 +47,7 @@ struct ClassSpectrogram {
   /// in percent of the sum of the column's magnitudes over the whole spectrum (0 to Nyquist), so
   /// a column sums to <= 100 (100 when fmax_hz is the Nyquist frequency). Zero for silence.
   cv::Mat percent;
-  std::vector<ClassSegment>
-      classes;  ///< in triallog::kAllClasses order; only classes with windows
+  std::vector<ClassSegment> classes;  ///< in triallog::kAllClasses order; only classes with windows
   std::vector<triallog::TerrainClass> classes_without_windows;  ///< labelled, all too short
   std::vector<std::string> locales;  ///< locale ids of the logs, first occurrence order
   int logs_with_true_clocks = 0;     ///< logs whose truth/clocks.yaml mapped robot time

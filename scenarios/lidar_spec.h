@@ -58,9 +58,9 @@ struct LidarScannerSpec {
              "time k / scan_rate_hz and the beams of a scan fire in order of angle, from -fov/2 "
              "(right) to +fov/2 (left), at one mirror revolution per scan",
              "Hz", Range{0, 200, true, false}});
-    v.Field("range_min_m", range_min_m,
-            {"shortest range reported (LMS151 datasheet: 0.5 m; SPEC.md uses 0.8 m)", "m",
-             Positive()});
+    v.Field(
+        "range_min_m", range_min_m,
+        {"shortest range reported (LMS151 datasheet: 0.5 m; SPEC.md uses 0.8 m)", "m", Positive()});
     v.Field("range_max_m", range_max_m, {"longest range reported (LMS151: 50 m)", "m", Positive()});
     v.Field("range_noise_m", range_noise_m,
             {"standard deviation of the range error (LMS1xx statistical error: 12 mm typical)", "m",
@@ -150,13 +150,20 @@ struct LidarReflectivitySpec {
   /// The reflectivity of class `c`.
   double Of(TerrainClass c) const {
     switch (c) {
-      case TerrainClass::kGrass: return grass;
-      case TerrainClass::kGrassLeaves: return grass_leaves;
-      case TerrainClass::kPavement: return pavement;
-      case TerrainClass::kVegSoft: return veg_soft;
-      case TerrainClass::kBramble: return bramble;
-      case TerrainClass::kBush: return bush;
-      case TerrainClass::kTreeBig: return tree_big;
+      case TerrainClass::kGrass:
+        return grass;
+      case TerrainClass::kGrassLeaves:
+        return grass_leaves;
+      case TerrainClass::kPavement:
+        return pavement;
+      case TerrainClass::kVegSoft:
+        return veg_soft;
+      case TerrainClass::kBramble:
+        return bramble;
+      case TerrainClass::kBush:
+        return bush;
+      case TerrainClass::kTreeBig:
+        return tree_big;
     }
     return 0.0;
   }
@@ -187,12 +194,13 @@ struct LidarSpec {
   void Visit(V& v) {
     v.Field("enabled", enabled, {"scan at every stop and write lidar/stop_NNN.ply"});
     v.Field("site", site, {"mount site in vehicle.mounts: the wobbler's origin"});
-    v.Field("rpy_deg", rpy_deg,
-            {"[roll, pitch, yaw] of the wobbler on its site, R_VM = Rz(yaw) Ry(pitch) Rx(roll); "
-             "pitch > 0 = nose down. The default 15 deg nose down with the 30 deg wobble sweeps "
-             "the forward beam from 45 deg down (the ground 1 m ahead of the front axle) to 15 deg up, "
-             "covering the cameras' view",
-             "deg", Between(-180, 180)});
+    v.Field(
+        "rpy_deg", rpy_deg,
+        {"[roll, pitch, yaw] of the wobbler on its site, R_VM = Rz(yaw) Ry(pitch) Rx(roll); "
+         "pitch > 0 = nose down. The default 15 deg nose down with the 30 deg wobble sweeps "
+         "the forward beam from 45 deg down (the ground 1 m ahead of the front axle) to 15 deg up, "
+         "covering the cameras' view",
+         "deg", Between(-180, 180)});
     v.Field("window_s", window_s,
             {"each stop's cloud: the scans that start within this window centred on the stop's "
              "midpoint (thesis: 3 s)",
@@ -209,16 +217,16 @@ struct LidarSpec {
 
 /// Cross-checks of the lidar against the vehicle and the procedure (called from
 /// Scenario::Visit): the site must exist (when the scenario has no `lidar` section and the vehicle
-/// no such site, the vehicle carries no lidar: sensors/lidar.h HasLidar); the wobbler origin and the scan plane's centre must
-/// lie outside the body box, bumper and wheels; the scan centre (beam angle 0 with the mechanism
-/// at rest) must not point into them; the window must fit in a stop. `Vehicle` is
-/// scenarios::VehicleSpec, `Trial` scenarios::TrialSpec.
+/// no such site, the vehicle carries no lidar: sensors/lidar.h HasLidar); the wobbler origin and
+/// the scan plane's centre must lie outside the body box, bumper and wheels; the scan centre (beam
+/// angle 0 with the mechanism at rest) must not point into them; the window must fit in a stop.
+/// `Vehicle` is scenarios::VehicleSpec, `Trial` scenarios::TrialSpec.
 template <class V, class Vehicle, class Trial>
 void CheckLidarMount(V& v, const LidarSpec& l, const Vehicle& veh, const Trial& trial) {
   if (!l.enabled) return;
   v.Require(l.window_s <= trial.stop_duration_s + 1e-9, "lidar.window_s",
-            "must fit in a stop (<= trial.stop_duration_s = " + FormatNumber(trial.stop_duration_s) +
-                " s)");
+            "must fit in a stop (<= trial.stop_duration_s = " +
+                FormatNumber(trial.stop_duration_s) + " s)");
   int mount = -1;
   for (size_t i = 0; i < veh.mounts.size(); ++i)
     if (veh.mounts[i].name == l.site) mount = static_cast<int>(i);
@@ -228,8 +236,8 @@ void CheckLidarMount(V& v, const LidarSpec& l, const Vehicle& veh, const Trial& 
     std::string all;
     for (const auto& m : veh.mounts) all += (all.empty() ? "" : ", ") + m.name;
     v.Require(false, "lidar.site",
-              "unknown mount site '" + l.site + "' (vehicle.mounts: " +
-                  (all.empty() ? std::string("none") : all) + ")");
+              "unknown mount site '" + l.site +
+                  "' (vehicle.mounts: " + (all.empty() ? std::string("none") : all) + ")");
     return;
   }
   const auto boxes = VehicleBodyBoxes(veh);

@@ -89,8 +89,9 @@ Scenario LoadScenario(const std::string& path, SuiteSpec* suite_out) {
     for (const auto& b : suite.boards)
       if (b.rate_hz > s.proprio.master_rate_hz)
         diags.push_back({path, 0, 0, "proprio.master_rate_hz",
-                         "must be >= every board's rate: board '" + b.name + "' of " + sp + " samples at " +
-                             FormatNumber(b.rate_hz) + " Hz, above " + FormatNumber(s.proprio.master_rate_hz) + " Hz"});
+                         "must be >= every board's rate: board '" + b.name + "' of " + sp +
+                             " samples at " + FormatNumber(b.rate_hz) + " Hz, above " +
+                             FormatNumber(s.proprio.master_rate_hz) + " Hz"});
     if (!diags.empty()) throw ConfigError(diags);
     if (suite_out) *suite_out = std::move(suite);
   }

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "core/geometry.h"
-#include "scenarios/config_io.h"
 #include "scenarios/camera_spec.h"
+#include "scenarios/config_io.h"
 #include "scenarios/lidar_spec.h"
 #include "scenarios/proprio_spec.h"
 #include "scenarios/terrain_class.h"
@@ -30,9 +30,9 @@ struct GroundStrip {
   template <class V>
   void Visit(V& v) {
     v.Field("class", cls, {"ground class of the strip", "", {}, true});
-    v.Field("length_m", length_m,
-            {"length along the path; 0 = the rest of the path (last strip only)", "m",
-             NonNegative()});
+    v.Field(
+        "length_m", length_m,
+        {"length along the path; 0 = the rest of the path (last strip only)", "m", NonNegative()});
     v.Require(IsGround(cls), "class", "must be a ground class (grass, grass-leaves, pavement)");
   }
 };
@@ -52,7 +52,8 @@ struct GroundPatchSpec {
     v.Field("min_offset_m", min_offset_m,
             {"minimum lateral clearance between a patch edge and the robot's path edge", "m",
              NonNegative()});
-    v.Field("max_offset_m", max_offset_m, {"maximum lateral offset of a patch centre", "m", Positive()});
+    v.Field("max_offset_m", max_offset_m,
+            {"maximum lateral offset of a patch centre", "m", Positive()});
     v.Require(IsGround(cls), "class", "must be a ground class (grass, grass-leaves, pavement)");
     v.Require(radius_m[0] <= radius_m[1], "radius_m", "min must be <= max");
     v.Require(min_offset_m < max_offset_m, "max_offset_m", "must be > min_offset_m");
@@ -121,8 +122,11 @@ struct OffPathObjectSpec {
     v.Field("count", count, {"number of objects", "", Between(0, 100)});
     v.Field("min_offset_m", min_offset_m,
             {"minimum lateral distance of the object's edge from the path edge", "m", Positive()});
-    v.Field("max_offset_m", max_offset_m, {"maximum lateral distance of the object's centre from the path centre line", "m", Positive()});
-    v.Require(!IsGround(cls), "class", "must be an above-ground class (vegSoft, bramble, bush, treeBig)");
+    v.Field("max_offset_m", max_offset_m,
+            {"maximum lateral distance of the object's centre from the path centre line", "m",
+             Positive()});
+    v.Require(!IsGround(cls), "class",
+              "must be an above-ground class (vegSoft, bramble, bush, treeBig)");
     v.Require(min_offset_m < max_offset_m, "max_offset_m", "must be > min_offset_m");
   }
 };
@@ -142,7 +146,8 @@ struct AboveGroundSpec {
             {"distance from the bumper at the final waypoint to the region's front on the path "
              "centre line",
              "m", Between(0, 2)});
-    v.Require(!IsGround(cls), "class", "must be an above-ground class (vegSoft, bramble, bush, treeBig)");
+    v.Require(!IsGround(cls), "class",
+              "must be an above-ground class (vegSoft, bramble, bush, treeBig)");
   }
 };
 
@@ -172,23 +177,30 @@ struct TerrainSpec {
             {"correlation length of the clumps and gaps", "m", Between(0.2, 20)});
     v.Field("cell_m", cell_m, {"height-field grid spacing", "m", Between(0.01, 0.5)});
     v.Field("behind_m", behind_m, {"terrain extent behind the start", "m", Between(1, 50)});
-    v.Field("ahead_m", ahead_m, {"terrain extent beyond the above-ground region", "m", Between(1, 60)});
-    v.Field("half_width_m", half_width_m, {"terrain extent to each side of the path", "m", Between(2, 60)});
-    v.Field("undulation_m", undulation_m, {"rms of the smooth large-scale ground undulation", "m", Between(0, 0.5)});
+    v.Field("ahead_m", ahead_m,
+            {"terrain extent beyond the above-ground region", "m", Between(1, 60)});
+    v.Field("half_width_m", half_width_m,
+            {"terrain extent to each side of the path", "m", Between(2, 60)});
+    v.Field("undulation_m", undulation_m,
+            {"rms of the smooth large-scale ground undulation", "m", Between(0, 0.5)});
     v.Field("undulation_wavelength_m", undulation_wavelength_m,
             {"shortest wavelength of the undulation", "m", Between(1, 100)});
     v.Field("boundary_wobble_m", boundary_wobble_m,
             {"rms lateral waviness of class boundaries", "m", Between(0, 2)});
     v.Field("boundary_wobble_wavelength_m", boundary_wobble_wavelength_m,
             {"typical wavelength of boundary waviness", "m", Between(0.2, 50)});
-    v.Field("boundary_jitter_m", boundary_jitter_m,
-            {"random shift of each strip boundary along the path (uniform, +-)", "m", Between(0, 3)});
+    v.Field(
+        "boundary_jitter_m", boundary_jitter_m,
+        {"random shift of each strip boundary along the path (uniform, +-)", "m", Between(0, 3)});
     v.Field("roughness_scale", roughness_scale,
-            {"multiplies every ground class's roughness PSD level (per-locale variation)", "", Between(0.1, 10)});
+            {"multiplies every ground class's roughness PSD level (per-locale variation)", "",
+             Between(0.1, 10)});
     v.Field("stem_density_scale", stem_density_scale,
-            {"multiplies the stem density of vegSoft and bramble (per-locale variation)", "", Between(0.1, 5)});
+            {"multiplies the stem density of vegSoft and bramble (per-locale variation)", "",
+             Between(0.1, 5)});
     v.Field("moisture", moisture,
-            {"ground and vegetation moisture, 0 dry .. 1 soaked (consumed by the signal models)", "", Between(0, 1)});
+            {"ground and vegetation moisture, 0 dry .. 1 soaked (consumed by the signal models)",
+             "", Between(0, 1)});
   }
 };
 
@@ -215,7 +227,8 @@ struct LocaleSpec {
             {"distance from the start to the final waypoint (the thesis uses 10-20 m)", "m",
              Between(4, 40)});
     v.Field("ground", ground, {"ground strips along the path, from the start", "", {}, true});
-    v.Field("above_ground", above_ground, {"the above-ground class at the end of the path", "", {}, true});
+    v.Field("above_ground", above_ground,
+            {"the above-ground class at the end of the path", "", {}, true});
     v.Field("patches", patches, {"off-path ground patches"});
     v.Field("inclusions", inclusions,
             {"patches of another ground class inside the strips, on and off the path"});
@@ -249,7 +262,8 @@ struct GroundClassParams {
              "class A 16, B 64, C 256, D 1024)",
              "cm^3", Between(0.1, 100000)});
     v.Field("roughness_w", roughness_w, {"ISO 8608 PSD exponent w", "", Between(0.5, 4)});
-    v.Field("friction", friction, {"tyre-ground Coulomb friction coefficient", "", Between(0.05, 2)});
+    v.Field("friction", friction,
+            {"tyre-ground Coulomb friction coefficient", "", Between(0.05, 2)});
   }
 };
 
@@ -268,9 +282,11 @@ struct StemClassParams {
   double entangle_break_n = 0.0;
   template <class V>
   void Visit(V& v) {
-    v.Field("density_per_m2", density_per_m2, {"stem density at the region's front", "1/m^2", Between(0, 2000)});
-    v.Field("density_gain_per_m2_per_m", density_gain_per_m2_per_m,
-            {"increase of stem density per metre of depth into the region", "1/m^3", Between(0, 2000)});
+    v.Field("density_per_m2", density_per_m2,
+            {"stem density at the region's front", "1/m^2", Between(0, 2000)});
+    v.Field(
+        "density_gain_per_m2_per_m", density_gain_per_m2_per_m,
+        {"increase of stem density per metre of depth into the region", "1/m^3", Between(0, 2000)});
     v.Field("height_m", height_m, {"[min, max] stem height", "m", Positive()});
     v.Field("radius_m", radius_m, {"[min, max] stem radius", "m", Positive()});
     v.Field("lean_deg", lean_deg, {"maximum lean of a stem from vertical", "deg", Between(0, 80)});
@@ -282,8 +298,8 @@ struct StemClassParams {
     v.Field("override_deflection_m", override_deflection_m,
             {"deflection at which a stem slips under the vehicle", "m", Positive()});
     v.Field("scrape_drag_ratio", scrape_drag_ratio,
-            {"drag of an overridden stem scraping the underside, as a fraction of its peak force", "",
-             Between(0, 1)});
+            {"drag of an overridden stem scraping the underside, as a fraction of its peak force",
+             "", Between(0, 1)});
     v.Field("entangle_probability", entangle_probability,
             {"probability that an overridden stem hooks onto the vehicle", "", Between(0, 1)});
     v.Field("entangle_stiffness_n_per_m", entangle_stiffness_n_per_m,
@@ -332,10 +348,13 @@ struct TreeParams {
   template <class V>
   void Visit(V& v) {
     v.Field("trunk_radius_m", trunk_radius_m, {"[min, max] trunk radius", "m", Positive()});
-    v.Field("trunk_height_m", trunk_height_m, {"[min, max] height of the canopy base", "m", Positive()});
+    v.Field("trunk_height_m", trunk_height_m,
+            {"[min, max] height of the canopy base", "m", Positive()});
     v.Field("canopy_radius_m", canopy_radius_m, {"[min, max] canopy radius", "m", Positive()});
-    v.Field("canopy_height_m", canopy_height_m, {"[min, max] canopy vertical extent", "m", Positive()});
-    v.Field("spacing_m", spacing_m, {"mean spacing of trees across a tree-line region", "m", Between(1, 50)});
+    v.Field("canopy_height_m", canopy_height_m,
+            {"[min, max] canopy vertical extent", "m", Positive()});
+    v.Field("spacing_m", spacing_m,
+            {"mean spacing of trees across a tree-line region", "m", Between(1, 50)});
     v.Require(trunk_radius_m[0] <= trunk_radius_m[1], "trunk_radius_m", "min must be <= max");
     v.Require(trunk_height_m[0] <= trunk_height_m[1], "trunk_height_m", "min must be <= max");
     v.Require(canopy_radius_m[0] <= canopy_radius_m[1], "canopy_radius_m", "min must be <= max");
@@ -350,8 +369,8 @@ struct ClassParams {
   GroundClassParams pavement{32.0, 2.0, 0.9, 0.015};
   StemClassParams veg_soft{60.0, 0.0, {0.5, 1.1}, {0.002, 0.004}, 25.0, 6.0, 0.12, 0.25,
                            0.0,  0.0, 0.0};
-  StemClassParams bramble{12.0, 8.0, {0.6, 1.4}, {0.003, 0.007}, 35.0, 60.0, 0.22, 0.5,
-                          0.25, 30.0, 90.0};
+  StemClassParams bramble{12.0, 8.0, {0.6, 1.4}, {0.003, 0.007}, 35.0, 60.0,
+                          0.22, 0.5, 0.25,       30.0,           90.0};
   BushParams bush;
   TreeParams tree_big;
   template <class V>
@@ -378,12 +397,14 @@ struct MountSite {
   void Visit(V& v) {
     v.Field("name", name, {"site name, referenced by sensor suites", "", {}, true});
     v.Field("body", body, {"rigid part it moves with: chassis, axle_left or axle_right"});
-    v.Field("structure", structure,
-            {"structural vibration path to it: axle (before the suspension), chassis, bumper or mast"});
+    v.Field(
+        "structure", structure,
+        {"structural vibration path to it: axle (before the suspension), chassis, bumper or mast"});
     v.Field("pos_m", pos_m, {"position in the vehicle frame V at rest", "m"});
     v.Require(body == "chassis" || body == "axle_left" || body == "axle_right", "body",
               "must be chassis, axle_left or axle_right; got '" + body + "'");
-    v.Require(structure == "axle" || structure == "chassis" || structure == "bumper" || structure == "mast",
+    v.Require(structure == "axle" || structure == "chassis" || structure == "bumper" ||
+                  structure == "mast",
               "structure", "must be axle, chassis, bumper or mast; got '" + structure + "'");
   }
 };
@@ -426,8 +447,10 @@ struct VehicleSpec {
   static std::vector<MountSite> DefaultMounts();
   template <class V>
   void Visit(V& v) {
-    v.Field("chassis_mass_kg", chassis_mass_kg, {"sprung mass incl. mast and sensors", "kg", Between(5, 1000)});
-    v.Field("axle_mass_kg", axle_mass_kg, {"unsprung mass of each front axle stub (excl. wheel)", "kg", Positive()});
+    v.Field("chassis_mass_kg", chassis_mass_kg,
+            {"sprung mass incl. mast and sensors", "kg", Between(5, 1000)});
+    v.Field("axle_mass_kg", axle_mass_kg,
+            {"unsprung mass of each front axle stub (excl. wheel)", "kg", Positive()});
     v.Field("wheel_mass_kg", wheel_mass_kg, {"mass of each driven wheel", "kg", Positive()});
     v.Field("chassis_front_x_m", chassis_front_x_m, {"front face of the body box", "m"});
     v.Field("chassis_rear_x_m", chassis_rear_x_m, {"rear face of the body box", "m"});
@@ -435,9 +458,11 @@ struct VehicleSpec {
     v.Field("chassis_z_m", chassis_z_m, {"[bottom, top] of the body box", "m", Positive()});
     v.Field("wheel_radius_m", wheel_radius_m, {"driven wheel radius", "m", Between(0.05, 1)});
     v.Field("wheel_width_m", wheel_width_m, {"driven wheel width", "m", Positive()});
-    v.Field("wheel_track_m", wheel_track_m, {"front wheel track = footprint width", "m", Between(0.2, 3)});
+    v.Field("wheel_track_m", wheel_track_m,
+            {"front wheel track = footprint width", "m", Between(0.2, 3)});
     v.Field("caster_x_m", caster_x_m, {"x of the rear caster axles", "m"});
-    v.Field("caster_track_m", caster_track_m, {"lateral distance between casters", "m", Positive()});
+    v.Field("caster_track_m", caster_track_m,
+            {"lateral distance between casters", "m", Positive()});
     v.Field("caster_radius_m", caster_radius_m, {"caster wheel radius", "m", Positive()});
     v.Field("bumper_front_x_m", bumper_front_x_m, {"front face of the bumper", "m", Positive()});
     v.Field("bumper_depth_m", bumper_depth_m, {"bumper thickness along x", "m", Positive()});
@@ -449,19 +474,28 @@ struct VehicleSpec {
             {"front suspension spring per wheel", "N/m", Positive()});
     v.Field("suspension_damping_ns_per_m", suspension_damping_ns_per_m,
             {"front suspension damper per wheel", "N s/m", NonNegative()});
-    v.Field("suspension_travel_m", suspension_travel_m, {"suspension travel each way", "m", Positive()});
-    v.Field("tyre_stiffness_n_per_m", tyre_stiffness_n_per_m, {"radial tyre stiffness", "N/m", Positive()});
+    v.Field("suspension_travel_m", suspension_travel_m,
+            {"suspension travel each way", "m", Positive()});
+    v.Field("tyre_stiffness_n_per_m", tyre_stiffness_n_per_m,
+            {"radial tyre stiffness", "N/m", Positive()});
     v.Field("tyre_damping_ratio", tyre_damping_ratio, {"tyre damping ratio", "", Between(0.01, 2)});
     v.Field("contact_patch_m", contact_patch_m,
             {"tyre contact-patch length; the wheel rides on the terrain averaged over it", "m",
              Between(0, 0.3)});
-    v.Field("motor_max_torque_nm", motor_max_torque_nm, {"peak drive torque per wheel", "N m", Positive()});
-    v.Field("brake_torque_nm", brake_torque_nm, {"holding brake torque per wheel", "N m", Positive()});
+    v.Field("motor_max_torque_nm", motor_max_torque_nm,
+            {"peak drive torque per wheel", "N m", Positive()});
+    v.Field("brake_torque_nm", brake_torque_nm,
+            {"holding brake torque per wheel", "N m", Positive()});
     v.Field("brake_stiffness_nm_per_rad", brake_stiffness_nm_per_rad,
-            {"holding brake's lock on the wheel angle (stiff enough to hold on a slope, stable at 1 ms)", "N m/rad", Positive()});
-    v.Field("brake_damping_nms_per_rad", brake_damping_nms_per_rad, {"holding brake's damping", "N m s/rad", NonNegative()});
-    v.Field("speed_kp_nm_s", speed_kp_nm_s, {"wheel-speed loop proportional gain", "N m s/rad", Positive()});
-    v.Field("speed_ki_nm", speed_ki_nm, {"wheel-speed loop integral gain", "N m/rad", NonNegative()});
+            {"holding brake's lock on the wheel angle (stiff enough to hold on a slope, stable at "
+             "1 ms)",
+             "N m/rad", Positive()});
+    v.Field("brake_damping_nms_per_rad", brake_damping_nms_per_rad,
+            {"holding brake's damping", "N m s/rad", NonNegative()});
+    v.Field("speed_kp_nm_s", speed_kp_nm_s,
+            {"wheel-speed loop proportional gain", "N m s/rad", Positive()});
+    v.Field("speed_ki_nm", speed_ki_nm,
+            {"wheel-speed loop integral gain", "N m/rad", NonNegative()});
     v.Field("mounts", mounts, {"named sensor mount sites"});
     for (size_t i = 0; i < mounts.size(); ++i) {
       const auto& p = mounts[i].pos_m;
@@ -470,15 +504,18 @@ struct VehicleSpec {
                           p[2] <= mast_height_m + 0.3;
       v.Require(inside, ("mounts[" + std::to_string(i) + "].pos_m").c_str(),
                 "mount site '" + mounts[i].name + "' lies outside the vehicle (x in [" +
-                    FormatNumber(chassis_rear_x_m - 0.1) + ", " + FormatNumber(bumper_front_x_m + 0.05) +
+                    FormatNumber(chassis_rear_x_m - 0.1) + ", " +
+                    FormatNumber(bumper_front_x_m + 0.05) +
                     "], |y| <= " + FormatNumber(wheel_track_m / 2 + wheel_width_m) + ", z in [0, " +
                     FormatNumber(mast_height_m + 0.3) + "] m)");
     }
-    v.Require(chassis_rear_x_m < chassis_front_x_m, "chassis_rear_x_m", "must be < chassis_front_x_m");
+    v.Require(chassis_rear_x_m < chassis_front_x_m, "chassis_rear_x_m",
+              "must be < chassis_front_x_m");
     v.Require(chassis_z_m[0] < chassis_z_m[1], "chassis_z_m", "bottom must be < top");
     v.Require(bumper_z_m[0] < bumper_z_m[1], "bumper_z_m", "bottom must be < top");
     v.Require(bumper_front_x_m - bumper_depth_m >= chassis_front_x_m - 1e-9, "bumper_front_x_m",
-              "the bumper must sit ahead of the body box (bumper_front_x_m - bumper_depth_m >= chassis_front_x_m)");
+              "the bumper must sit ahead of the body box (bumper_front_x_m - bumper_depth_m >= "
+              "chassis_front_x_m)");
     v.Require(bumper_front_x_m > wheel_radius_m, "bumper_front_x_m",
               "must be ahead of the front wheels (> wheel_radius_m)");
     v.Require(caster_x_m < 0 && caster_x_m > chassis_rear_x_m - 0.3, "caster_x_m",
@@ -545,26 +582,51 @@ struct TrialSpec {
   template <class V>
   void Visit(V& v) {
     v.Field("speed_mps", speed_mps, {"constant speed while moving", "m/s", Between(0.05, 2)});
-    v.Field("accel_mps2", accel_mps2, {"acceleration and braking of the speed profile", "m/s^2", Between(0.05, 5)});
-    v.Field("waypoint_spacing_m", waypoint_spacing_m, {"waypoints every this far back from the final one", "m", Between(0.5, 10)});
-    v.Field("stop_duration_s", stop_duration_s, {"time stopped at each waypoint (>= 3 s: one lidar revolution)", "s", AtLeast(3)});
-    v.Field("final_drive_m", final_drive_m, {"maximum drive into the above-ground class", "m", Between(0.5, 20)});
+    v.Field("accel_mps2", accel_mps2,
+            {"acceleration and braking of the speed profile", "m/s^2", Between(0.05, 5)});
+    v.Field("waypoint_spacing_m", waypoint_spacing_m,
+            {"waypoints every this far back from the final one", "m", Between(0.5, 10)});
+    v.Field("stop_duration_s", stop_duration_s,
+            {"time stopped at each waypoint (>= 3 s: one lidar revolution)", "s", AtLeast(3)});
+    v.Field("final_drive_m", final_drive_m,
+            {"maximum drive into the above-ground class", "m", Between(0.5, 20)});
     v.Field("start_idle_s", start_idle_s, {"idle time before the first move", "s", AtLeast(0.5)});
-    v.Field("mallet_time_s", mallet_time_s, {"time of the first rubber-mallet bang (bumper suite); the axle bang follows 0.5 s later", "s", NonNegative()});
-    v.Field("end_idle_s", end_idle_s, {"recording time after the robot came to rest at the end", "s", NonNegative()});
-    v.Field("bumper_threshold_n", bumper_threshold_n, {"bumper force that counts as a hit and brakes", "N", Positive()});
-    v.Field("stall_speed_mps", stall_speed_mps, {"speed below which a commanded robot counts as stalled", "m/s", Positive()});
-    v.Field("stall_time_s", stall_time_s, {"time below stall_speed_mps that declares a stall", "s", Positive()});
-    v.Field("cv_tolerance_mps", cv_tolerance_mps,
-            {"a moving interval's constant-velocity part is where |speed - speed_mps| is below this", "m/s", Positive()});
-    v.Field("heading_kp", heading_kp, {"yaw-rate command per rad of heading error", "1/s", NonNegative()});
-    v.Field("lateral_kp", lateral_kp, {"heading correction per m of cross-track error", "rad/m", NonNegative()});
-    v.Field("max_duration_s", max_duration_s, {"safety limit on the trial length", "s", Positive()});
-    v.Field("rest_speed_mps", rest_speed_mps, {"own and true speed below which the robot counts as at rest", "m/s", Between(0.0001, 0.5)});
-    v.Field("arrive_tolerance_m", arrive_tolerance_m, {"remaining distance below which a waypoint counts as reached", "m", Between(0.00001, 0.5)});
-    v.Field("stall_grace_s", stall_grace_s, {"the final drive's stall detector waits this long after its start (the robot accelerates first)", "s", NonNegative()});
-    v.Field("timeout_slack_s", timeout_slack_s, {"slack on the final drive's nominal duration before it times out", "s", Positive()});
-    v.Field("max_yaw_rate_rps", max_yaw_rate_rps, {"limit of the yaw-rate command", "rad/s", Between(0.01, 5)});
+    v.Field(
+        "mallet_time_s", mallet_time_s,
+        {"time of the first rubber-mallet bang (bumper suite); the axle bang follows 0.5 s later",
+         "s", NonNegative()});
+    v.Field("end_idle_s", end_idle_s,
+            {"recording time after the robot came to rest at the end", "s", NonNegative()});
+    v.Field("bumper_threshold_n", bumper_threshold_n,
+            {"bumper force that counts as a hit and brakes", "N", Positive()});
+    v.Field("stall_speed_mps", stall_speed_mps,
+            {"speed below which a commanded robot counts as stalled", "m/s", Positive()});
+    v.Field("stall_time_s", stall_time_s,
+            {"time below stall_speed_mps that declares a stall", "s", Positive()});
+    v.Field(
+        "cv_tolerance_mps", cv_tolerance_mps,
+        {"a moving interval's constant-velocity part is where |speed - speed_mps| is below this",
+         "m/s", Positive()});
+    v.Field("heading_kp", heading_kp,
+            {"yaw-rate command per rad of heading error", "1/s", NonNegative()});
+    v.Field("lateral_kp", lateral_kp,
+            {"heading correction per m of cross-track error", "rad/m", NonNegative()});
+    v.Field("max_duration_s", max_duration_s,
+            {"safety limit on the trial length", "s", Positive()});
+    v.Field("rest_speed_mps", rest_speed_mps,
+            {"own and true speed below which the robot counts as at rest", "m/s",
+             Between(0.0001, 0.5)});
+    v.Field("arrive_tolerance_m", arrive_tolerance_m,
+            {"remaining distance below which a waypoint counts as reached", "m",
+             Between(0.00001, 0.5)});
+    v.Field("stall_grace_s", stall_grace_s,
+            {"the final drive's stall detector waits this long after its start (the robot "
+             "accelerates first)",
+             "s", NonNegative()});
+    v.Field("timeout_slack_s", timeout_slack_s,
+            {"slack on the final drive's nominal duration before it times out", "s", Positive()});
+    v.Field("max_yaw_rate_rps", max_yaw_rate_rps,
+            {"limit of the yaw-rate command", "rad/s", Between(0.01, 5)});
     v.Require(mallet_time_s + 0.5 < start_idle_s, "mallet_time_s",
               "the two bangs (bumper, then axle 0.5 s later) must end before start_idle_s");
   }
@@ -582,14 +644,22 @@ struct PoseEstimateSpec {
   template <class V>
   void Visit(V& v) {
     v.Field("gyro_rate_hz", gyro_rate_hz, {"gyro sample rate", "Hz", Between(10, 2000)});
-    v.Field("gyro_bias_dps", gyro_bias_dps, {"residual gyro bias after the at-rest calibration (sign drawn from the seed)", "deg/s", NonNegative()});
-    v.Field("gyro_noise_dps", gyro_noise_dps, {"white noise per gyro sample", "deg/s", NonNegative()});
+    v.Field("gyro_bias_dps", gyro_bias_dps,
+            {"residual gyro bias after the at-rest calibration (sign drawn from the seed)", "deg/s",
+             NonNegative()});
+    v.Field("gyro_noise_dps", gyro_noise_dps,
+            {"white noise per gyro sample", "deg/s", NonNegative()});
     v.Field("encoder_scale_error", encoder_scale_error,
-            {"relative error of the assumed wheel radius (sign per wheel from the seed)", "", Between(0, 0.2)});
-    v.Field("encoder_ticks_per_rev", encoder_ticks_per_rev, {"encoder resolution", "", Between(16, 1000000)});
-    v.Field("initial_yaw_error_deg", initial_yaw_error_deg, {"heading error of the estimate at the start", "deg", Between(-30, 30)});
+            {"relative error of the assumed wheel radius (sign per wheel from the seed)", "",
+             Between(0, 0.2)});
+    v.Field("encoder_ticks_per_rev", encoder_ticks_per_rev,
+            {"encoder resolution", "", Between(16, 1000000)});
+    v.Field("initial_yaw_error_deg", initial_yaw_error_deg,
+            {"heading error of the estimate at the start", "deg", Between(-30, 30)});
     v.Field("start_yaw_std_deg", start_yaw_std_deg,
-            {"std of the robot's true start heading about the path direction (it was driven there by hand)", "deg", Between(0, 10)});
+            {"std of the robot's true start heading about the path direction (it was driven there "
+             "by hand)",
+             "deg", Between(0, 10)});
   }
 };
 
@@ -599,11 +669,14 @@ struct LabelSpec {
   double min_contact_s = 0.4;
   template <class V>
   void Visit(V& v) {
-    v.Field("min_moving_s", min_moving_s,
-            {"a ground moving interval is labelled only if its constant-velocity part lasts this long", "s", NonNegative()});
+    v.Field(
+        "min_moving_s", min_moving_s,
+        {"a ground moving interval is labelled only if its constant-velocity part lasts this long",
+         "s", NonNegative()});
     v.Field("min_contact_s", min_contact_s,
             {"the above-ground sequence runs from first contact to rest, but at least this long "
-             "(a person marks a bumper impact with its ring-down)", "s", NonNegative()});
+             "(a person marks a bumper impact with its ring-down)",
+             "s", NonNegative()});
   }
 };
 
@@ -619,8 +692,10 @@ struct PhysicsSpec {
              "hop ~16 Hz) with a wide margin; vibration and sound above them are synthesised by "
              "the sensor models from the timeline",
              "s", Between(0.0001, 0.005)});
-    v.Field("solver_iterations", solver_iterations, {"MuJoCo constraint solver iterations", "", Between(1, 1000)});
-    v.Field("timeline_rate_hz", timeline_rate_hz, {"rate of truth/state.csv", "Hz", Between(1, 1000)});
+    v.Field("solver_iterations", solver_iterations,
+            {"MuJoCo constraint solver iterations", "", Between(1, 1000)});
+    v.Field("timeline_rate_hz", timeline_rate_hz,
+            {"rate of truth/state.csv", "Hz", Between(1, 1000)});
   }
 };
 
@@ -658,7 +733,7 @@ struct Scenario {
     v.Field("proprio", proprio, {"models of the proprioceptive signals"});
     v.Field("lidar", lidar, {"the wobbler lidar"});
     v.Field("cameras", cameras, {"the camera pair and the locale's appearance"});
-    CheckCameraRig(v, cameras, vehicle);  // mounts and view against the body (camera_spec.h)
+    CheckCameraRig(v, cameras, vehicle);        // mounts and view against the body (camera_spec.h)
     CheckLidarMount(v, lidar, vehicle, trial);  // site, body, stop length (lidar_spec.h)
     double strips = 0;
     for (size_t i = 0; i + 1 < locale.ground.size(); ++i) strips += locale.ground[i].length_m;

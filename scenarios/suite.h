@@ -32,7 +32,8 @@ struct BoardSpec {
     v.Field("rate_hz", rate_hz, {"sample rate", "Hz", {0, 1e6, true, false}});
     v.Field("clock_offset_s", clock_offset_s,
             {"board clock minus robot clock at the trial start", "s", Between(-100, 100)});
-    v.Field("clock_drift_ppm", clock_drift_ppm, {"board clock rate error", "ppm", Between(-1000, 1000)});
+    v.Field("clock_drift_ppm", clock_drift_ppm,
+            {"board clock rate error", "ppm", Between(-1000, 1000)});
     v.Field("bits", bits, {"ADC resolution over the sensor's full range", "", Between(4, 32)});
   }
 };
@@ -56,17 +57,23 @@ struct SensorTypeSpec {
     v.Field("name", name, {"type name, referenced by sensors", "", {}, true});
     v.Field("medium", medium, {"air (measures sound pressure, Pa) or solid (acceleration, g)"});
     v.Field("bandwidth_hz", bandwidth_hz, {"upper -3 dB frequency", "Hz", Positive()});
-    v.Field("lowpass_order", lowpass_order, {"order of the Butterworth roll-off above the bandwidth", "", Between(1, 8)});
-    v.Field("highpass_hz", highpass_hz, {"lower -3 dB frequency (AC coupling, piezo load); 0 = DC", "Hz", NonNegative()});
-    v.Field("resonance_hz", resonance_hz, {"element resonance inside the band (piezo disc); 0 = none", "Hz", NonNegative()});
-    v.Field("resonance_q", resonance_q, {"quality factor of that resonance", "", Between(0.5, 100)});
+    v.Field("lowpass_order", lowpass_order,
+            {"order of the Butterworth roll-off above the bandwidth", "", Between(1, 8)});
+    v.Field("highpass_hz", highpass_hz,
+            {"lower -3 dB frequency (AC coupling, piezo load); 0 = DC", "Hz", NonNegative()});
+    v.Field("resonance_hz", resonance_hz,
+            {"element resonance inside the band (piezo disc); 0 = none", "Hz", NonNegative()});
+    v.Field("resonance_q", resonance_q,
+            {"quality factor of that resonance", "", Between(0.5, 100)});
     v.Field("noise_density", noise_density,
-            {"input-referred white noise density, in Pa or g per sqrt(Hz)", "unit/sqrt(Hz)", NonNegative()});
+            {"input-referred white noise density, in Pa or g per sqrt(Hz)", "unit/sqrt(Hz)",
+             NonNegative()});
     v.Field("range", range, {"full scale of the output, in the output unit", "", Positive()});
     v.Field("gain", gain, {"output per measured unit (1 for calibrated sensors)", "", Positive()});
     v.Field("unit", unit, {"output unit written to trial.yaml (g, Pa, V)"});
     v.Field("remove_gravity", remove_gravity, {"subtract gravity's static part (the IMU's z)"});
-    v.Require(medium == "air" || medium == "solid", "medium", "must be air or solid; got '" + medium + "'");
+    v.Require(medium == "air" || medium == "solid", "medium",
+              "must be air or solid; got '" + medium + "'");
     // On bandwidth_hz: an unreadable highpass_hz defaults to 0 and passes; an unreadable
     // bandwidth_hz skips the check.
     v.Require(highpass_hz < bandwidth_hz, "bandwidth_hz",
@@ -92,7 +99,8 @@ struct SensorSpec {
     v.Field("mount", mount, {"a mount site of the vehicle (vehicle.mounts)", "", {}, true});
     v.Field("board", board, {"a board of the suite's `boards`", "", {}, true});
     v.Field("axis", axis, {"sensing axis in the vehicle frame V (solid sensors; normalised)"});
-    v.Field("bandwidth_hz", bandwidth_hz, {"overrides the type's bandwidth; 0 = the type's", "Hz", NonNegative()});
+    v.Field("bandwidth_hz", bandwidth_hz,
+            {"overrides the type's bandwidth; 0 = the type's", "Hz", NonNegative()});
     v.Field("range", range, {"overrides the type's range; 0 = the type's", "", NonNegative()});
     v.Field("gain", gain, {"overrides the type's gain; 0 = the type's", "", NonNegative()});
     bool file_name_ok = !name.empty() && name[0] != '.';
@@ -101,7 +109,8 @@ struct SensorSpec {
                       c == '-' || c == '_' || c == '.';
     v.Require(file_name_ok, "name",
               "must be usable as a file name (letters, digits, '-', '_', '.'; not starting with "
-              "'.'), got '" + name + "'");
+              "'.'), got '" +
+                  name + "'");
   }
 };
 
@@ -158,7 +167,8 @@ void SuiteSpec::CheckReferences(V& v) {
       for (size_t j = 0; j < i; ++j)
         if (list[i].name == list[j].name)
           v.Require(false, (std::string(what) + "[" + std::to_string(i) + "].name").c_str(),
-                    "duplicate name '" + list[i].name + "' (also " + what + "[" + std::to_string(j) + "])");
+                    "duplicate name '" + list[i].name + "' (also " + what + "[" +
+                        std::to_string(j) + "])");
   };
   dup(boards, "boards");
   dup(types, "types");
@@ -195,8 +205,9 @@ void SuiteSpec::CheckReferences(V& v) {
               "unknown board '" + s.board + "' (" + names(boards, "boards") + ")");
     bool mount_ok = !check_mounts;
     for (const auto& m : mount_names) mount_ok |= m == s.mount;
-    v.Require(mount_ok, (p + "mount").c_str(),
-              "unknown mount site '" + s.mount + "' (" + names(mount_names, "vehicle.mounts") + ")");
+    v.Require(
+        mount_ok, (p + "mount").c_str(),
+        "unknown mount site '" + s.mount + "' (" + names(mount_names, "vehicle.mounts") + ")");
     const double n2 = s.axis[0] * s.axis[0] + s.axis[1] * s.axis[1] + s.axis[2] * s.axis[2];
     v.Require(n2 > 1e-12, (p + "axis").c_str(), "must not be the zero vector");
     if (t && s.bandwidth_hz > 0)

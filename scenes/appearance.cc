@@ -10,9 +10,9 @@
 namespace lagr::scenes {
 namespace {
 
+using core::Rng;
 using scenarios::AppearanceSpec;
 using scenarios::ClassLookSpec;
-using core::Rng;
 using scenarios::TerrainClass;
 using Hsv = std::array<double, 3>;
 

@@ -28,10 +28,10 @@ enum class Part : uint8_t {
 const char* PartName(Part p);
 
 struct MeshOptions {
-  int ground_stride = 1;         ///< use every n-th grid point of the height field (1 = all)
-  int capsule_sides = 8;         ///< sides of the cylinder of a stem, trunk or bush core
-  int ellipsoid_stacks = 8;      ///< latitude bands of a lobe or canopy
-  int ellipsoid_slices = 12;     ///< longitude segments of a lobe or canopy
+  int ground_stride = 1;      ///< use every n-th grid point of the height field (1 = all)
+  int capsule_sides = 8;      ///< sides of the cylinder of a stem, trunk or bush core
+  int ellipsoid_stacks = 8;   ///< latitude bands of a lobe or canopy
+  int ellipsoid_slices = 12;  ///< longitude segments of a lobe or canopy
   /// Keep only geometry whose bounding box meets [x0, x1] x [y0, y1] (W); none: everything.
   std::optional<std::array<double, 4>> crop_xy;
 };

@@ -28,7 +28,8 @@ cv::Mat DrawTopView(const Scene& scene, double ppm, const std::vector<TopViewTra
       auto col = ClassColorBgr(has_region ? reg : cls);
       const double shade = 0.8 + 0.4 * (g.Height(x, y) - zmin) / std::max(1e-6, zmax - zmin);
       for (int k = 0; k < 3; ++k)
-        img.at<cv::Vec3b>(r, c)[k] = cv::saturate_cast<uint8_t>(col[k] * (has_region ? 0.85 : shade));
+        img.at<cv::Vec3b>(r, c)[k] =
+            cv::saturate_cast<uint8_t>(col[k] * (has_region ? 0.85 : shade));
     }
   for (const auto& st : scene.stems) {
     auto col = ClassColorBgr(st.cls);

@@ -7,7 +7,7 @@ namespace lagr::sensors {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSpeedWindowS = 0.1;
-}
+}  // namespace
 
 PointAndShootEstimator::PointAndShootEstimator(const scenarios::PoseEstimateSpec& spec,
                                                double wheel_radius_m, double dt, uint64_t seed)
@@ -15,9 +15,9 @@ PointAndShootEstimator::PointAndShootEstimator(const scenarios::PoseEstimateSpec
   const double ratio = 1.0 / (spec.gyro_rate_hz * dt);
   period_ = static_cast<int>(std::lround(ratio));
   if (period_ < 1 || std::abs(ratio - period_) > 1e-6)
-    throw std::invalid_argument("pose_estimate.gyro_rate_hz = " + std::to_string(spec.gyro_rate_hz) +
-                                " Hz does not divide the physics rate 1/timestep_s = " +
-                                std::to_string(1.0 / dt) + " Hz");
+    throw std::invalid_argument(
+        "pose_estimate.gyro_rate_hz = " + std::to_string(spec.gyro_rate_hz) +
+        " Hz does not divide the physics rate 1/timestep_s = " + std::to_string(1.0 / dt) + " Hz");
   core::Rng signs(seed, "sensors.odometry.error_signs");
   bias_ = (signs.Uniform() < 0.5 ? -1 : 1) * spec.gyro_bias_dps * kPi / 180;
   for (double& s : scale_) s = 1.0 + (signs.Uniform() < 0.5 ? -1 : 1) * spec.encoder_scale_error;
@@ -33,18 +33,21 @@ void PointAndShootEstimator::Reset(double true_yaw_rad) {
   std::fill(recent_.begin(), recent_.end(), 0.0);
 }
 
-void PointAndShootEstimator::Update(int64_t step, double true_yaw_rate, const double wheel_angle[2]) {
+void PointAndShootEstimator::Update(int64_t step, double true_yaw_rate,
+                                    const double wheel_angle[2]) {
   // The gyro averages the rate over its sample period (its internal low-pass).
   rate_acc_ += true_yaw_rate;
   ++rate_n_;
   if (step % period_ != 0) return;
   const double period_s = period_ * dt_;
-  const double rate = rate_acc_ / rate_n_ + bias_ + rng_.Normal() * spec_.gyro_noise_dps * kPi / 180;
+  const double rate =
+      rate_acc_ / rate_n_ + bias_ + rng_.Normal() * spec_.gyro_noise_dps * kPi / 180;
   rate_acc_ = 0;
   rate_n_ = 0;
   int64_t ticks[2];
   for (int s = 0; s < 2; ++s)
-    ticks[s] = static_cast<int64_t>(std::floor(wheel_angle[s] / (2 * kPi) * spec_.encoder_ticks_per_rev));
+    ticks[s] =
+        static_cast<int64_t>(std::floor(wheel_angle[s] / (2 * kPi) * spec_.encoder_ticks_per_rev));
   if (!have_ticks_) {
     last_ticks_[0] = ticks[0], last_ticks_[1] = ticks[1];
     have_ticks_ = true;

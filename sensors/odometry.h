@@ -16,8 +16,8 @@ class PointAndShootEstimator : public sim::OnboardEstimator {
  public:
   /// `seed` keys the gyro noise and the error signs; `dt` is the physics step, s. Throws
   /// std::invalid_argument when the gyro rate does not divide the physics rate.
-  PointAndShootEstimator(const scenarios::PoseEstimateSpec& spec, double wheel_radius_m,
-                         double dt, uint64_t seed);
+  PointAndShootEstimator(const scenarios::PoseEstimateSpec& spec, double wheel_radius_m, double dt,
+                         uint64_t seed);
   void Reset(double true_yaw_rad) override;
   void Update(int64_t step, double true_yaw_rate, const double wheel_angle[2]) override;
   double x() const override { return x_; }

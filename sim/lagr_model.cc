@@ -105,8 +105,8 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
   }
   for (int s = 0; s < 2; ++s) {
     const double side = s == 0 ? 1 : -1;
-    o << "      <body name=\"" << names::kAxle[s] << "\" pos=\"0 " << side * half_track << " "
-      << r << "\">\n";
+    o << "      <body name=\"" << names::kAxle[s] << "\" pos=\"0 " << side * half_track << " " << r
+      << "\">\n";
     o << "        <joint name=\"" << names::kSuspension[s]
       << "\" type=\"slide\" axis=\"0 0 1\" stiffness=\"" << v.suspension_stiffness_n_per_m
       << "\" springref=\"" << -sag << "\" damping=\"" << v.suspension_damping_ns_per_m
@@ -142,8 +142,8 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
     for (int c = 0; c < 3; ++c) {
       const double fric = sc.classes.Ground(static_cast<scenarios::TerrainClass>(c)).friction;
       o << "    <pair geom1=\"" << names::kWheel[s] << "\" geom2=\"" << names::WheelProxyName(s, c)
-        << "\" condim=\"3\" friction=\"" << fric << " " << fric << " 0.005 0.0001 0.0001\" solref=\""
-        << tc << " " << v.tyre_damping_ratio * 2 << "\"/>\n";
+        << "\" condim=\"3\" friction=\"" << fric << " " << fric
+        << " 0.005 0.0001 0.0001\" solref=\"" << tc << " " << v.tyre_damping_ratio * 2 << "\"/>\n";
     }
     o << "    <pair geom1=\"" << names::kCaster[s] << "\" geom2=\"" << names::kCasterProxy[s]
       << "\" condim=\"1\" solref=\"" << tc_caster << " 1\"/>\n";
@@ -152,8 +152,7 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
   o << "  <actuator>\n";
   for (int s = 0; s < 2; ++s)
     o << "    <motor name=\"" << names::kDrive[s] << "\" joint=\"" << names::kWheel[s]
-      << "\" gear=\"1\" ctrlrange=\"" << -v.brake_torque_nm << " " << v.brake_torque_nm
-      << "\"/>\n";
+      << "\" gear=\"1\" ctrlrange=\"" << -v.brake_torque_nm << " " << v.brake_torque_nm << "\"/>\n";
   o << "  </actuator>\n";
   o << "</mujoco>\n";
   return o.str();

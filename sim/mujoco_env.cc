@@ -55,13 +55,18 @@ void MujocoEnv::Guarded(const char* what, F&& f) {
 }
 
 void MujocoEnv::CheckWarnings(const char* what) {
-  static const char* kNames[mjNWARNING] = {"inertia",  "contact buffer full", "constraint buffer full",
-                                           "variable buffer full", "bad qpos", "bad qvel",
-                                           "bad qacc", "bad ctrl"};
+  static const char* kNames[mjNWARNING] = {"inertia",
+                                           "contact buffer full",
+                                           "constraint buffer full",
+                                           "variable buffer full",
+                                           "bad qpos",
+                                           "bad qvel",
+                                           "bad qacc",
+                                           "bad ctrl"};
   for (int i = 0; i < mjNWARNING; ++i) {
     if (d_->warning[i].number > 0) {
-      throw MujocoError(std::string("MuJoCo warning in ") + what + ": " + kNames[i] +
-                        " (at time " + std::to_string(d_->time) + " s, info " +
+      throw MujocoError(std::string("MuJoCo warning in ") + what + ": " + kNames[i] + " (at time " +
+                        std::to_string(d_->time) + " s, info " +
                         std::to_string(d_->warning[i].lastinfo) + ")");
     }
   }

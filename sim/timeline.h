@@ -25,26 +25,26 @@ struct GroundContact {
 struct StateSample {
   double t = 0;
   double x = 0, y = 0, z = 0, roll = 0, pitch = 0, yaw = 0;
-  float v_forward = 0;        ///< velocity of V's origin along V's x, m/s
-  float v_lateral = 0;        ///< along V's y, m/s
-  float yaw_rate = 0;         ///< about W's z, rad/s
-  float gyro_z = 0;           ///< true body angular rate about V's z, rad/s
-  float acc_v[3] = {0, 0, 0}; ///< chassis acceleration at V's origin in V (kinematic), m/s^2
+  float v_forward = 0;         ///< velocity of V's origin along V's x, m/s
+  float v_lateral = 0;         ///< along V's y, m/s
+  float yaw_rate = 0;          ///< about W's z, rad/s
+  float gyro_z = 0;            ///< true body angular rate about V's z, rad/s
+  float acc_v[3] = {0, 0, 0};  ///< chassis acceleration at V's origin in V (kinematic), m/s^2
   float acc_axle[2][3] = {{0, 0, 0}, {0, 0, 0}};  ///< axle accelerations in V, m/s^2
   float omega_v[3] = {0, 0, 0};                   ///< chassis angular velocity in V, rad/s
-  float alpha_v[3] = {0, 0, 0};  ///< chassis angular acceleration in V (over the step), rad/s^2
-  double wheel_angle[2] = {0, 0};                 ///< rad
-  float wheel_omega[2] = {0, 0};                  ///< rad/s
-  float suspension[2] = {0, 0};                   ///< slide position, m (+ = axle up)
-  float torque[2] = {0, 0};                       ///< applied wheel torque, N m
+  float alpha_v[3] = {0, 0, 0};    ///< chassis angular acceleration in V (over the step), rad/s^2
+  double wheel_angle[2] = {0, 0};  ///< rad
+  float wheel_omega[2] = {0, 0};   ///< rad/s
+  float suspension[2] = {0, 0};    ///< slide position, m (+ = axle up)
+  float torque[2] = {0, 0};        ///< applied wheel torque, N m
   GroundContact contact[4];
-  float bumper_force_n = 0;   ///< push-back on the bumper along -x of V, N
+  float bumper_force_n = 0;        ///< push-back on the bumper along -x of V, N
   float veg_force[3] = {0, 0, 0};  ///< vegetation force on the vehicle in V, N
   uint8_t veg_class = kNoClass;    ///< above-ground class in contact, if any
   uint16_t stems_bent = 0, stems_scraping = 0, stems_entangled = 0;
   Phase phase = Phase::kIdle;
-  float v_cmd = 0;            ///< commanded forward speed, m/s
-  int8_t waypoint = -1;       ///< index of the waypoint being driven to or stopped at
+  float v_cmd = 0;       ///< commanded forward speed, m/s
+  int8_t waypoint = -1;  ///< index of the waypoint being driven to or stopped at
   double est_x = 0, est_y = 0, est_yaw = 0;  ///< the robot's own estimate
   float est_speed = 0;                       ///< the robot's own speed output, m/s
 };
@@ -57,7 +57,7 @@ struct Event {
                        ///< bumper_hit, stall, final_distance, timeout, end
   std::string detail;  ///< e.g. the class or the mount site
   double x = 0, y = 0, z = 0;
-  double value = 0;    ///< e.g. a force in N
+  double value = 0;  ///< e.g. a force in N
 };
 
 /// A stop at a waypoint: from coming to rest to starting to move again (robot's own speed).
@@ -82,7 +82,7 @@ struct Timeline {
   std::vector<Event> events;
   std::vector<StopInterval> stops;
   std::vector<MovingInterval> moves;
-  std::string end_reason;  ///< bumper, stall, distance or timeout
+  std::string end_reason;       ///< bumper, stall, distance or timeout
   double t_first_contact = -1;  ///< first contact with the above-ground class, s (-1 if none)
   double t_rest = 0;            ///< the robot at rest after the final drive, s
   double final_drive_m = 0;     ///< true distance driven after the final waypoint, m

@@ -457,10 +457,10 @@ Timeline RunTrial(const scenarios::Scenario& sc, const scenes::Scene& scene, Onb
   for (int64_t step = 0;; ++step) {
     const double t = step * dt;
     if (step > max_steps)
-      throw std::runtime_error("trial exceeded trial.max_duration_s = " +
-                               core::FormatNumber(tr.max_duration_s) + " s (phase " +
-                               PhaseName(ctl.phase()) + ", driven " +
-                               core::FormatNumber(core::RoundTo(travelled, 2)) + " m)");
+      throw std::runtime_error(
+          "trial exceeded trial.max_duration_s = " + core::FormatNumber(tr.max_duration_s) +
+          " s (phase " + PhaseName(ctl.phase()) + ", driven " +
+          core::FormatNumber(core::RoundTo(travelled, 2)) + " m)");
     if (progress && step % 2000 == 0) progress(t, t_expected);
 
     plant.PlaceProxies();

@@ -56,7 +56,8 @@ ControllerCommand TrialController::Command(const ControllerInput& in, Timeline* 
         v_cmd_ = 0;
         AddEvent(tl, in.t, "start", "", in.true_pos, 0);
         StartMove(in.t, nwp > 0 ? 0 : -1, tl);
-        if (nwp == 0) final_start_x_ = in.true_pos[0], final_est_start_ = in.est_x, final_started_ = true;
+        if (nwp == 0)
+          final_start_x_ = in.true_pos[0], final_est_start_ = in.est_x, final_started_ = true;
       }
       break;
     case Phase::kMoving:

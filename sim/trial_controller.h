@@ -27,11 +27,11 @@ namespace lagr::sim {
 
 /// What the controller sees at one step.
 struct ControllerInput {
-  double t = 0;                        ///< trial time, s
+  double t = 0;                              ///< trial time, s
   double est_x = 0, est_y = 0, est_yaw = 0;  ///< the robot's own pose estimate (path frame)
-  double est_speed = 0;                ///< the robot's own speed output, m/s
-  double true_v_forward = 0;           ///< true forward speed of V, m/s (rest detection)
-  std::array<double, 3> true_pos{0, 0, 0};  ///< true position of V in W (events), m
+  double est_speed = 0;                      ///< the robot's own speed output, m/s
+  double true_v_forward = 0;                 ///< true forward speed of V, m/s (rest detection)
+  std::array<double, 3> true_pos{0, 0, 0};   ///< true position of V in W (events), m
 };
 
 /// What the controller commands for one step.
@@ -56,8 +56,8 @@ class TrialController {
   /// Step 3: after the estimator update, with its speed output and the true forward speed.
   /// Once done and at rest: the "end" event, tl->t_rest and tl->final_drive_m. True when the
   /// trial is over (end_idle_s after that).
-  bool Finished(double t, double est_speed, double true_v_forward,
-                const std::array<double, 3>& pos, Timeline* tl);
+  bool Finished(double t, double est_speed, double true_v_forward, const std::array<double, 3>& pos,
+                Timeline* tl);
 
   Phase phase() const { return phase_; }
   /// Index of the waypoint being driven to or stopped at (== number of waypoints after them).
@@ -73,7 +73,7 @@ class TrialController {
   void StartMove(double t, int to, Timeline* tl);
   void EndMove(double t, Timeline* tl);
   void AddEvent(Timeline* tl, double t, const char* kind, const std::string& detail,
-             const std::array<double, 3>& pos, double value);
+                const std::array<double, 3>& pos, double value);
 
   scenarios::TrialSpec tr_;
   std::vector<double> wps_;

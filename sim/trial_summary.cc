@@ -10,7 +10,8 @@ TrialSummary Summarize(const Timeline& tl, const scenes::Scene& scene,
                        const std::vector<LabelInterval>& labels) {
   TrialSummary s;
   auto at = [&](double t) -> const StateSample& {
-    return tl.samples[std::min(tl.samples.size() - 1, static_cast<size_t>(std::llround(t / tl.dt)))];
+    return tl
+        .samples[std::min(tl.samples.size() - 1, static_cast<size_t>(std::llround(t / tl.dt)))];
   };
   s.stops = static_cast<int>(tl.stops.size());
   s.spacing_min_m = 1e9, s.spacing_max_m = -1e9, s.stop_duration_min_s = 1e9;
@@ -19,11 +20,13 @@ TrialSummary Summarize(const Timeline& tl, const scenes::Scene& scene,
     const auto& a = at(st.t_start);
     s.stop_duration_min_s = std::min(s.stop_duration_min_s, st.t_end - st.t_start);
     if (st.waypoint < static_cast<int>(scene.path.waypoints_x.size()))
-      s.stop_error_max_m = std::max(s.stop_error_max_m, std::abs(a.x - scene.path.waypoints_x[st.waypoint]));
+      s.stop_error_max_m =
+          std::max(s.stop_error_max_m, std::abs(a.x - scene.path.waypoints_x[st.waypoint]));
     if (i > 0) {
       const auto& b = at(tl.stops[i - 1].t_start);
       const double d = std::hypot(a.x - b.x, a.y - b.y);
-      s.spacing_min_m = std::min(s.spacing_min_m, d), s.spacing_max_m = std::max(s.spacing_max_m, d);
+      s.spacing_min_m = std::min(s.spacing_min_m, d),
+      s.spacing_max_m = std::max(s.spacing_max_m, d);
     }
   }
   if (tl.stops.size() < 2) s.spacing_min_m = s.spacing_max_m = 0;
@@ -46,7 +49,8 @@ TrialSummary Summarize(const Timeline& tl, const scenes::Scene& scene,
     }
   }
   if (s.cv_time_s == 0) s.cv_speed_min = s.cv_speed_max = 0;
-  if (s.cv_window_speed_min > s.cv_window_speed_max) s.cv_window_speed_min = s.cv_window_speed_max = 0;
+  if (s.cv_window_speed_min > s.cv_window_speed_max)
+    s.cv_window_speed_min = s.cv_window_speed_max = 0;
   s.end_reason = tl.end_reason;
   s.final_drive_m = tl.final_drive_m;
   if (tl.t_first_contact >= 0) {
@@ -54,7 +58,8 @@ TrialSummary Summarize(const Timeline& tl, const scenes::Scene& scene,
     const auto& b = at(tl.t_rest);
     s.contact_to_rest_m = std::hypot(b.x - a.x, b.y - a.y);
   }
-  for (const auto& x : tl.samples) s.peak_bumper_n = std::max<double>(s.peak_bumper_n, x.bumper_force_n);
+  for (const auto& x : tl.samples)
+    s.peak_bumper_n = std::max<double>(s.peak_bumper_n, x.bumper_force_n);
   if (!tl.samples.empty()) {
     s.duration_s = tl.samples.back().t + tl.dt;
     const auto& e = tl.samples.back();
@@ -65,7 +70,8 @@ TrialSummary Summarize(const Timeline& tl, const scenes::Scene& scene,
 }
 
 std::string TrialSummary::Header() {
-  return "| trial | stops | stop spacing (m) | stop error max (m) | min stop (s) | cv speed (m/s) | "
+  return "| trial | stops | stop spacing (m) | stop error max (m) | min stop (s) | cv speed (m/s) "
+         "| "
          "cv speed, 0.2 s windows (m/s) | "
          "end | final drive (m) | contact to rest (m) | peak bumper (N) | pose error (m) | "
          "duration (s) | labelled classes |\n"
@@ -77,12 +83,13 @@ std::string TrialSummary::Row(const std::string& name) const {
   for (const auto& c : label_classes) cls += (cls.empty() ? "" : ", ") + c;
   char buf[512];
   std::snprintf(buf, sizeof(buf),
-                "| %s | %d | %.3f-%.3f | %.3f | %.2f | %.3f-%.3f | %.3f-%.3f | %s | %.2f | %.2f | %.0f | %.3f | "
+                "| %s | %d | %.3f-%.3f | %.3f | %.2f | %.3f-%.3f | %.3f-%.3f | %s | %.2f | %.2f | "
+                "%.0f | %.3f | "
                 "%.1f | %s |\n",
                 name.c_str(), stops, spacing_min_m, spacing_max_m, stop_error_max_m,
                 stop_duration_min_s, cv_speed_min, cv_speed_max, cv_window_speed_min,
-                cv_window_speed_max, end_reason.c_str(), final_drive_m,
-                contact_to_rest_m, peak_bumper_n, final_pose_error_m, duration_s, cls.c_str());
+                cv_window_speed_max, end_reason.c_str(), final_drive_m, contact_to_rest_m,
+                peak_bumper_n, final_pose_error_m, duration_s, cls.c_str());
   return buf;
 }
 

@@ -79,8 +79,9 @@ struct SpecFields {
       v.Require(regress::KnownMetric(metrics[i]), key.c_str(),
                 regress::UnknownMetricMessage(metrics[i]));
       // A point is one trial: experiment results (regress/experiment_metrics.h) are not its.
-      v.Require(!regress::KnownMetric(metrics[i]) || regress::LogMetric(metrics[i]), key.c_str(),
-                "'" + metrics[i] + "' is an experiment result, not measured on a sweep point's trial");
+      v.Require(
+          !regress::KnownMetric(metrics[i]) || regress::LogMetric(metrics[i]), key.c_str(),
+          "'" + metrics[i] + "' is an experiment result, not measured on a sweep point's trial");
       for (size_t j = 0; j < i; ++j)
         if (metrics[j] == metrics[i]) {
           v.Require(false, key.c_str(), "lists metric '" + metrics[i] + "' twice");

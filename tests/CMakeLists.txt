@@ -49,3 +49,7 @@ foreach(dir core scenarios scenes sim sensors triallog importers pipeline regres
   endif()
 endforeach()
 add_subdirectory(fuzz)
+
+# Every C++ file follows the repository's .clang-format.
+add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_check PROPERTIES LABELS "boundary" TIMEOUT 300)

@@ -17,16 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "core/rng.h"
 #include "perception/classifier.h"
 #include "perception/metrics.h"
-#include "core/rng.h"
 
 namespace {
 
+using lagr::core::Rng;
 using lagr::perception::DagClassifier;
 using lagr::perception::LabelledPoints;
 using lagr::perception::TrainOptions;
-using lagr::core::Rng;
 using lagr::triallog::TerrainClass;
 
 constexpr int kDim = 18;

@@ -209,8 +209,8 @@ MujocoComparison CompareMujoco(const scenes::Scene& scene, const scenes::Mesh& m
   return m;
 }
 
-void PrintComparison(const Rate& embree_lidar, const Rate& embree_random,
-                     const MujocoComparison& m, size_t triangles) {
+void PrintComparison(const Rate& embree_lidar, const Rate& embree_random, const MujocoComparison& m,
+                     size_t triangles) {
   std::printf(
       "bench lidar: machine load average %.1f on %u cores; rates per wall-clock second, and in "
       "[] per CPU-second of each thread (the same threads on idle cores)\n",

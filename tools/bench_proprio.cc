@@ -27,12 +27,14 @@ Result Run(const std::string& file, double path_m, int threads) {
   auto sc = lagr::scenarios::LoadScenario(file, &suite);
   sc.locale.path_length_m = path_m;
   const auto scene = lagr::scenes::BuildScene(sc);
-  lagr::sensors::PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m, sc.physics.timestep_s, sc.seed);
+  lagr::sensors::PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m,
+                                            sc.physics.timestep_s, sc.seed);
   const auto tl = lagr::sim::RunTrial(sc, scene, est);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const double before = ru.ru_maxrss / 1024.0;
-  const auto dir = std::filesystem::temp_directory_path() / ("lagr_bench_proprio_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("lagr_bench_proprio_" + std::to_string(::getpid()));
   const auto t0 = std::chrono::steady_clock::now();
   lagr::sensors::SynthesizeProprio(sc, suite, tl, lagr::pipeline::WavSinks(dir.string()), threads);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -54,7 +56,8 @@ Result InChild(const std::string& file, double path_m, int threads) {
   }
   close(fd[1]);
   Result r{};
-  if (read(fd[0], &r, sizeof(r)) != static_cast<ssize_t>(sizeof(r))) std::fprintf(stderr, "child failed\n");
+  if (read(fd[0], &r, sizeof(r)) != static_cast<ssize_t>(sizeof(r)))
+    std::fprintf(stderr, "child failed\n");
   close(fd[0]);
   waitpid(pid, nullptr, 0);
   return r;
@@ -63,15 +66,18 @@ Result InChild(const std::string& file, double path_m, int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string file = argc > 1 ? argv[1] : std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/bramble1-1.yaml";
+  const std::string file =
+      argc > 1 ? argv[1] : std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/bramble1-1.yaml";
   const Result a = InChild(file, 20, 2);
   const Result b = InChild(file, 14, 2);
-  std::printf("bench proprio: 19 signals of a 20 m trial (%.1f s) synthesised in %.2f s on 2 threads "
-              "=> real-time factor %.1fx (target >= 20x)\n",
-              a.trial_s, a.synth_s, a.trial_s / a.synth_s);
-  std::printf("bench proprio: peak RSS during synthesis grew by %.0f MB for the 20 m trial and %.0f MB "
-              "for the 14 m trial (%.1f s): ratio %.2f (streaming: ~1, output goes straight to disk)\n",
-              a.rss_after_mb - a.rss_before_mb, b.rss_after_mb - b.rss_before_mb, b.trial_s,
-              (a.rss_after_mb - a.rss_before_mb) / std::max(1.0, b.rss_after_mb - b.rss_before_mb));
+  std::printf(
+      "bench proprio: 19 signals of a 20 m trial (%.1f s) synthesised in %.2f s on 2 threads "
+      "=> real-time factor %.1fx (target >= 20x)\n",
+      a.trial_s, a.synth_s, a.trial_s / a.synth_s);
+  std::printf(
+      "bench proprio: peak RSS during synthesis grew by %.0f MB for the 20 m trial and %.0f MB "
+      "for the 14 m trial (%.1f s): ratio %.2f (streaming: ~1, output goes straight to disk)\n",
+      a.rss_after_mb - a.rss_before_mb, b.rss_after_mb - b.rss_before_mb, b.trial_s,
+      (a.rss_after_mb - a.rss_before_mb) / std::max(1.0, b.rss_after_mb - b.rss_before_mb));
   return 0;
 }

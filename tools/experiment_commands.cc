@@ -16,11 +16,11 @@
 #include "perception/vae_plugin.h"
 #include "perception/vision_experiment.h"
 #include "pipeline/locale_cache.h"
+#include "regress/registration_quality.h"
 #include "report/experiment_report.h"
 #include "report/registration_figures.h"
 #include "report/terrain_map_io.h"
 #include "report/vision_report.h"
-#include "regress/registration_quality.h"
 
 namespace lagr::tools {
 
@@ -248,13 +248,13 @@ int TerrainMapQualityCommand(const RegistrationArgs& a) {
     throw std::runtime_error("terrain-map-quality: give the map's TrialLog folder");
   const auto l = perception::LoadVisionLocale(LogName(a.logs[0]), "", a.logs[0], s.vision,
                                               s.window_s, s.overlap, nullptr, a.threads);
-  std::printf("## Against the true classes of the log's lidar points\n\n%s\n"
-              "## Against the scene's class map (the map carried into the locale frame by the "
-              "true start pose)\n\n%s",
-              regress::TerrainMapQualityMarkdown(regress::MeasureTerrainMap(l, a.out)).c_str(),
-              regress::TerrainMapQualityMarkdown(
-                  regress::MeasureTerrainMapAgainstScene(a.logs[0], a.out))
-                  .c_str());
+  std::printf(
+      "## Against the true classes of the log's lidar points\n\n%s\n"
+      "## Against the scene's class map (the map carried into the locale frame by the "
+      "true start pose)\n\n%s",
+      regress::TerrainMapQualityMarkdown(regress::MeasureTerrainMap(l, a.out)).c_str(),
+      regress::TerrainMapQualityMarkdown(regress::MeasureTerrainMapAgainstScene(a.logs[0], a.out))
+          .c_str());
   return 0;
 }
 

@@ -7,6 +7,7 @@ PKGS=(
   libmujoco-dev libembree-dev libosmesa6-dev libopencv-dev libsvm-dev libyaml-cpp-dev
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libtorch-dev libopenblas0-pthread
   libsndfile1-dev libcli11-dev
+  clang-format  # tests/format_check.sh holds every C++ file to .clang-format
   chromium  # the HTML report's test renders the page headless (tests/report/report_cli.sh)
   libqhull-dev  # mujoco's CMake config names /usr/include/libqhull_r
   slurm-wlm munge  # the sweep tests start a one-node Slurm on loopback (docs/sweeps.md)

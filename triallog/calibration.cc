@@ -136,8 +136,8 @@ std::vector<CameraCalibration> ReadCalibration(const YAML::Node& cal) {
     double worst = 0;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
-        const double dot = R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] +
-                           R[3 * i + 2] * R[3 * j + 2];
+        const double dot =
+            R[3 * i] * R[3 * j] + R[3 * i + 1] * R[3 * j + 1] + R[3 * i + 2] * R[3 * j + 2];
         worst = std::max(worst, std::abs(dot - (i == j ? 1.0 : 0.0)));
       }
     const double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
@@ -174,8 +174,8 @@ const CameraCalibration& FindCamera(const std::vector<CameraCalibration>& cams,
     if (c.name == name) return c;
   std::string known;
   for (const auto& c : cams) known += (known.empty() ? "" : ", ") + c.name;
-  throw std::runtime_error("calibration: no camera '" + name + "' (cameras: " +
-                           (known.empty() ? "none" : known) + ")");
+  throw std::runtime_error("calibration: no camera '" + name +
+                           "' (cameras: " + (known.empty() ? "none" : known) + ")");
 }
 
 std::vector<cv::Point2d> ProjectPoints(const CameraCalibration& cam,

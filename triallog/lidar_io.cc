@@ -248,8 +248,7 @@ void ReadLidarTruthPly(const std::string& path, std::vector<LidarPoint>* points)
            "vertex " + std::to_string(i) + ": part " + std::to_string(p.part) + " is not 0-5");
     p.object = Get<uint32_t>(L, i, "object");
     p.true_range = Get<float>(L, i, "true_range");
-    p.true_w = {Get<float>(L, i, "true_x"), Get<float>(L, i, "true_y"),
-                Get<float>(L, i, "true_z")};
+    p.true_w = {Get<float>(L, i, "true_x"), Get<float>(L, i, "true_y"), Get<float>(L, i, "true_z")};
     for (auto [name, v] : {std::pair<const char*, double>{"true_range", p.true_range},
                            {"true_x", p.true_w[0]},
                            {"true_y", p.true_w[1]},

@@ -133,7 +133,8 @@ std::unique_ptr<WavReader> OpenSignal(const std::string& path, const SensorInfo&
       return std::string(b);
     }() + ")");
   if (!h.is_float32) fail("samples must be 32-bit float (SF_FORMAT_FLOAT)");
-  if (h.channels != 1) fail("expected a mono file, got " + std::to_string(h.channels) + " channels");
+  if (h.channels != 1)
+    fail("expected a mono file, got " + std::to_string(h.channels) + " channels");
   if (h.rate_hz != WavHeaderRate(s.rate_hz))
     fail("sample rate " + std::to_string(h.rate_hz) + " Hz differs from sensors '" + s.name +
          "' rate_hz " + FormatNumber(s.rate_hz) + " (" + where() + ")");
@@ -215,7 +216,8 @@ ProprioLog ReadProprio(const std::string& dir) {
                        "' does not exist)");
       continue;
     }
-    OpenSignal(path, s, [&] { return where; }, errors);
+    OpenSignal(
+        path, s, [&] { return where; }, errors);
   }
 
   // Boards: proprio/clocks.yaml must describe every sensor's board consistently.
@@ -278,8 +280,8 @@ Signal LoadSignal(const ProprioLog& log, const std::string& name) {
   size_t index = 0;
   for (; index < log.sensors.size() && &log.sensors[index] != &s; ++index) {
   }
-  std::unique_ptr<WavReader> f =
-      OpenSignal(path, s, [&] { return SensorWhere(log.dir, index); }, errors);
+  std::unique_ptr<WavReader> f = OpenSignal(
+      path, s, [&] { return SensorWhere(log.dir, index); }, errors);
   if (!f) throw TrialLogError(Join(errors));
   Signal sig;
   sig.name = s.name;

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "triallog/trial_log.h"
 #include "core/config_io.h"
+#include "triallog/trial_log.h"
 
 namespace lagr::triallog {
 

@@ -30,13 +30,20 @@ bool IsHardAboveGround(TerrainClass c) {
 
 std::array<uint8_t, 3> ClassColorBgr(TerrainClass c) {
   switch (c) {
-    case TerrainClass::kGrass: return {40, 170, 60};
-    case TerrainClass::kGrassLeaves: return {30, 120, 170};
-    case TerrainClass::kPavement: return {150, 150, 150};
-    case TerrainClass::kVegSoft: return {140, 230, 140};
-    case TerrainClass::kBramble: return {110, 40, 150};
-    case TerrainClass::kBush: return {20, 90, 20};
-    case TerrainClass::kTreeBig: return {20, 50, 90};
+    case TerrainClass::kGrass:
+      return {40, 170, 60};
+    case TerrainClass::kGrassLeaves:
+      return {30, 120, 170};
+    case TerrainClass::kPavement:
+      return {150, 150, 150};
+    case TerrainClass::kVegSoft:
+      return {140, 230, 140};
+    case TerrainClass::kBramble:
+      return {110, 40, 150};
+    case TerrainClass::kBush:
+      return {20, 90, 20};
+    case TerrainClass::kTreeBig:
+      return {20, 50, 90};
   }
   return kNoClassBgr;
 }

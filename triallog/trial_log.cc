@@ -45,7 +45,8 @@ void ReadCsv(const std::string& path, const std::string& header, F&& row) {
     while (std::getline(ss, cell, ',')) f.push_back(cell);
     if (!line.empty() && line.back() == ',') f.push_back("");
     if (f.size() != ncol)
-      Fail(path, n, "expected " + std::to_string(ncol) + " fields, got " + std::to_string(f.size()));
+      Fail(path, n,
+           "expected " + std::to_string(ncol) + " fields, got " + std::to_string(f.size()));
     row(f, n);
   }
 }
@@ -65,7 +66,9 @@ T Get(const YAML::Node& n, const char* key, const std::string& file) {
 std::string KnownVersions() {
   std::string s;
   for (int v = kTrialLogOldestVersion; v <= kTrialLogVersion; ++v)
-    s += (v == kTrialLogOldestVersion ? "" : v == kTrialLogVersion ? " and " : ", ") +
+    s += (v == kTrialLogOldestVersion ? ""
+          : v == kTrialLogVersion     ? " and "
+                                      : ", ") +
          std::to_string(v);
   return s;
 }
@@ -162,7 +165,8 @@ TrialLog ReadTrialLog(const std::string& dir) {
   }
   if (!root.IsMap()) Fail(ty, 1, "expected a mapping");
   if (Get<std::string>(root, "format", ty) != kTrialLogFormat)
-    Fail(ty, root["format"].Mark().line + 1, std::string("format must be '") + kTrialLogFormat + "'");
+    Fail(ty, root["format"].Mark().line + 1,
+         std::string("format must be '") + kTrialLogFormat + "'");
   log.version = Get<int>(root, "version", ty);
   if (log.version < kTrialLogOldestVersion || log.version > kTrialLogVersion)
     Fail(ty, root["version"].Mark().line + 1,
@@ -192,18 +196,19 @@ TrialLog ReadTrialLog(const std::string& dir) {
     if (end["t_rest"]) log.t_rest_s = Get<double>(end, "t_rest", ty);
   }
   for (const auto& s : root["stops"]) {
-    Stop st{Get<int>(s, "index", ty), Get<int>(s, "waypoint", ty), Get<double>(s, "t_start", ty),
-            Get<double>(s, "t_end", ty), Get<double>(s, "x", ty), Get<double>(s, "y", ty),
+    Stop st{Get<int>(s, "index", ty),    Get<int>(s, "waypoint", ty), Get<double>(s, "t_start", ty),
+            Get<double>(s, "t_end", ty), Get<double>(s, "x", ty),     Get<double>(s, "y", ty),
             Get<double>(s, "yaw", ty)};
     if (!(st.t_start <= st.t_end)) Fail(ty, s.Mark().line + 1, "stop with t_start > t_end");
     log.stops.push_back(st);
   }
   for (const auto& m : root["moving_intervals"]) {
-    MovingInterval mv{Get<int>(m, "index", ty), Get<int>(m, "to_waypoint", ty),
-                      Get<double>(m, "t_start", ty), Get<double>(m, "t_end", ty),
+    MovingInterval mv{Get<int>(m, "index", ty),         Get<int>(m, "to_waypoint", ty),
+                      Get<double>(m, "t_start", ty),    Get<double>(m, "t_end", ty),
                       Get<double>(m, "t_cv_start", ty), Get<double>(m, "t_cv_end", ty)};
     if (!(mv.t_start <= mv.t_cv_start && mv.t_cv_start <= mv.t_cv_end && mv.t_cv_end <= mv.t_end))
-      Fail(ty, m.Mark().line + 1, "moving interval times must satisfy t_start <= t_cv_start <= t_cv_end <= t_end");
+      Fail(ty, m.Mark().line + 1,
+           "moving interval times must satisfy t_start <= t_cv_start <= t_cv_end <= t_end");
     log.moves.push_back(mv);
   }
   ReadExtero(root["extero"], ty, &log);
@@ -226,8 +231,9 @@ TrialLog ReadTrialLog(const std::string& dir) {
       Fail(lp, n, "unknown class '" + f[2] + "' (expected one of: " + Vocabulary(log) + ")");
     if (!(t0 < t1)) Fail(lp, n, "t_start must be < t_end");
     if (t0 < log.pose.front().t - 1e-9 || t1 > log.duration_s + 1e-9)
-      Fail(lp, n, "interval [" + f[0] + ", " + f[1] + "] lies outside the recording [" +
-                      std::to_string(log.pose.front().t) + ", " + std::to_string(log.duration_s) + "]");
+      Fail(lp, n,
+           "interval [" + f[0] + ", " + f[1] + "] lies outside the recording [" +
+               std::to_string(log.pose.front().t) + ", " + std::to_string(log.duration_s) + "]");
     log.labels.push_back({t0, t1, *cls});
   });
   return log;

@@ -18,9 +18,11 @@ WavWriter::WavWriter(const std::string& path, int rate_hz, WavSamples samples, b
   SF_INFO info{};
   info.samplerate = rate_hz;
   info.channels = 1;
-  info.format = SF_FORMAT_WAV | (samples == WavSamples::kFloat32 ? SF_FORMAT_FLOAT : SF_FORMAT_PCM_16);
+  info.format =
+      SF_FORMAT_WAV | (samples == WavSamples::kFloat32 ? SF_FORMAT_FLOAT : SF_FORMAT_PCM_16);
   f_->sf = sf_open(path.c_str(), SFM_WRITE, &info);
-  if (!f_->sf) throw std::runtime_error(path + ": error: cannot write WAV: " + sf_strerror(nullptr));
+  if (!f_->sf)
+    throw std::runtime_error(path + ": error: cannot write WAV: " + sf_strerror(nullptr));
   // No PEAK chunk: it carries a time stamp, and the files must be byte-reproducible.
   sf_command(f_->sf, SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);
   if (clip) sf_command(f_->sf, SFC_SET_CLIPPING, nullptr, SF_TRUE);
@@ -52,8 +54,7 @@ struct WavReader::File {
 WavReader::WavReader(const std::string& path) : path_(path), f_(std::make_unique<File>()) {
   SF_INFO info{};
   f_->sf = sf_open(path.c_str(), SFM_READ, &info);
-  if (!f_->sf)
-    throw std::runtime_error(path + ": error: cannot read WAV: " + sf_strerror(nullptr));
+  if (!f_->sf) throw std::runtime_error(path + ": error: cannot read WAV: " + sf_strerror(nullptr));
   const int major = info.format & SF_FORMAT_TYPEMASK, sub = info.format & SF_FORMAT_SUBMASK;
   header_.is_wav = major == SF_FORMAT_WAV || major == SF_FORMAT_WAVEX;
   header_.major_format = static_cast<unsigned>(major);

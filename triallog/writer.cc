@@ -108,8 +108,8 @@ void HeaderYaml(const TrialLog& l, int version, std::ostringstream& o) {
   for (const MovingInterval& m : l.moves)
     o << "  - {index: " << m.index << ", to_waypoint: " << m.to_waypoint
       << ", t_start: " << core::Fixed(m.t_start, 3) << ", t_end: " << core::Fixed(m.t_end, 3)
-      << ", t_cv_start: " << core::Fixed(m.t_cv_start, 3) << ", t_cv_end: " << core::Fixed(m.t_cv_end, 3)
-      << "}\n";
+      << ", t_cv_start: " << core::Fixed(m.t_cv_start, 3)
+      << ", t_cv_end: " << core::Fixed(m.t_cv_end, 3) << "}\n";
   if (l.classes.empty()) return;
   o << "classes:  # the class vocabulary of labels/intervals.csv (class value = position)\n";
   for (const std::string& c : l.classes) o << "  - \"" << c << "\"\n";
@@ -140,8 +140,9 @@ void ExteroYaml(const std::vector<ExteroStop>& extero, std::ostringstream& o) {
     o << "  - {stop: " << e.stop << ", t_image: " << core::Fixed(e.t_image, 3);
     if (!e.lidar.empty())
       o << ", t_lidar_start: " << core::Fixed(e.t_lidar_start, 3)
-        << ", t_lidar_end: " << core::Fixed(e.t_lidar_end, 3) << ", lidar_points: " << e.lidar_points
-        << ", lidar: " << e.lidar << ", truth_lidar: " << e.lidar_truth;
+        << ", t_lidar_end: " << core::Fixed(e.t_lidar_end, 3)
+        << ", lidar_points: " << e.lidar_points << ", lidar: " << e.lidar
+        << ", truth_lidar: " << e.lidar_truth;
     if (!e.left.empty())
       o << ", left: " << e.left << ", right: " << e.right << ", left_label: " << e.left_label
         << ", right_label: " << e.right_label;
@@ -195,7 +196,8 @@ void WritePng(const fs::path& path, const cv::Mat& img) {
   std::vector<uint8_t> buf;
   if (img.empty() || !cv::imencode(".png", img, buf))
     throw core::IoError(path.string() + ": error: cannot encode the image as PNG");
-  core::WriteFileAtomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+  core::WriteFileAtomic(path,
+                        std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
 }
 
 TrialLogWriter::TrialLogWriter(const fs::path& dir, bool replace) : dir_(dir, replace) {}
@@ -204,7 +206,9 @@ void TrialLogWriter::WriteFile(const std::string& rel, const std::string& bytes)
   core::WriteFileAtomic(Path(rel), bytes);
 }
 
-void TrialLogWriter::WriteTrialYaml(const TrialYaml& y) { WriteFile("trial.yaml", TrialYamlText(y)); }
+void TrialLogWriter::WriteTrialYaml(const TrialYaml& y) {
+  WriteFile("trial.yaml", TrialYamlText(y));
+}
 
 void TrialLogWriter::WritePose(const std::vector<PoseSample>& pose) {
   std::string o = "t,x,y,yaw,speed\n";
@@ -265,7 +269,9 @@ std::unique_ptr<WavWriter> TrialLogWriter::OpenSignal(const std::string& name, i
   return std::make_unique<WavWriter>((dir / (name + ".wav")).string(), rate_hz);
 }
 
-void TrialLogWriter::WriteCloud(const LidarCloud& cloud) { WriteStopCloud(dir_.path().string(), cloud); }
+void TrialLogWriter::WriteCloud(const LidarCloud& cloud) {
+  WriteStopCloud(dir_.path().string(), cloud);
+}
 
 std::array<std::string, 2> TrialLogWriter::WriteStopImages(const std::string& camera, int stop,
                                                            const cv::Mat& image,

@@ -63,9 +63,10 @@ TEST(ConfigEnum, ReadsNamesThroughTheHook) {
 
 TEST(ConfigEnum, NamesTheKindAndTheChoicesOfABadValue) {
   Basket b;
-  EXPECT_EQ(Read("first: plum\n", b),
-            (std::vector<std::string>{
-                "basket.yaml:1:8: error: first: unknown fruit 'plum' (expected one of: apple, pear)"}));
+  EXPECT_EQ(
+      Read("first: plum\n", b),
+      (std::vector<std::string>{
+          "basket.yaml:1:8: error: first: unknown fruit 'plum' (expected one of: apple, pear)"}));
   EXPECT_EQ(b.first, Fruit::kPear);
   EXPECT_EQ(Read("first: [apple]\nmore: [apple, {a: 1}]\n", b),
             (std::vector<std::string>{

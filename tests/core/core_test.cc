@@ -56,7 +56,7 @@ TEST_F(AtomicFileTest, FailedWriteLeavesTheOldFileAndNoTemporary) {
   const fs::path p = dir_ / "a.txt";
   WriteFileAtomic(p, "old");
   // A file-size limit makes the write itself fail part-way (SIGXFSZ ignored: write returns EFBIG).
-  struct rlimit old_lim{};
+  struct rlimit old_lim {};
   ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old_lim), 0);
   auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
   struct rlimit lim = old_lim;

@@ -42,7 +42,8 @@ TEST(DspTest, SincInterpolatorReproducesABandLimitedSignal) {
   for (size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>(std::sin(2 * kPi * f * i / fs));
   SincInterpolator si(0.45);
   for (double pos = 500.3; pos < 3500; pos += 97.77)
-    EXPECT_NEAR(si.At(x.data(), static_cast<long>(x.size()), pos), std::sin(2 * kPi * f * pos / fs), 2e-3);
+    EXPECT_NEAR(si.At(x.data(), static_cast<long>(x.size()), pos), std::sin(2 * kPi * f * pos / fs),
+                2e-3);
 }
 
 TEST(DspTest, SincInterpolatorRejectsAboveItsCutoff) {
@@ -53,9 +54,12 @@ TEST(DspTest, SincInterpolatorRejectsAboveItsCutoff) {
     std::vector<float> x(16000);
     for (size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>(std::sin(2 * kPi * f * i / fs));
     double peak = 0;
-    for (double pos = 4000; pos < 12000; pos += 1) peak = std::max(peak, std::abs(si.At(x.data(), 16000, pos)));
-    if (f < 400) EXPECT_NEAR(peak, 1.0, 0.01);
-    else EXPECT_LT(peak, 1e-3);
+    for (double pos = 4000; pos < 12000; pos += 1)
+      peak = std::max(peak, std::abs(si.At(x.data(), 16000, pos)));
+    if (f < 400)
+      EXPECT_NEAR(peak, 1.0, 0.01);
+    else
+      EXPECT_LT(peak, 1e-3);
   }
 }
 

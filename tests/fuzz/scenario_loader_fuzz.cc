@@ -11,8 +11,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "scenarios/scenario.h"

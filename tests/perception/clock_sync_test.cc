@@ -567,9 +567,8 @@ class ClockSyncLocaleAccuracy : public ::testing::Test {
   if (!dir || !*dir) return false;
   const std::string d = dir;
   ::testing::RegisterTest("ClockSyncLocale", "MeasuredAccuracy", nullptr, nullptr, __FILE__,
-                          __LINE__, [d]() -> ::testing::Test* {
-                            return new ClockSyncLocaleAccuracy(d);
-                          });
+                          __LINE__,
+                          [d]() -> ::testing::Test* { return new ClockSyncLocaleAccuracy(d); });
   return true;
 }();
 

@@ -6,10 +6,12 @@ namespace lagr::perception {
 namespace {
 
 using triallog::TerrainClass;
-constexpr TerrainClass G = TerrainClass::kGrass, L = TerrainClass::kGrassLeaves, B = TerrainClass::kBramble;
+constexpr TerrainClass G = TerrainClass::kGrass, L = TerrainClass::kGrassLeaves,
+                       B = TerrainClass::kBramble;
 
 TEST(ModeFilterTest, IsolatedErrorsAreRelabelledByTheirNeighbours) {
-  EXPECT_EQ(ModeFilter({G, G, L, G, G, G, B, G, G}), (std::vector<TerrainClass>{G, G, G, G, G, G, G, G, G}));
+  EXPECT_EQ(ModeFilter({G, G, L, G, G, G, B, G, G}),
+            (std::vector<TerrainClass>{G, G, G, G, G, G, G, G, G}));
 }
 
 TEST(ModeFilterTest, ABoundaryBetweenRunsStays) {

@@ -9,9 +9,9 @@
 #include <set>
 #include <sstream>
 
+#include "pipeline/simulate.h"
 #include "triallog/proprio_io.h"
 #include "triallog/trial_log.h"
-#include "pipeline/simulate.h"
 
 namespace lagr {
 namespace {
@@ -26,7 +26,8 @@ struct Expect {
 };
 
 fs::path Tmp(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("lagrsim_test_" + std::to_string(::getpid())) / name;
+  const fs::path p =
+      fs::temp_directory_path() / ("lagrsim_test_" + std::to_string(::getpid())) / name;
   fs::remove_all(p);
   return p;
 }
@@ -43,7 +44,8 @@ class LocaleTest : public ::testing::TestWithParam<Expect> {};
 TEST_P(LocaleTest, RunsTheThesisProcedure) {
   const Expect& e = GetParam();
   scenarios::SuiteSpec suite;
-  const auto sc = scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/" + e.id + ".yaml", &suite);
+  const auto sc = scenarios::LoadScenario(
+      std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/" + e.id + ".yaml", &suite);
   const fs::path out = Tmp(e.id);
   const auto r = pipeline::SimulateToLog(sc, &suite, out.string(), false);
   const auto& s = r.summary;
@@ -64,8 +66,8 @@ TEST_P(LocaleTest, RunsTheThesisProcedure) {
   } else if (s.end_reason == "stall" ||
              (std::string(e.id) != "tree2-1" && std::string(e.id) != "bush4-1" &&
               std::string(e.id) != "sea2-11")) {
-    EXPECT_GT(s.final_drive_m, 0.3);   // drove into the bramble ...
-    EXPECT_LT(s.final_drive_m, 3.9);   // ... and got stuck within a few metres
+    EXPECT_GT(s.final_drive_m, 0.3);  // drove into the bramble ...
+    EXPECT_LT(s.final_drive_m, 3.9);  // ... and got stuck within a few metres
   }
   if (std::string(e.id) == "tree2-1") {
     EXPECT_LT(s.contact_to_rest_m, 0.03);
@@ -92,30 +94,34 @@ TEST_P(LocaleTest, RunsTheThesisProcedure) {
     const auto sig = triallog::LoadSignal(pl, sen.name);
     const auto clock = clocks.Of(sig.board);
     EXPECT_LE(clock.RobotTime(0, sig.rate_hz), 0.0) << sen.name;
-    EXPECT_NEAR(clock.RobotTime(static_cast<double>(sig.samples.size()), sig.rate_hz), log.duration_s,
-                0.01) << sen.name;
+    EXPECT_NEAR(clock.RobotTime(static_cast<double>(sig.samples.size()), sig.rate_hz),
+                log.duration_s, 0.01)
+        << sen.name;
   }
   fs::remove_all(out);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Thesis, LocaleTest,
-    ::testing::Values(Expect{"sea2-11", {"grass", "vegSoft"}, {"distance"}},
-                      Expect{"wood1-7", {"grass", "bramble"}, {"stall", "bumper"}},
-                      Expect{"wood1-8", {"grass", "bramble"}, {"stall", "bumper"}},
-                      Expect{"bush4-1", {"grass", "bush"}, {"bumper"}},
-                      Expect{"tree2-1", {"pavement", "grass-leaves", "treeBig"}, {"bumper"}},
-                      Expect{"veg2-1", {"grass", "bramble"}, {"stall", "bumper"}},
-                      Expect{"bramble1-1", {"pavement", "grass-leaves", "bramble"}, {"stall", "bumper"}}),
+    ::testing::Values(
+        Expect{"sea2-11", {"grass", "vegSoft"}, {"distance"}},
+        Expect{"wood1-7", {"grass", "bramble"}, {"stall", "bumper"}},
+        Expect{"wood1-8", {"grass", "bramble"}, {"stall", "bumper"}},
+        Expect{"bush4-1", {"grass", "bush"}, {"bumper"}},
+        Expect{"tree2-1", {"pavement", "grass-leaves", "treeBig"}, {"bumper"}},
+        Expect{"veg2-1", {"grass", "bramble"}, {"stall", "bumper"}},
+        Expect{"bramble1-1", {"pavement", "grass-leaves", "bramble"}, {"stall", "bumper"}}),
     [](const auto& info) {
       std::string n = info.param.id;
-      for (auto& c : n) if (c == '-') c = '_';
+      for (auto& c : n)
+        if (c == '-') c = '_';
       return n;
     });
 
 TEST(DeterminismTest, SameScenarioAndSeedGiveByteIdenticalTrialLogs) {
   scenarios::SuiteSpec suite;
-  const auto sc = scenarios::LoadScenario(std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/wood1-7.yaml", &suite);
+  const auto sc = scenarios::LoadScenario(
+      std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/wood1-7.yaml", &suite);
   const fs::path a = Tmp("det_a"), b = Tmp("det_b"), c = Tmp("det_c");
   // Same seed at 1 and 2 synthesis threads: byte-identical, signals included.
   pipeline::SimulateToLog(sc, &suite, a.string(), false, nullptr, 1);

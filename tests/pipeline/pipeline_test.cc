@@ -40,8 +40,8 @@ TEST(BatchTest, BrokenScenarioFilesStopTheBatchBeforeAnySimulation) {
   std::ofstream(bad) << "name: x\nno_such_key: 1\n";
   const std::string good = std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/bramble1-1.yaml";
   const fs::path out = tmp.path / "out";
-  const BatchResult r = RunBatch({good, bad.string(), (tmp.path / "missing.yaml").string()},
-                                 out.string(), 2, false);
+  const BatchResult r =
+      RunBatch({good, bad.string(), (tmp.path / "missing.yaml").string()}, out.string(), 2, false);
   EXPECT_FALSE(r.ok());
   ASSERT_EQ(r.load_errors.size(), 2u);
   EXPECT_NE(r.load_errors[0].find("bad.yaml"), std::string::npos) << r.load_errors[0];

@@ -9,10 +9,10 @@
 #include <set>
 #include <string>
 
+#include "pipeline/simulate.h"
 #include "triallog/lidar_io.h"
 #include "triallog/proprio_io.h"
 #include "triallog/trial_log.h"
-#include "pipeline/simulate.h"
 
 namespace lagr {
 namespace {
@@ -59,8 +59,7 @@ TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
   for (const auto& sen : pl.sensors) {
     const auto sig = triallog::LoadSignal(pl, sen.name);
     const double end = static_cast<double>(sig.samples.size());
-    EXPECT_NEAR(clocks.Of(sig.board).RobotTime(end, sig.rate_hz), log.duration_s, 0.01)
-        << sen.name;
+    EXPECT_NEAR(clocks.Of(sig.board).RobotTime(end, sig.rate_hz), log.duration_s, 0.01) << sen.name;
   }
 
   // Each stop's lidar scan with its truth, point for point, and both camera images and masks.

@@ -23,11 +23,11 @@
 #include <string>
 #include <utility>
 
-#include "triallog/calibration.h"
-#include "triallog/writer.h"
 #include "core/rng.h"
 #include "scenes/mesh.h"
 #include "sensors/embree_caster.h"
+#include "triallog/calibration.h"
+#include "triallog/writer.h"
 
 namespace lagr::sensors {
 namespace {
@@ -577,8 +577,8 @@ TEST(CameraDeterminism, SameBytesInFreshContextsAndAnyThreadCount) {
         << "child with LP_NUM_THREADS=" << threads;
     // The child ran its one test (a filter matching nothing also exits 0): the file exists.
     uint64_t there = 0;
-    ASSERT_TRUE(std::ifstream(file) >> there) << "the child wrote no hash (LP_NUM_THREADS="
-                                              << threads << ")";
+    ASSERT_TRUE(std::ifstream(file) >> there)
+        << "the child wrote no hash (LP_NUM_THREADS=" << threads << ")";
     fs::remove(file);
     EXPECT_EQ(there, here) << "LP_NUM_THREADS=" << threads;
   }

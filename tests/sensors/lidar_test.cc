@@ -18,10 +18,10 @@
 #include <set>
 #include <sstream>
 
-#include "triallog/lidar_io.h"
 #include "scenes/mesh.h"
 #include "sensors/brute_caster.h"
 #include "sensors/embree_caster.h"
+#include "triallog/lidar_io.h"
 #include "triallog/lidar_ply.h"
 
 namespace lagr::sensors {

@@ -30,7 +30,7 @@ scenarios::PoseEstimateSpec Ideal() {
 // Feeds `steps` physics steps of constant wheel speed `omega` (rad/s, both wheels) and yaw rate
 // `rate` (rad/s), starting at step `*step`; the wheel angles continue from `angle`.
 void Feed(PointAndShootEstimator& est, int steps, double omega, double rate, int64_t* step,
-         double angle[2]) {
+          double angle[2]) {
   for (int k = 0; k < steps; ++k, ++*step) {
     est.Update(*step, rate, angle);
     angle[0] += omega * kDt, angle[1] += omega * kDt;
@@ -44,7 +44,7 @@ TEST(OdometryTest, EncoderTicksQuantiseTheDistance) {
   est.Reset(0);
   const double tick = 2 * kPi / 16;
   double a[2] = {0.25 * tick, 0.25 * tick};  // encoder zero lies inside tick 0
-  est.Update(0, 0, a);                        // the first gyro sample sets the encoder zero
+  est.Update(0, 0, a);                       // the first gyro sample sets the encoder zero
   // Up to just below the next tick boundary: nothing measured.
   a[0] = a[1] = 0.99 * tick;
   est.Update(10, 0, a);

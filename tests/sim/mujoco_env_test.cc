@@ -10,7 +10,8 @@ namespace {
 
 TEST(MujocoEnvTest, CompileErrorIsAnExceptionNotExit) {
   try {
-    MujocoEnv::FromXml("<mujoco><worldbody><geom type=\"sphere\" size=\"-1\" bogus=\"1\"/></worldbody></mujoco>");
+    MujocoEnv::FromXml(
+        "<mujoco><worldbody><geom type=\"sphere\" size=\"-1\" bogus=\"1\"/></worldbody></mujoco>");
     FAIL() << "expected MujocoError";
   } catch (const MujocoError& e) {
     EXPECT_NE(std::string(e.what()).find("could not compile"), std::string::npos) << e.what();

@@ -208,7 +208,7 @@ TEST_F(ProprioFiguresTest, SeveralLogsConcatenatePerClass) {
             "boards:\n  - {name: mics, rate_hz: 22050, signals: [snowball]}\n"
             "  - {name: xsens, rate_hz: 400, signals: [imu-zAccel]}\n");
   triallog::WriteSignalWav((dir_ / "log_b/proprio/snowball.wav").string(),
-                             std::vector<float>(22050, 0.f), 22050);
+                           std::vector<float>(22050, 0.f), 22050);
   try {
     ComputeClassSpectrogram({A(), b}, "snowball");
     ADD_FAILURE() << "expected an error";

@@ -64,27 +64,35 @@ std::string Replace(std::string s, const std::string& a, const std::string& b) {
 }
 
 TEST(TrialLogTest, BadLogsGiveClearErrors) {
-  ExpectBroken("trial.yaml", [](std::string) { return "<delete>"; },
-               "trial.yaml: error: cannot open file (is this a TrialLog folder?)");
+  ExpectBroken(
+      "trial.yaml", [](std::string) { return "<delete>"; },
+      "trial.yaml: error: cannot open file (is this a TrialLog folder?)");
   ExpectBroken(
       "trial.yaml", [](std::string s) { return Replace(s, "version: 1", "version: 7"); },
       "trial.yaml:3: error: unsupported TrialLog version 7 (this reader knows 1, 2 and 3)");
-  ExpectBroken("trial.yaml", [](std::string s) { return Replace(s, "  wheel_track_m: 0.66\n", ""); },
-               "trial.yaml:6: error: missing key 'wheel_track_m'");
-  ExpectBroken("pose.csv", [](std::string s) { return Replace(s, "0.5,", "abc,"); },
-               "pose.csv:3: error: t: expected a finite number, got 'abc'");
-  ExpectBroken("pose.csv", [](std::string s) { return Replace(s, "1.0,", "nan,"); },
-               "pose.csv:4: error: t: expected a finite number, got 'nan'");
-  ExpectBroken("pose.csv", [](std::string) { return ""; },
-               "pose.csv:1: error: file is empty (expected header 't,x,y,yaw,speed')");
-  ExpectBroken("labels/intervals.csv", [](std::string s) { return Replace(s, "bramble", "brambel"); },
-               "labels/intervals.csv:3: error: unknown class 'brambel' (expected one of: grass, "
-               "grass-leaves, pavement, vegSoft, bramble, bush, treeBig)");
-  ExpectBroken("labels/intervals.csv", [](std::string s) { return Replace(s, "2.8", "99.0"); },
-               "labels/intervals.csv:3: error: interval [2.2, 99.0] lies outside the recording "
-               "[0.000000, 3.000000]");
-  ExpectBroken("labels/intervals.csv", [](std::string s) { return Replace(s, "0.6,1.2", "0.6"); },
-               "labels/intervals.csv:2: error: expected 3 fields, got 2");
+  ExpectBroken(
+      "trial.yaml", [](std::string s) { return Replace(s, "  wheel_track_m: 0.66\n", ""); },
+      "trial.yaml:6: error: missing key 'wheel_track_m'");
+  ExpectBroken(
+      "pose.csv", [](std::string s) { return Replace(s, "0.5,", "abc,"); },
+      "pose.csv:3: error: t: expected a finite number, got 'abc'");
+  ExpectBroken(
+      "pose.csv", [](std::string s) { return Replace(s, "1.0,", "nan,"); },
+      "pose.csv:4: error: t: expected a finite number, got 'nan'");
+  ExpectBroken(
+      "pose.csv", [](std::string) { return ""; },
+      "pose.csv:1: error: file is empty (expected header 't,x,y,yaw,speed')");
+  ExpectBroken(
+      "labels/intervals.csv", [](std::string s) { return Replace(s, "bramble", "brambel"); },
+      "labels/intervals.csv:3: error: unknown class 'brambel' (expected one of: grass, "
+      "grass-leaves, pavement, vegSoft, bramble, bush, treeBig)");
+  ExpectBroken(
+      "labels/intervals.csv", [](std::string s) { return Replace(s, "2.8", "99.0"); },
+      "labels/intervals.csv:3: error: interval [2.2, 99.0] lies outside the recording "
+      "[0.000000, 3.000000]");
+  ExpectBroken(
+      "labels/intervals.csv", [](std::string s) { return Replace(s, "0.6,1.2", "0.6"); },
+      "labels/intervals.csv:2: error: expected 3 fields, got 2");
 }
 
 }  // namespace

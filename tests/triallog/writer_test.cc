@@ -335,18 +335,22 @@ TEST(CalibrationReaderTest, ErrorsNameTheFileTheLineAndTheKey) {
   // The second camera's K with a skew (line 14 of the text, column 10 = the value).
   std::string skew = kCalibrationYaml;
   skew.replace(skew.find("[[500, 0, 319.5], [0, 500,"), 8, "[[500, 1");
-  EXPECT_EQ(error(skew), ty.string() + ":14:10: error: calibration.cameras[1].K: must be "
-                                       "[[fx, 0, cx], [0, fy, cy], [0, 0, 1]]");
+  EXPECT_EQ(error(skew), ty.string() +
+                             ":14:10: error: calibration.cameras[1].K: must be "
+                             "[[fx, 0, cx], [0, fy, cy], [0, 0, 1]]");
   // A rotation that is not one.
   std::string bad_r = kCalibrationYaml;
   bad_r.replace(bad_r.find("R_CV: [[0, -1, 0]"), 17, "R_CV: [[0, -2, 0]");
-  EXPECT_EQ(error(bad_r), ty.string() + ":9:13: error: calibration.cameras[0].R_CV: must be a "
-                                        "rotation (orthonormal, determinant +1)");
+  EXPECT_EQ(error(bad_r), ty.string() +
+                              ":9:13: error: calibration.cameras[0].R_CV: must be a "
+                              "rotation (orthonormal, determinant +1)");
   // A missing entry: the position of the camera that lacks it.
   std::string no_t = kCalibrationYaml;
-  no_t.erase(no_t.find("      t_CV_m: [0.1"), std::string("      t_CV_m: [0.1, 1.0, -0.2]\n").size());
-  EXPECT_EQ(error(no_t), ty.string() + ":5:7: error: calibration.cameras[0].t_CV_m: expected a "
-                                       "list of 3 numbers");
+  no_t.erase(no_t.find("      t_CV_m: [0.1"),
+             std::string("      t_CV_m: [0.1, 1.0, -0.2]\n").size());
+  EXPECT_EQ(error(no_t), ty.string() +
+                             ":5:7: error: calibration.cameras[0].t_CV_m: expected a "
+                             "list of 3 numbers");
 }
 
 }  // namespace
