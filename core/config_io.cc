@@ -338,6 +338,21 @@ std::vector<Diagnostic> SortedByPosition(std::vector<Diagnostic> d) {
   return d;
 }
 
+std::string MarkPosition(const std::string& path, const YAML::Mark& m) {
+  if (m.line < 0) return path;
+  return path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+std::string ListEntryPosition(const std::string& path, const std::string& key, size_t n) {
+  try {
+    const YAML::Node root = LoadYamlFile(path);
+    const YAML::Node list = root[key];
+    if (list && list.IsSequence() && n < list.size()) return MarkPosition(path, list[n].Mark());
+  } catch (const std::exception&) {
+  }
+  return path;
+}
+
 YAML::Node LoadYamlFile(const std::string& path) {
   auto fail = [&path](int line, int col, const std::string& message) {
     throw ConfigError({Diagnostic{path, line, col, "", message}});

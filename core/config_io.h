@@ -339,6 +339,14 @@ std::vector<Diagnostic> SortedByPosition(std::vector<Diagnostic> d);
 /// Reads and parses a YAML file; throws ConfigError for a missing, empty or malformed file.
 YAML::Node LoadYamlFile(const std::string& path);
 
+/// "path:line:col" (1-based) of a node's mark, or `path` alone when the mark is unknown.
+std::string MarkPosition(const std::string& path, const YAML::Mark& m);
+
+/// "path:line:col" of the n-th entry of the top-level list `key` of a YAML file, for messages
+/// about that entry; `path` alone when the file, the list or the entry cannot be found. Never
+/// throws (it serves messages about errors already found).
+std::string ListEntryPosition(const std::string& path, const std::string& key, size_t n);
+
 /// Loads `path` into `obj`; throws ConfigError with every problem found.
 template <class T>
 void LoadConfigFile(const std::string& path, T& obj) {

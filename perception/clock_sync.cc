@@ -26,17 +26,7 @@ using core::Fixed;
 
 // Position "file:line:col" of boards[i] in proprio/clocks.yaml (the file alone when unknown).
 std::string BoardPosition(const std::string& path, size_t i) {
-  try {
-    const YAML::Node root = core::LoadYamlFile(path);
-    const YAML::Node list = root["boards"];
-    if (list && list.IsSequence() && i < list.size()) {
-      const YAML::Mark m = list[i].Mark();
-      if (m.line >= 0)
-        return path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
-    }
-  } catch (const std::exception&) {
-  }
-  return path;
+  return core::ListEntryPosition(path, "boards", i);
 }
 
 ClockEstimate Core::Run(const std::function<WindowView(size_t, int64_t, int64_t)>& view,

@@ -33,21 +33,6 @@ std::vector<int> DataRowLines(const std::string& path) {
   return lines;
 }
 
-// "file:line:col" of moving_intervals[i] in trial.yaml (the file alone when unknown).
-std::string MovePosition(const std::string& path, size_t i) {
-  try {
-    const YAML::Node root = core::LoadYamlFile(path);
-    const YAML::Node list = root["moving_intervals"];
-    if (list && list.IsSequence() && i < list.size()) {
-      const YAML::Mark m = list[i].Mark();
-      if (m.line >= 0)
-        return path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
-    }
-  } catch (const std::exception&) {
-  }
-  return path;
-}
-
 }  // namespace
 
 std::vector<double> WindowStarts(double t_start_s, double t_end_s, double window_s,
@@ -249,9 +234,10 @@ std::shared_ptr<const SensorFeatures> FeatureCache::Compute(const Signal& sig, d
       starts.push_back(w->prediction[seq.first_window + i].t0_s);
     const std::string bad = coverage(seq.t_start_s, seq.t_end_s, starts, ranges);
     if (!bad.empty())
-      throw TrialLogError(MovePosition(log_.dir + "/trial.yaml", si) +
-                          ": error: moving_intervals[" + std::to_string(si) + "] [" +
-                          Fmt(seq.t_start_s) + ", " + Fmt(seq.t_end_s) + "] " + bad);
+      throw TrialLogError(
+          core::ListEntryPosition(log_.dir + "/trial.yaml", "moving_intervals", si) +
+          ": error: moving_intervals[" + std::to_string(si) + "] [" + Fmt(seq.t_start_s) + ", " +
+          Fmt(seq.t_end_s) + "] " + bad);
     for (auto& v : SequenceFeatures(x, rate, ranges, set, opt_.features, lead(starts)))
       out->prediction.push_back(std::move(v));
   }

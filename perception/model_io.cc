@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "core/atomic_file.h"
+#include "core/config_io.h"
 #include "core/format.h"
 #include "perception/classifier.h"
 #include "perception/classifier_internal.h"
@@ -78,10 +79,8 @@ class Reader {
 
   [[noreturn]] void Fail(const YAML::Node& at, const std::string& key,
                          const std::string& msg) const {
-    const YAML::Mark m = at.Mark();
-    std::string pos = source_;
-    if (m.line >= 0) pos += ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
-    throw ClassifierFileError(pos + ": error: " + (key.empty() ? "" : key + ": ") + msg);
+    throw ClassifierFileError(core::MarkPosition(source_, at.Mark()) +
+                              ": error: " + (key.empty() ? "" : key + ": ") + msg);
   }
 
   // Checks that `n` is a map with exactly the keys `keys`.
@@ -338,8 +337,7 @@ DagClassifier DagClassifier::FromYaml(const std::string& text, const std::string
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ClassifierFileError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
-                              std::to_string(e.mark.column + 1) +
+    throw ClassifierFileError(core::MarkPosition(source, e.mark) +
                               ": error: invalid YAML: " + e.msg);
   }
   r.Map(root, "", {"format", "version", "dim", "classes", "options", "nodes"});

@@ -1,13 +1,12 @@
 #include "pipeline/locale_cache.h"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/executable.h"
 #include "core/rng.h"
 #include "pipeline/simulate.h"
 #include "scenarios/scenario.h"
@@ -18,17 +17,6 @@ namespace lagr::pipeline {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string ExeIdentity() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) return "unknown";
-  buf[n] = 0;
-  struct stat st {};
-  if (stat(buf, &st) != 0) return buf;
-  return std::string(buf) + ":" + std::to_string(st.st_size) + ":" +
-         std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec);
-}
 
 struct Loaded {
   scenarios::Scenario sc;
@@ -41,7 +29,7 @@ Loaded Load(const std::string& file) {
   l.sc = scenarios::LoadScenario(file, &l.suite);
   const std::string text = scenarios::ScenarioToYaml(l.sc) + "\n---\n" +
                            (l.sc.suite.empty() ? std::string() : scenarios::ToYaml(l.suite)) +
-                           "\n---\n" + ExeIdentity();
+                           "\n---\n" + core::ExecutableIdentity();
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016" PRIx64, core::HashName(text));
   l.key = l.sc.name + "-seed" + std::to_string(l.sc.seed) + "-" + hex;
@@ -83,6 +71,33 @@ ResolvedLocale ResolveLocale(const perception::SuiteLocale& loc, const std::stri
                              e.what());
   }
   r.simulated = true;
+  return r;
+}
+
+std::vector<perception::LocaleData> LoadSuiteRoles(const perception::ExperimentSuite& suite,
+                                                   const std::vector<std::string>& roles,
+                                                   const std::string& cache_dir, bool verbose,
+                                                   int threads) {
+  std::vector<perception::LocaleData> out;
+  for (const auto& loc : suite.locales) {
+    if (std::find(roles.begin(), roles.end(), loc.role) == roles.end()) continue;
+    const ResolvedLocale r = ResolveLocale(loc, cache_dir, verbose, threads);
+    if (verbose)
+      std::fprintf(stderr, "[%s] %s log %s\n", loc.name.c_str(),
+                   r.simulated ? "simulated" : "using", r.dir.c_str());
+    out.push_back(perception::LoadLocale(loc.name, loc.role, r.dir, suite.pipeline, threads));
+    if (verbose)
+      for (const auto& w : out.back().clocks.warnings)
+        std::fprintf(stderr, "[%s] clock sync: %s\n", loc.name.c_str(), w.c_str());
+  }
+  return out;
+}
+
+std::vector<const perception::LocaleData*> WithRole(const std::vector<perception::LocaleData>& all,
+                                                    const std::string& role) {
+  std::vector<const perception::LocaleData*> r;
+  for (const auto& l : all)
+    if (l.role == role) r.push_back(&l);
   return r;
 }
 

@@ -9,8 +9,10 @@
 // (path, size and modification time of /proc/self/exe): rebuilding lagrsim re-simulates.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "perception/experiment_suite.h"
+#include "perception/proprio_experiment.h"
 
 namespace lagr::pipeline {
 
@@ -26,6 +28,19 @@ struct ResolvedLocale {
 /// directory or a scenario that fails to load or simulate.
 ResolvedLocale ResolveLocale(const perception::SuiteLocale& loc, const std::string& cache_dir,
                              bool verbose = true, int threads = 0);
+
+/// The suite's locales whose role is one of `roles`, in suite order, each resolved (simulated if
+/// need be, as ResolveLocale) and loaded (perception::LoadLocale with the suite's pipeline). With
+/// `verbose`, prints on stderr which log each locale uses and its clock-sync warnings. A role
+/// without a locale is not an error here: the caller names what it needs.
+std::vector<perception::LocaleData> LoadSuiteRoles(const perception::ExperimentSuite& suite,
+                                                   const std::vector<std::string>& roles,
+                                                   const std::string& cache_dir, bool verbose,
+                                                   int threads = 0);
+
+/// The locales of `all` with role `role`.
+std::vector<const perception::LocaleData*> WithRole(const std::vector<perception::LocaleData>& all,
+                                                    const std::string& role);
 
 /// The cache folder name of a scenario file (see above); throws like ResolveLocale.
 std::string CacheKey(const std::string& scenario_file);

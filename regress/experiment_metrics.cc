@@ -23,27 +23,6 @@ bool AnyWith(const std::vector<std::string>& metrics, const std::string& prefix)
                      [&](const std::string& m) { return StartsWith(m, prefix); });
 }
 
-// The suite's locales of the given roles, resolved (simulated if need be) and loaded.
-std::vector<perception::LocaleData> LoadRoles(const perception::ExperimentSuite& suite,
-                                              const std::vector<std::string>& roles,
-                                              const std::string& cache_dir, int threads) {
-  std::vector<perception::LocaleData> out;
-  for (const auto& loc : suite.locales) {
-    if (std::find(roles.begin(), roles.end(), loc.role) == roles.end()) continue;
-    const auto r = pipeline::ResolveLocale(loc, cache_dir, false, threads);
-    out.push_back(perception::LoadLocale(loc.name, loc.role, r.dir, suite.pipeline, threads));
-  }
-  return out;
-}
-
-std::vector<const perception::LocaleData*> With(const std::vector<perception::LocaleData>& all,
-                                                const std::string& role) {
-  std::vector<const perception::LocaleData*> r;
-  for (const auto& l : all)
-    if (l.role == role) r.push_back(&l);
-  return r;
-}
-
 // proprio.* of one result: recall.<class>, mean_recall, min_of_min; by_move.min_of_min.
 void ProprioMetrics(const perception::ProprioResult& r, const std::vector<std::string>& metrics,
                     std::map<std::string, Measured>& out) {
@@ -68,12 +47,12 @@ void RunProprioSide(const std::string& file, const perception::ExperimentSuite& 
   std::vector<std::string> roles = {"train"};
   if (sel) roles.push_back("validation");
   if (prop) roles.push_back("test");
-  const auto data = LoadRoles(suite, roles, cache_dir, threads);
-  const auto train = With(data, "train");
+  const auto data = pipeline::LoadSuiteRoles(suite, roles, cache_dir, false, threads);
+  const auto train = pipeline::WithRole(data, "train");
   perception::RunSpec spec{suite.proprio.sensors, suite.proprio.window_s};
   std::shared_ptr<const perception::DagClassifier> model;
   if (sel) {
-    const auto val = With(data, "validation");
+    const auto val = pipeline::WithRole(data, "validation");
     if (train.empty() || val.empty())
       throw std::runtime_error(file + ": the selection needs train and validation locales");
     const auto r = perception::RunSelection(train, *val[0], suite, nullptr, threads);
@@ -85,7 +64,7 @@ void RunProprioSide(const std::string& file, const perception::ExperimentSuite& 
         Measured::Text(spec.SensorLabel() + " " + core::Fixed(spec.window_s, 2) + " s");
   }
   if (!prop) return;
-  const auto test = With(data, "test");
+  const auto test = pipeline::WithRole(data, "test");
   if (train.empty() || test.empty())
     throw std::runtime_error(file + ": the proprio experiment needs train and test locales");
   if (spec.sensors.empty())

@@ -1,4 +1,4 @@
-add_library(lagr_scenes scene.cc top_view.cc mesh.cc)
+add_library(lagr_scenes scene.cc random_fields.cc top_view.cc mesh.cc)
 lagr_target_defaults(lagr_scenes)
 target_link_libraries(lagr_scenes PUBLIC lagr_scenarios opencv_core opencv_imgproc)
 target_include_directories(lagr_scenes SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

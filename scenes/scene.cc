@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/rng.h"
+#include "scenes/random_fields.h"
 
 namespace lagr::scenes {
 namespace {
@@ -20,114 +21,7 @@ using scenarios::Scenario;
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// Smooth random 1-D function with a given rms and typical wavelength: seeded Gaussian noise on
-/// knots a sixteenth of a wavelength apart, smoothed by a Gaussian kernel (standard deviation a
-/// quarter wavelength) and interpolated linearly; defined on [-kSpan, kSpan] m, held beyond.
-class Wobble {
- public:
-  static constexpr double kSpan = 200.0;
-  Wobble(Rng& rng, double rms, double wavelength) : step_(wavelength / 16) {
-    const int sigma = 4, half = 3 * sigma;
-    const int n = static_cast<int>(std::ceil(2 * kSpan / step_)) + 1;
-    std::vector<double> white(static_cast<size_t>(n + 2 * half));
-    for (auto& w : white) w = rng.Normal();
-    std::vector<double> kernel(2 * half + 1);
-    double energy = 0;
-    for (int k = -half; k <= half; ++k) {
-      kernel[k + half] = std::exp(-0.5 * k * k / (sigma * sigma));
-      energy += kernel[k + half] * kernel[k + half];
-    }
-    const double gain = rms / std::sqrt(energy);
-    v_.resize(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) {
-      double acc = 0;
-      for (int k = 0; k <= 2 * half; ++k) acc += kernel[k] * white[i + k];
-      v_[i] = gain * acc;
-    }
-  }
-  double operator()(double u) const {
-    const double f = std::clamp((u + kSpan) / step_, 0.0, static_cast<double>(v_.size() - 1));
-    const size_t i = std::min(static_cast<size_t>(f), v_.size() - 2);
-    const double t = f - i;
-    return (1 - t) * v_[i] + t * v_[i + 1];
-  }
-
- private:
-  double step_;
-  std::vector<double> v_;
-};
-
-/// Gaussian random field with a radial power law |kappa|^-(w+1) between two spatial frequencies,
-/// scaled to the given rms: a 2-D surface whose 1-D transects follow ISO 8608's n^-w.
-cv::Mat RoughnessField(Rng& rng, int nx, int ny, double cell, double w, double n_lo, double n_hi,
-                       double rms) {
-  const int px = cv::getOptimalDFTSize(nx), py = cv::getOptimalDFTSize(ny);
-  cv::Mat noise(py, px, CV_64F);
-  for (int j = 0; j < py; ++j)
-    for (int i = 0; i < px; ++i) noise.at<double>(j, i) = rng.Normal();
-  cv::Mat spec;
-  cv::dft(noise, spec, cv::DFT_COMPLEX_OUTPUT);
-  for (int j = 0; j < py; ++j) {
-    const double ky = (j <= py / 2 ? j : j - py) / (py * cell);
-    for (int i = 0; i < px; ++i) {
-      const double kx = (i <= px / 2 ? i : i - px) / (px * cell);
-      const double k = std::hypot(kx, ky);
-      const double gain = (k >= n_lo && k <= n_hi) ? std::pow(k, -(w + 1) / 2) : 0.0;
-      auto& c = spec.at<cv::Vec2d>(j, i);
-      c[0] *= gain;
-      c[1] *= gain;
-    }
-  }
-  cv::Mat field;
-  cv::idft(spec, field, cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
-  field = field(cv::Rect(0, 0, nx, ny)).clone();
-  cv::Scalar mean, sd;
-  cv::meanStdDev(field, mean, sd);
-  if (sd[0] > 0) field = (field - mean[0]) * (rms / sd[0]);
-  return field;
-}
-
 double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, v)); }
-
-/// Unit-variance Gaussian random field with a Gaussian correlation of length `length` (the
-/// spatial kernel's standard deviation is length / 2): blobs of about that size where it is high.
-cv::Mat BlobField(Rng& rng, int nx, int ny, double cell, double length) {
-  const int px = cv::getOptimalDFTSize(nx + static_cast<int>(std::ceil(2 * length / cell)));
-  const int py = cv::getOptimalDFTSize(ny + static_cast<int>(std::ceil(2 * length / cell)));
-  cv::Mat noise(py, px, CV_64F);
-  for (int j = 0; j < py; ++j)
-    for (int i = 0; i < px; ++i) noise.at<double>(j, i) = rng.Normal();
-  cv::Mat spec;
-  cv::dft(noise, spec, cv::DFT_COMPLEX_OUTPUT);
-  const double sigma = length / 2;
-  for (int j = 0; j < py; ++j) {
-    const double ky = (j <= py / 2 ? j : j - py) / (py * cell);
-    for (int i = 0; i < px; ++i) {
-      const double kx = (i <= px / 2 ? i : i - px) / (px * cell);
-      const double gain = std::exp(-2 * kPi * kPi * sigma * sigma * (kx * kx + ky * ky));
-      auto& c = spec.at<cv::Vec2d>(j, i);
-      c[0] *= gain;
-      c[1] *= gain;
-    }
-  }
-  cv::Mat field;
-  cv::idft(spec, field, cv::DFT_REAL_OUTPUT | cv::DFT_SCALE);
-  field = field(cv::Rect(0, 0, nx, ny)).clone();
-  cv::Scalar mean, sd;
-  cv::meanStdDev(field, mean, sd);
-  if (sd[0] > 0) field = (field - mean[0]) / sd[0];
-  return field;
-}
-
-/// z with P(N(0,1) > z) = q.
-double UpperQuantile(double q) {
-  double lo = -9, hi = 9;
-  for (int k = 0; k < 60; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (0.5 * std::erfc(mid / std::sqrt(2.0)) > q ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
 
 }  // namespace
 

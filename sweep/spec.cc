@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/executable.h"
 #include "core/rng.h"
 #include "perception/experiment_suite.h"
 #include "scenarios/scenario.h"
@@ -405,6 +406,7 @@ void MakePoints(const std::string& path, const std::vector<std::vector<RawOverri
   const TempDir tmp;
   std::string metrics;
   for (const auto& m : spec.metrics) metrics += m + "\n";
+  const std::string simulator = core::ExecutableIdentity();  // a rebuilt simulator redoes points
   std::set<std::string> seen;  // one diagnostic for a bad value shared by many points
   for (const auto& combo : combos)
     for (uint64_t seed : spec.seeds) {
@@ -424,9 +426,9 @@ void MakePoints(const std::string& path, const std::vector<std::vector<RawOverri
           BuildPoint(path, base, combo, seed, spec, p.id, section, check, tmp.path(), d);
       for (const auto& x : d)
         if (seen.insert(x.ToString()).second) diags.push_back(x);
-      p.hash =
-          Hex(core::HashName(p.scenario_yaml + "\n--suite--\n" + base.suite_bytes +
-                             "\n--metrics--\n" + metrics + (spec.keep_logs ? "keep_logs\n" : "")));
+      p.hash = Hex(core::HashName(
+          p.scenario_yaml + "\n--suite--\n" + base.suite_bytes + "\n--metrics--\n" + metrics +
+          (spec.keep_logs ? "keep_logs\n" : "") + "\n--simulator--\n" + simulator));
       spec.points.push_back(p);
     }
 }

@@ -53,3 +53,7 @@ add_subdirectory(fuzz)
 # Every C++ file follows the repository's .clang-format.
 add_test(NAME format_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format_check PROPERTIES LABELS "boundary" TIMEOUT 300)
+# Outside tests/: files within 700 lines, functions within 150 (issue 9); and the check itself.
+add_test(NAME size_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/size_check.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME size_check_selftest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/size_check_selftest.sh)
+set_tests_properties(size_check size_check_selftest PROPERTIES LABELS "boundary" TIMEOUT 120)

@@ -33,10 +33,7 @@ struct Loaded {
   perception::ExperimentSuite suite;
   std::vector<LocaleData> locales;  // the suite's train, validation and test locales
   std::vector<const LocaleData*> With(const std::string& role) const {
-    std::vector<const LocaleData*> r;
-    for (const auto& l : locales)
-      if (l.role == role) r.push_back(&l);
-    return r;
+    return pipeline::WithRole(locales, role);
   }
 };
 
@@ -49,17 +46,7 @@ std::string CacheDir(const ExperimentArgs& a, const perception::ExperimentSuite&
 Loaded LoadSuiteLocales(const ExperimentArgs& a, const std::vector<std::string>& roles) {
   Loaded l;
   l.suite = perception::LoadExperimentSuite(a.suite_file);
-  const std::string cache = CacheDir(a, l.suite);
-  for (const auto& loc : l.suite.locales) {
-    if (std::find(roles.begin(), roles.end(), loc.role) == roles.end()) continue;
-    const pipeline::ResolvedLocale r = pipeline::ResolveLocale(loc, cache, true, a.threads);
-    std::fprintf(stderr, "[%s] %s log %s\n", loc.name.c_str(), r.simulated ? "simulated" : "using",
-                 r.dir.c_str());
-    l.locales.push_back(
-        perception::LoadLocale(loc.name, loc.role, r.dir, l.suite.pipeline, a.threads));
-    for (const auto& w : l.locales.back().clocks.warnings)
-      std::fprintf(stderr, "[%s] clock sync: %s\n", loc.name.c_str(), w.c_str());
-  }
+  l.locales = pipeline::LoadSuiteRoles(l.suite, roles, CacheDir(a, l.suite), true, a.threads);
   for (const auto& role : roles)
     if (l.With(role).empty())
       throw std::runtime_error(a.suite_file + ": the suite has no locale with role '" + role + "'");

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <functional>
+#include <memory>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -239,251 +240,327 @@ int Report(const std::string& dir, std::string out, const std::string& title, in
   });
 }
 
+// ---- Registration: each Add* declares one subcommand, its options and its callback. ----
+// CLI11 runs the callback of the subcommand given once its options are parsed and checked; the
+// callback runs the command (inside Guarded where the command does not carry its own boundary)
+// and stores the exit code that main returns. Option values live in a struct shared with the
+// callback, so nothing outlives the App.
+
+template <class Args>
+std::shared_ptr<Args> Bind(CLI::App* sub, int& rc, std::function<int(const Args&)> run) {
+  auto a = std::make_shared<Args>();
+  sub->callback([&rc, a, run = std::move(run)] { rc = run(*a); });
+  return a;
+}
+
+struct ValidateArgs {
+  std::vector<std::string> files;
+  bool experiment = false;
+};
+void AddValidate(CLI::App& app, int& rc) {
+  auto* sub = app.add_subcommand("validate", "check scenario files; exit 0 only if all are valid");
+  auto a =
+      Bind<ValidateArgs>(sub, rc, [](const auto& a) { return Validate(a.files, a.experiment); });
+  sub->add_option("files", a->files, "scenario YAML files")->required();
+  sub->add_flag("--experiment", a->experiment, "the files are experiment suites");
+}
+
+void AddSchema(CLI::App& app, int& rc) {
+  auto* sub = app.add_subcommand("schema", "print the reference of every scenario key (Markdown)");
+  auto experiment = Bind<bool>(sub, rc, [](bool experiment) {
+    std::cout << (experiment ? lagr::perception::ExperimentSuiteReferenceMarkdown()
+                             : lagr::scenarios::ScenarioReferenceMarkdown());
+    return 0;
+  });
+  sub->add_flag("--experiment", *experiment, "of every experiment-suite key instead");
+}
+
+struct SceneArgs {
+  std::string file, png;
+  int seed = -1;
+};
+void AddScene(CLI::App& app, int& rc) {
+  auto* sub = app.add_subcommand("scene", "generate a scenario's world and draw its top view");
+  auto a = Bind<SceneArgs>(sub, rc, [](const auto& a) { return Scene(a.file, a.png, a.seed); });
+  sub->add_option("scenario", a->file, "scenario YAML")->required();
+  sub->add_option("--png", a->png, "write the top view here");
+  sub->add_option("--seed", a->seed, "override the scenario's seed");
+}
+
+struct SimulateArgs {
+  std::string file, out;
+  int64_t seed = -1;
+  bool force = false, no_extero = false;
+  int threads = 0;
+};
+void AddSimulate(CLI::App& app, int& rc) {
+  auto* sub = app.add_subcommand("simulate", "simulate one scenario into a TrialLog folder");
+  auto a = Bind<SimulateArgs>(sub, rc, [](const auto& a) {
+    return Simulate(a.file, a.out, a.seed, a.force, a.threads, a.no_extero);
+  });
+  sub->add_option("scenario", a->file, "scenario YAML")->required();
+  sub->add_option("--out", a->out, "TrialLog folder to create")->required();
+  sub->add_option("--seed", a->seed, "override the scenario's seed");
+  sub->add_flag("--force", a->force, "replace an existing folder");
+  sub->add_option("--threads", a->threads, "signal-synthesis threads (default: all cores)");
+  sub->add_flag("--no-extero", a->no_extero,
+                "skip the lidar and the cameras (proprioception only)");
+}
+
+struct BatchArgs {
+  std::vector<std::string> files;
+  std::string out;
+  int threads = 0;
+  bool force = false;
+};
+void AddBatch(CLI::App& app, int& rc) {
+  auto* sub =
+      app.add_subcommand("batch", "simulate several scenarios in parallel into OUT/<name>/");
+  auto a = Bind<BatchArgs>(sub, rc,
+                           [](const auto& a) { return Batch(a.files, a.out, a.threads, a.force); });
+  sub->add_option("scenarios", a->files, "scenario YAML files")->required();
+  sub->add_option("--out", a->out, "parent folder")->required();
+  sub->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  sub->add_flag("--force", a->force, "replace existing folders");
+}
+
+struct SignalArgs {
+  std::vector<std::string> logs;
+  std::string signal, out;
+  double fmax = 0;
+  bool log_freq = false;
+};
+struct ListenArgs {
+  std::string log, signal, out;
+};
+void AddSignalCommands(CLI::App& app, int& rc) {
+  auto* spec = app.add_subcommand(
+      "spectrogram", "per-class spectrograms of a signal over TrialLogs (like thesis Fig. 5.1)");
+  auto s = Bind<SignalArgs>(spec, rc, [](const auto& a) {
+    return Spectrogram(a.logs, a.signal, a.out, a.fmax, a.log_freq);
+  });
+  spec->add_option("logs", s->logs, "TrialLog folders")->required();
+  spec->add_option("--signal", s->signal, "signal name, e.g. vt500-bumper")->required();
+  spec->add_option("--out", s->out, "PNG to write")->required();
+  spec->add_option("--fmax", s->fmax, "highest frequency shown, Hz (default: min(Nyquist, 5 kHz))");
+  spec->add_flag("--log-freq", s->log_freq, "logarithmic frequency axis");
+
+  auto* listen =
+      app.add_subcommand("listen", "write a signal as a normalised 44.1 kHz WAV to listen to");
+  auto l =
+      Bind<ListenArgs>(listen, rc, [](const auto& a) { return Listen(a.log, a.signal, a.out); });
+  listen->add_option("log", l->log, "TrialLog folder")->required();
+  listen->add_option("--signal", l->signal, "signal name")->required();
+  listen->add_option("--out", l->out, "WAV to write")->required();
+
+  auto* table =
+      app.add_subcommand("signal-table", "per-class, per-locale statistics of a signal (Markdown)");
+  auto t = Bind<SignalArgs>(table, rc, [](const auto& a) {
+    return Guarded([&] {
+      std::printf("%s", lagr::report::SignalTable(a.logs, a.signal).c_str());
+      return 0;
+    });
+  });
+  table->add_option("logs", t->logs, "TrialLog folders")->required();
+  table->add_option("--signal", t->signal, "signal name")->required();
+}
+
+struct ProjectArgs {
+  std::string log, camera = "left", colour = "class", out;
+  int stop = 0;
+  bool on_mask = false, check = false;
+};
+void AddProject(CLI::App& app, int& rc) {
+  auto* sub =
+      app.add_subcommand("project",
+                         "draw a stop's lidar cloud on its camera image (like thesis Figs. "
+                         "4.7-4.10); --check compares the points' classes with the painted masks");
+  auto a = Bind<ProjectArgs>(sub, rc, [](const auto& a) {
+    return Project(a.log, a.stop, a.camera, a.colour, a.on_mask, a.out, a.check);
+  });
+  sub->add_option("log", a->log, "TrialLog folder")->required();
+  sub->add_option("--stop", a->stop, "stop index");
+  sub->add_option("--camera", a->camera, "left or right");
+  sub->add_option("--color", a->colour, "class (truth) or range");
+  sub->add_flag("--on-mask", a->on_mask, "draw over the painted mask instead of the image");
+  sub->add_option("--out", a->out, "PNG to write");
+  sub->add_flag("--check", a->check, "print the agreement of every stop's points with the mask");
+}
+
+using lagr::tools::ExperimentArgs;
+// The options every experiment command takes (one ExperimentArgs).
+std::shared_ptr<ExperimentArgs> AddExperimentCommand(
+    CLI::App& parent, int& rc, const std::string& name, const std::string& help,
+    const std::string& selection_help, std::function<int(const ExperimentArgs&)> run) {
+  auto* e = parent.add_subcommand(name, help);
+  auto a = Bind<ExperimentArgs>(e, rc, [run = std::move(run)](const ExperimentArgs& a) {
+    return Guarded([&] { return run(a); });
+  });
+  e->add_option("suite", a->suite_file, "experiment suite YAML")->required();
+  e->add_option("--out", a->out_dir, "output folder")->required();
+  if (!selection_help.empty()) e->add_option("--selection", a->selection_dir, selection_help);
+  e->add_option("--cache", a->cache_dir,
+                "cache of simulated locales (default: the suite's, else OUT/../cache)");
+  e->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  e->add_flag("--force", a->force, "replace an existing output folder");
+  return a;
+}
+
+void AddExperiments(CLI::App& app, int& rc) {
+  AddExperimentCommand(
+      app, rc, "select-sensors",
+      "the learned sensor selection of thesis §5.6.1 (Table 5.9) over an experiment suite", "",
+      lagr::tools::SelectSensors);
+  auto* experiment = app.add_subcommand(
+      "experiment", "run one of the thesis's experiments over an experiment suite");
+  experiment->require_subcommand(1);
+  AddExperimentCommand(
+      *experiment, rc, "proprio",
+      "train on the train locales, test on the test locale inside the path (thesis §7.1)",
+      "take the sensors from this select-sensors output", lagr::tools::ExperimentProprio);
+  AddExperimentCommand(*experiment, rc, "all",
+                       "the proprio experiment, the vision floor, ceiling and self-supervision, "
+                       "and thesis Tables 7.14-7.16",
+                       "take the proprio sensors from this select-sensors output",
+                       lagr::tools::ExperimentAll);
+  for (const std::string which : {"floor", "ceiling", "selfsup"}) {
+    AddExperimentCommand(
+        *experiment, rc, which, "one vision experiment (thesis Table 7.1): " + which,
+        "take the proprio sensors from this select-sensors output (selfsup)",
+        [which](const ExperimentArgs& a) { return lagr::tools::ExperimentVision(a, which); });
+  }
+}
+
+void AddImport(CLI::App& app, int& rc) {
+  auto* import = app.add_subcommand("import", "convert a real robot dataset into TrialLogs");
+  import->require_subcommand(1);
+  auto* boreal = import->add_subcommand("borealtc",
+                                        "BorealTC (Husky A200 IMU and wheel service CSVs) into "
+                                        "one TrialLog per run (docs/borealtc.md)");
+  auto a = Bind<lagr::tools::ImportArgs>(boreal, rc, [](const auto& a) {
+    return Guarded([&] { return lagr::tools::ImportBorealTc(a); });
+  });
+  boreal
+      ->add_option("dir", a->in_dir,
+                   "the unpacked copy (terrain folders of imu_NN.csv, pro_NN.csv)")
+      ->required();
+  boreal->add_option("--out", a->out_dir, "output folder of the logs")->required();
+  boreal->add_option("--threads", a->threads, "worker threads (default: all cores)");
+  boreal->add_flag("--force", a->force, "replace an existing output folder");
+}
+
+using lagr::tools::RegistrationArgs;
+// `own` adds the command's own arguments; the settings every registration command takes follow.
+void AddRegistrationCommand(CLI::App& app, int& rc, const std::string& name,
+                            const std::string& help,
+                            const std::function<void(CLI::App*, RegistrationArgs&)>& own,
+                            std::function<int(const RegistrationArgs&)> run) {
+  auto* sub = app.add_subcommand(name, help);
+  auto a = Bind<RegistrationArgs>(sub, rc, [run = std::move(run)](const RegistrationArgs& a) {
+    return Guarded([&] { return run(a); });
+  });
+  own(sub, *a);
+  sub->add_option("--suite", a->suite_file,
+                  "take the vision and window settings from this experiment suite");
+  sub->add_option("--threads", a->threads, "worker threads (default: all cores)");
+}
+
+void AddRegistration(CLI::App& app, int& rc) {
+  AddRegistrationCommand(
+      app, rc, "register",
+      "register a log's footprints with its lidar points and left image; print per-stop counts "
+      "and draw one stop (thesis Figs. 4.8-4.10)",
+      [](CLI::App* sub, RegistrationArgs& a) {
+        sub->add_option("log", a.logs, "TrialLog folder")->required()->expected(1);
+        sub->add_option("--stop", a.stop, "stop drawn (index among the log's extero stops)");
+        sub->add_option("--out", a.out, "PNG to write");
+      },
+      lagr::tools::Register);
+  AddRegistrationCommand(
+      app, rc, "registration-quality",
+      "fraction of inside points whose footprint label is their true class (reads truth/), per "
+      "log",
+      [](CLI::App* sub, RegistrationArgs& a) {
+        sub->add_option("logs", a.logs, "TrialLog folders")->required();
+        sub->add_option("--figures", a.out, "folder for registration_<locale>.png (must exist)");
+        sub->add_option("--stop", a.stop, "stop drawn in the figures");
+      },
+      lagr::tools::RegistrationQualityCommand);
+  AddRegistrationCommand(
+      app, rc, "terrain-map-quality",
+      "a semantic terrain map (experiment all: terrain_map/*.yaml) against the true classes of "
+      "its log's lidar points (reads truth/)",
+      [](CLI::App* sub, RegistrationArgs& a) {
+        sub->add_option("map", a.out, "terrain map YAML")->required();
+        sub->add_option("log", a.logs, "the map's (test) TrialLog folder")->required()->expected(1);
+      },
+      lagr::tools::TerrainMapQualityCommand);
+}
+
+void AddRegress(CLI::App& app, int& rc) {
+  auto* sub = app.add_subcommand("regress",
+                                 "run regression suites (docs/regression.md): expected vs "
+                                 "measured, report.md, junit.xml; exit 1 on any failure");
+  auto a = Bind<lagr::tools::RegressArgs>(
+      sub, rc, [](const auto& a) { return Guarded([&] { return lagr::tools::Regress(a); }); });
+  sub->add_option("suites", a->suites, "regression suite YAML files")->required();
+  sub->add_option("--out", a->out_dir, "output folder")->required();
+  sub->add_option("--threads", a->threads, "runs in parallel (default: all cores)");
+}
+
+struct ReportArgs {
+  std::string dir, out, title;
+  int max_px = 960;
+};
+void AddReport(CLI::App& app, int& rc) {
+  auto* sub = app.add_subcommand(
+      "report",
+      "one self-contained HTML page of an output folder (a run, a suite, a sweep, the main job's "
+      "out/default): every table, every figure, the scenario and seed of every log");
+  auto a = Bind<ReportArgs>(sub, rc,
+                            [](const auto& a) { return Report(a.dir, a.out, a.title, a.max_px); });
+  sub->add_option("dir", a->dir, "the output folder")->required();
+  sub->add_option("--out", a->out, "the page (default: DIR/report.html)");
+  sub->add_option("--title", a->title, "the page's title (default: lagrsim report: <folder>)");
+  sub->add_option("--max-image-px", a->max_px,
+                  "wider figures are scaled down to this width (the full file is linked)");
+}
+
+// train-vae and the sweeps register beside their implementation (tools/*_commands.h); their
+// callbacks are bound here.
+void AddTrainVae(CLI::App& app, int& rc) {
+  const auto vae = lagr::tools::AddTrainVaeCommand(app);
+  vae.sub->callback(
+      [&rc, a = vae.args] { rc = Guarded([&] { return lagr::tools::TrainVae(*a); }); });
+}
+
+void AddSweeps(CLI::App& app, int& rc) {
+  const auto sweeps = lagr::tools::AddSweepCommands(app);
+  for (CLI::App* sub : {sweeps.sweep, sweeps.point, sweeps.merge})
+    sub->callback(
+        [&rc, sweeps] { rc = Guarded([&] { return lagr::tools::DispatchSweep(sweeps); }); });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"lagrsim: simulation testbed for self-supervised terrain perception"};
   app.require_subcommand(1);
-
-  std::vector<std::string> validate_files;
-  auto* validate =
-      app.add_subcommand("validate", "check scenario files; exit 0 only if all are valid");
-  validate->add_option("files", validate_files, "scenario YAML files")->required();
-  bool validate_experiment = false;
-  validate->add_flag("--experiment", validate_experiment, "the files are experiment suites");
-
-  auto* schema =
-      app.add_subcommand("schema", "print the reference of every scenario key (Markdown)");
-  bool schema_experiment = false;
-  schema->add_flag("--experiment", schema_experiment, "of every experiment-suite key instead");
-
-  std::string scene_file, scene_png;
-  int scene_seed = -1;
-  auto* scene = app.add_subcommand("scene", "generate a scenario's world and draw its top view");
-  scene->add_option("scenario", scene_file, "scenario YAML")->required();
-  scene->add_option("--png", scene_png, "write the top view here");
-  scene->add_option("--seed", scene_seed, "override the scenario's seed");
-
-  std::string sim_file, sim_out;
-  int64_t sim_seed = -1;
-  bool sim_force = false;
-  int sim_threads = 0;
-  auto* simulate = app.add_subcommand("simulate", "simulate one scenario into a TrialLog folder");
-  simulate->add_option("scenario", sim_file, "scenario YAML")->required();
-  simulate->add_option("--out", sim_out, "TrialLog folder to create")->required();
-  simulate->add_option("--seed", sim_seed, "override the scenario's seed");
-  simulate->add_flag("--force", sim_force, "replace an existing folder");
-  simulate->add_option("--threads", sim_threads, "signal-synthesis threads (default: all cores)");
-  bool sim_no_extero = false;
-  simulate->add_flag("--no-extero", sim_no_extero,
-                     "skip the lidar and the cameras (proprioception only)");
-
-  std::vector<std::string> batch_files;
-  std::string batch_out;
-  int batch_threads = 0;
-  bool batch_force = false;
-  auto* batch =
-      app.add_subcommand("batch", "simulate several scenarios in parallel into OUT/<name>/");
-  batch->add_option("scenarios", batch_files, "scenario YAML files")->required();
-  batch->add_option("--out", batch_out, "parent folder")->required();
-  batch->add_option("--threads", batch_threads, "worker threads (default: all cores)");
-  batch->add_flag("--force", batch_force, "replace existing folders");
-
-  std::vector<std::string> spec_logs;
-  std::string spec_signal, spec_out;
-  double spec_fmax = 0;
-  bool spec_log = false;
-  auto* spec = app.add_subcommand(
-      "spectrogram", "per-class spectrograms of a signal over TrialLogs (like thesis Fig. 5.1)");
-  spec->add_option("logs", spec_logs, "TrialLog folders")->required();
-  spec->add_option("--signal", spec_signal, "signal name, e.g. vt500-bumper")->required();
-  spec->add_option("--out", spec_out, "PNG to write")->required();
-  spec->add_option("--fmax", spec_fmax,
-                   "highest frequency shown, Hz (default: min(Nyquist, 5 kHz))");
-  spec->add_flag("--log-freq", spec_log, "logarithmic frequency axis");
-
-  std::string listen_log, listen_signal, listen_out;
-  auto* listen =
-      app.add_subcommand("listen", "write a signal as a normalised 44.1 kHz WAV to listen to");
-  listen->add_option("log", listen_log, "TrialLog folder")->required();
-  listen->add_option("--signal", listen_signal, "signal name")->required();
-  listen->add_option("--out", listen_out, "WAV to write")->required();
-
-  std::vector<std::string> table_logs;
-  std::string table_signal;
-  auto* table =
-      app.add_subcommand("signal-table", "per-class, per-locale statistics of a signal (Markdown)");
-  table->add_option("logs", table_logs, "TrialLog folders")->required();
-  table->add_option("--signal", table_signal, "signal name")->required();
-
-  std::string proj_log, proj_camera = "left", proj_colour = "class", proj_out;
-  int proj_stop = 0;
-  bool proj_mask = false, proj_check = false;
-  auto* project =
-      app.add_subcommand("project",
-                         "draw a stop's lidar cloud on its camera image (like thesis Figs. "
-                         "4.7-4.10); --check compares the points' classes with the painted masks");
-  project->add_option("log", proj_log, "TrialLog folder")->required();
-  project->add_option("--stop", proj_stop, "stop index");
-  project->add_option("--camera", proj_camera, "left or right");
-  project->add_option("--color", proj_colour, "class (truth) or range");
-  project->add_flag("--on-mask", proj_mask, "draw over the painted mask instead of the image");
-  project->add_option("--out", proj_out, "PNG to write");
-  project->add_flag("--check", proj_check,
-                    "print the agreement of every stop's points with the mask");
-
-  lagr::tools::ExperimentArgs sel_args;
-  auto* select = app.add_subcommand(
-      "select-sensors",
-      "the learned sensor selection of thesis §5.6.1 (Table 5.9) over an experiment suite");
-  select->add_option("suite", sel_args.suite_file, "experiment suite YAML")->required();
-  select->add_option("--out", sel_args.out_dir, "output folder")->required();
-  select->add_option("--cache", sel_args.cache_dir,
-                     "cache of simulated locales (default: the suite's, else OUT/../cache)");
-  select->add_option("--threads", sel_args.threads, "worker threads (default: all cores)");
-  select->add_flag("--force", sel_args.force, "replace an existing output folder");
-
-  lagr::tools::ExperimentArgs exp_args;
-  auto* experiment = app.add_subcommand(
-      "experiment", "run one of the thesis's experiments over an experiment suite");
-  experiment->require_subcommand(1);
-  // Every experiment subcommand takes the same arguments (one ExperimentArgs).
-  auto add_experiment = [&](const std::string& name, const std::string& help,
-                            const std::string& selection_help) {
-    auto* e = experiment->add_subcommand(name, help);
-    e->add_option("suite", exp_args.suite_file, "experiment suite YAML")->required();
-    e->add_option("--out", exp_args.out_dir, "output folder")->required();
-    e->add_option("--selection", exp_args.selection_dir, selection_help);
-    e->add_option("--cache", exp_args.cache_dir,
-                  "cache of simulated locales (default: the suite's, else OUT/../cache)");
-    e->add_option("--threads", exp_args.threads, "worker threads (default: all cores)");
-    e->add_flag("--force", exp_args.force, "replace an existing output folder");
-    return e;
-  };
-  auto* exp_proprio = add_experiment(
-      "proprio",
-      "train on the train locales, test on the test locale inside the path (thesis §7.1)",
-      "take the sensors from this select-sensors output");
-
-  lagr::tools::ImportArgs imp_args;
-  auto* import = app.add_subcommand("import", "convert a real robot dataset into TrialLogs");
-  import->require_subcommand(1);
-  auto* imp_boreal = import->add_subcommand("borealtc",
-                                            "BorealTC (Husky A200 IMU and wheel service CSVs) into "
-                                            "one TrialLog per run (docs/borealtc.md)");
-  imp_boreal
-      ->add_option("dir", imp_args.in_dir,
-                   "the unpacked copy (terrain folders of imu_NN.csv, pro_NN.csv)")
-      ->required();
-  imp_boreal->add_option("--out", imp_args.out_dir, "output folder of the logs")->required();
-  imp_boreal->add_option("--threads", imp_args.threads, "worker threads (default: all cores)");
-  imp_boreal->add_flag("--force", imp_args.force, "replace an existing output folder");
-
-  auto* exp_all = add_experiment("all",
-                                 "the proprio experiment, the vision floor, ceiling and "
-                                 "self-supervision, and thesis Tables 7.14-7.16",
-                                 "take the proprio sensors from this select-sensors output");
-
-  std::vector<CLI::App*> exp_vision;
-  for (const char* which : {"floor", "ceiling", "selfsup"}) {
-    exp_vision.push_back(
-        add_experiment(which, std::string("one vision experiment (thesis Table 7.1): ") + which,
-                       "take the proprio sensors from this select-sensors output (selfsup)"));
-  }
-
-  lagr::tools::RegistrationArgs reg_args;
-  auto* reg =
-      app.add_subcommand("register",
-                         "register a log's footprints with its lidar points and left image; print "
-                         "per-stop counts and draw one stop (thesis Figs. 4.8-4.10)");
-  reg->add_option("log", reg_args.logs, "TrialLog folder")->required()->expected(1);
-  reg->add_option("--stop", reg_args.stop, "stop drawn (index among the log's extero stops)");
-  reg->add_option("--out", reg_args.out, "PNG to write");
-  reg->add_option("--suite", reg_args.suite_file,
-                  "take the vision and window settings from this experiment suite");
-  reg->add_option("--threads", reg_args.threads, "worker threads (default: all cores)");
-  lagr::tools::RegistrationArgs regq_args;
-  auto* regq = app.add_subcommand("registration-quality",
-                                  "fraction of inside points whose footprint label is their true "
-                                  "class (reads truth/), per log");
-  regq->add_option("logs", regq_args.logs, "TrialLog folders")->required();
-  regq->add_option("--figures", regq_args.out, "folder for registration_<locale>.png (must exist)");
-  regq->add_option("--stop", regq_args.stop, "stop drawn in the figures");
-  regq->add_option("--suite", regq_args.suite_file,
-                   "take the vision and window settings from this experiment suite");
-  regq->add_option("--threads", regq_args.threads, "worker threads (default: all cores)");
-
-  lagr::tools::RegistrationArgs mapq_args;
-  auto* mapq =
-      app.add_subcommand("terrain-map-quality",
-                         "a semantic terrain map (experiment all: terrain_map/*.yaml) against the "
-                         "true classes of its log's lidar points (reads truth/)");
-  mapq->add_option("map", mapq_args.out, "terrain map YAML")->required();
-  mapq->add_option("log", mapq_args.logs, "the map's (test) TrialLog folder")
-      ->required()
-      ->expected(1);
-  mapq->add_option("--suite", mapq_args.suite_file,
-                   "take the vision and window settings from this experiment suite");
-  mapq->add_option("--threads", mapq_args.threads, "worker threads (default: all cores)");
-
-  const auto train_vae = lagr::tools::AddTrainVaeCommand(app);
-
-  lagr::tools::RegressArgs rg_args;
-  auto* rg = app.add_subcommand("regress",
-                                "run regression suites (docs/regression.md): expected vs measured, "
-                                "report.md, junit.xml; exit 1 on any failure");
-  rg->add_option("suites", rg_args.suites, "regression suite YAML files")->required();
-  rg->add_option("--out", rg_args.out_dir, "output folder")->required();
-  rg->add_option("--threads", rg_args.threads, "runs in parallel (default: all cores)");
-
-  std::string report_dir, report_out, report_title;
-  int report_px = 960;
-  auto* report = app.add_subcommand(
-      "report",
-      "one self-contained HTML page of an output folder (a run, a suite, a sweep, the main job's "
-      "out/default): every table, every figure, the scenario and seed of every log");
-  report->add_option("dir", report_dir, "the output folder")->required();
-  report->add_option("--out", report_out, "the page (default: DIR/report.html)");
-  report->add_option("--title", report_title,
-                     "the page's title (default: lagrsim report: <folder>)");
-  report->add_option("--max-image-px", report_px,
-                     "wider figures are scaled down to this width (the full file is linked)");
-
-  const auto sweeps = lagr::tools::AddSweepCommands(app);
-
+  int rc = 2;  // set by the callback of the subcommand that ran
+  AddValidate(app, rc);
+  AddSchema(app, rc);
+  AddScene(app, rc);
+  AddSimulate(app, rc);
+  AddBatch(app, rc);
+  AddSignalCommands(app, rc);
+  AddProject(app, rc);
+  AddExperiments(app, rc);
+  AddImport(app, rc);
+  AddRegistration(app, rc);
+  AddTrainVae(app, rc);
+  AddRegress(app, rc);
+  AddReport(app, rc);
+  AddSweeps(app, rc);
   CLI11_PARSE(app, argc, argv);
-  if (*report) return Report(report_dir, report_out, report_title, report_px);
-  if (const int rc = Guarded([&] { return lagr::tools::DispatchSweep(sweeps); }); rc != -1)
-    return rc;
-  if (*train_vae.sub) return Guarded([&] { return lagr::tools::TrainVae(*train_vae.args); });
-  if (*rg) return Guarded([&] { return lagr::tools::Regress(rg_args); });
-  if (*imp_boreal) return Guarded([&] { return lagr::tools::ImportBorealTc(imp_args); });
-  if (*mapq) return Guarded([&] { return lagr::tools::TerrainMapQualityCommand(mapq_args); });
-  for (auto* e : exp_vision)
-    if (*e) return Guarded([&] { return lagr::tools::ExperimentVision(exp_args, e->get_name()); });
-  if (*exp_all) return Guarded([&] { return lagr::tools::ExperimentAll(exp_args); });
-  if (*reg) return Guarded([&] { return lagr::tools::Register(reg_args); });
-  if (*regq) return Guarded([&] { return lagr::tools::RegistrationQualityCommand(regq_args); });
-  if (*project)
-    return Project(proj_log, proj_stop, proj_camera, proj_colour, proj_mask, proj_out, proj_check);
-  if (*select) return Guarded([&] { return lagr::tools::SelectSensors(sel_args); });
-  if (*exp_proprio) return Guarded([&] { return lagr::tools::ExperimentProprio(exp_args); });
-  if (*table)
-    return Guarded([&] {
-      std::printf("%s", lagr::report::SignalTable(table_logs, table_signal).c_str());
-      return 0;
-    });
-  if (*spec) return Spectrogram(spec_logs, spec_signal, spec_out, spec_fmax, spec_log);
-  if (*listen) return Listen(listen_log, listen_signal, listen_out);
-  if (*simulate)
-    return Simulate(sim_file, sim_out, sim_seed, sim_force, sim_threads, sim_no_extero);
-  if (*batch) return Batch(batch_files, batch_out, batch_threads, batch_force);
-  if (*scene) return Scene(scene_file, scene_png, scene_seed);
-  if (*validate) return Validate(validate_files, validate_experiment);
-  if (*schema) {
-    std::cout << (schema_experiment ? lagr::perception::ExperimentSuiteReferenceMarkdown()
-                                    : lagr::scenarios::ScenarioReferenceMarkdown());
-    return 0;
-  }
-  return 2;
+  return rc;
 }

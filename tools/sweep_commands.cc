@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "core/config_io.h"
+#include "core/executable.h"
 #include "core/format.h"
 #include "sweep/merge.h"
 #include "sweep/point.h"
@@ -16,8 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 sweep::Launch MakeLaunch(const SweepArgs& a) {
-  return {fs::read_symlink("/proc/self/exe").string(),
-          fs::absolute(a.spec).lexically_normal().string(),
+  return {core::ExecutablePath(), fs::absolute(a.spec).lexically_normal().string(),
           fs::absolute(a.out_dir).lexically_normal().string()};
 }
 

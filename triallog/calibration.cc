@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
 
+#include "core/config_io.h"
 #include "core/format.h"
 #include "core/geometry.h"
 #include "triallog/trial_log.h"
@@ -96,8 +97,7 @@ std::string KeyPosition(const YAML::Node& root, const std::string& path, const s
     n = next;
     m = n.Mark();
   }
-  if (m.line < 0) return path;
-  return path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+  return core::MarkPosition(path, m);
 }
 
 }  // namespace

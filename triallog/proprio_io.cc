@@ -12,6 +12,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "core/config_io.h"
 #include "triallog/wav.h"
 
 namespace lagr::triallog {
@@ -96,21 +97,6 @@ bool ReadYaml(const std::string& path, T& obj, std::vector<std::string>& errors,
   return reader.diagnostics().empty();
 }
 
-// Line:col of the n-th entry of a top-level list `key` in a YAML file, for messages about it.
-std::string EntryPosition(const std::string& path, const char* key, size_t n) {
-  try {
-    const YAML::Node root = core::LoadYamlFile(path);
-    const YAML::Node list = root[key];
-    if (list && list.IsSequence() && n < list.size()) {
-      const YAML::Mark m = list[n].Mark();
-      if (m.line >= 0)
-        return path + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
-    }
-  } catch (const std::exception&) {
-  }
-  return path;
-}
-
 // Opens a signal WAV and checks its header against the sensor; appends problems to `errors`.
 // `where` gives the sensor's position in trial.yaml (only needed for a message).
 template <class Where>
@@ -150,7 +136,7 @@ std::unique_ptr<WavReader> OpenSignal(const std::string& path, const SensorInfo&
 }
 
 std::string SensorWhere(const std::string& dir, size_t index) {
-  std::string w = EntryPosition(dir + "/trial.yaml", "sensors", index);
+  std::string w = core::ListEntryPosition(dir + "/trial.yaml", "sensors", index);
   const std::string prefix = dir + "/";
   if (w.rfind(prefix, 0) == 0) w = w.substr(prefix.size());
   return w;
@@ -231,7 +217,7 @@ ProprioLog ReadProprio(const std::string& dir) {
     for (size_t b = 0; b < clocks.boards.size(); ++b) {
       const BoardInfo& bd = clocks.boards[b];
       const std::string at =
-          EntryPosition(cp, "boards", b) + ": error: boards[" + std::to_string(b) + "]";
+          core::ListEntryPosition(cp, "boards", b) + ": error: boards[" + std::to_string(b) + "]";
       if (!board_index.emplace(bd.name, b).second)
         errors.push_back(at + ".name: duplicate board '" + bd.name + "'");
       for (const std::string& sig : bd.signals) {
@@ -330,8 +316,8 @@ TrueClocks ReadTrueClocks(const std::string& dir) {
   std::set<std::string> names;
   for (size_t b = 0; b < t.boards.size(); ++b)
     if (!names.insert(t.boards[b].name).second)
-      errors.push_back(EntryPosition(path, "boards", b) + ": error: boards[" + std::to_string(b) +
-                       "].name: duplicate board '" + t.boards[b].name + "'");
+      errors.push_back(core::ListEntryPosition(path, "boards", b) + ": error: boards[" +
+                       std::to_string(b) + "].name: duplicate board '" + t.boards[b].name + "'");
   if (!errors.empty()) throw TrialLogError(Join(errors));
   t.present = true;
   t.file = path;

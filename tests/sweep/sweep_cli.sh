@@ -2,7 +2,8 @@
 # `lagrsim sweep` end to end on tests/sweep/tiny_sweep.yaml (12 points, about a second of
 # simulation each). Usage: sweep_cli.sh LAGRSIM SOURCE_DIR WORK_DIR MODE
 #   bad     bad specs of tests/data/bad_sweep: exit 1, file:line:col, nothing written
-#   pool    --jobs 2 and --jobs 1 write the same results; a rerun runs nothing; a sweep killed
+#   pool    --jobs 2 and --jobs 1 write the same results; a rerun runs nothing, a rebuilt simulator
+#           redoes every point; a sweep killed
 #           (SIGKILL to its process group) half way is finished by a rerun that runs only the
 #           points without a valid marker
 #   faults  a point SIGKILLed mid-run, a point whose files hit RLIMIT_FSIZE mid-write, a point
@@ -48,6 +49,13 @@ $want"
     cmp "$work/j1/results.md" "$work/j2/results.md" || fail "results.md differs between --jobs 1 and 2"
     run_pool "$work/j2" 2 || fail "rerun failed"
     [ "$(to_run "$work/j2.err")" = "12 0" ] || fail "the rerun ran points: $(cat "$work/j2.err")"
+    # A rebuilt simulator (here the same binary under another path: another identity) redoes every
+    # point, and its results are the same.
+    cp "$bin" "$work/lagrsim-rebuilt"
+    bin="$work/lagrsim-rebuilt" run_pool "$work/j2" 2 || fail "rebuilt: $(cat "$work/j2.err")"
+    [ "$(to_run "$work/j2.err")" = "0 12" ] || fail "a rebuilt simulator reused points: $(cat "$work/j2.err")"
+    grep -q "redoing p000: its spec changed" "$work/j2.err" || fail "no 'spec changed' report: $(cat "$work/j2.err")"
+    cmp "$work/j1/results.csv" "$work/j2/results.csv" || fail "results.csv differs after the rebuild"
     # Killed half way: the whole process group, parent and children, with SIGKILL.
     setsid "$bin" sweep "$spec" --out "$work/k" --jobs 2 > /dev/null 2>&1 &
     pid=$!
