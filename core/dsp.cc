@@ -104,9 +104,7 @@ SincInterpolator::SincInterpolator(double cutoff, int half_taps, int phases)
   }
 }
 
-double SincInterpolator::At(const float* x, long n, double pos) const {
-  const long base = static_cast<long>(std::floor(pos));
-  const int ph = static_cast<int>(std::lround((pos - base) * phases_));
+double SincInterpolator::Dot(const float* x, long n, int64_t base, int ph) const {
   const int taps = 2 * reach_;
   const float* k = &table_[static_cast<size_t>(ph) * taps];
   const long first = base - reach_ + 1;

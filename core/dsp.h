@@ -2,6 +2,7 @@
 // Small DSP building blocks for the signal models: biquads (RBJ cookbook designs), Butterworth
 // cascades, modal resonator banks, and a windowed-sinc resampler for arbitrary (drifting) rates.
 #include <cmath>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -72,6 +73,21 @@ class ModalBank {
   std::vector<double> g_, f_;
 };
 
+/// std::floor(x) as an integer, without a library call (exact for |x| < 2^63).
+inline int64_t FloorToInt(double x) {
+  const auto t = static_cast<int64_t>(x);  // truncates toward zero
+  return static_cast<double>(t) > x ? t - 1 : t;
+}
+/// std::round(x) (halfway cases away from zero, the sign of zero kept), without a library call:
+/// the same value for every finite x.
+inline double RoundHalfAway(double x) {
+  if (!(std::fabs(x) < 0x1p52)) return x;  // already an integer (or not finite)
+  const auto t = static_cast<int64_t>(x);
+  const double frac = x - static_cast<double>(t);  // exact
+  const double r = static_cast<double>(frac >= 0.5 ? t + 1 : frac <= -0.5 ? t - 1 : t);
+  return std::copysign(r, x);
+}
+
 /// Windowed-sinc (Kaiser) interpolation of a uniformly sampled stream at arbitrary positions,
 /// band-limited to `cutoff` (a fraction of the input rate, < 0.5).
 class SincInterpolator {
@@ -80,11 +96,18 @@ class SincInterpolator {
   /// table size for < -70 dB timing error.
   SincInterpolator(double cutoff, int half_taps = 12, int phases = 0);
   /// Value at fractional input index `pos` of `x` (indices outside [0, n) read as 0).
-  double At(const float* x, long n, double pos) const;
+  double At(const float* x, long n, double pos) const {
+    const int64_t base = FloorToInt(pos);
+    // The nearest phase: lround of a non-negative value, without a library call.
+    const double u = (pos - static_cast<double>(base)) * phases_;
+    const auto ph = static_cast<int64_t>(u);
+    return Dot(x, n, base, static_cast<int>(u - static_cast<double>(ph) >= 0.5 ? ph + 1 : ph));
+  }
   /// Input samples needed on each side of a position.
   int reach() const { return reach_; }
 
  private:
+  double Dot(const float* x, long n, int64_t base, int ph) const;
   double cutoff_;
   int reach_, phases_;
   std::vector<float> table_;  // (phases + 1) x (2 * reach) taps

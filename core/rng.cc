@@ -10,7 +10,6 @@ uint64_t SplitMix(uint64_t& x) {
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
 }
-uint64_t Rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 }  // namespace
 
 uint64_t HashName(std::string_view name) {
@@ -28,20 +27,6 @@ Rng::Rng(uint64_t seed, std::string_view component, uint64_t index) {
   x = SplitMix(x) ^ (index * 0xd1b54a32d192ed03ULL);
   for (auto& s : s_) s = SplitMix(x);
 }
-
-uint64_t Rng::Next() {
-  const uint64_t result = Rotl(s_[1] * 5, 7) * 9;
-  const uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = Rotl(s_[3], 45);
-  return result;
-}
-
-double Rng::Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
 
 uint64_t Rng::Below(uint64_t n) {
   // Rejection sampling keeps the result exactly uniform.

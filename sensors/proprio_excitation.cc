@@ -19,6 +19,7 @@ const double kSqrt12 = std::sqrt(12.0);
 
 double Db(double db) { return std::pow(10.0, db / 20.0); }
 
+
 /// A decaying sinusoid: one texture, contact or snap event.
 struct Ring {
   double re, im, cr, ci, decay;  // phasor, its per-sample rotation and decay
@@ -96,7 +97,7 @@ struct Excitation::State {
     return bt->Lerp(i, get);
   }
   void Events(int64_t j0, size_t n);
-  void Wheels(int64_t j0, size_t n);
+  void Wheel(int w, int64_t j0, size_t n);
   void Bumper(int64_t j0, size_t n, const std::vector<double>& t_block);
   void Finish(int64_t j0, size_t n);
 
@@ -118,6 +119,8 @@ struct Excitation::State {
     double weight[3] = {1, 0, 0};
     double cached_v[3] = {-1, -1, -1}, cached_a[3] = {0, 0, 0}, cached_norm[3] = {1, 1, 1};
     double patch = 0, patch_s = 0;  // slowly varying texture level along the track (unit normal)
+    double patch_gain[3] = {1, 1, 1};   // Db(patchiness_db * patch) per class
+    double patch_gain_of = std::nan("");  // the patch level patch_gain was computed for
     Rng patch_rng{0, "unused"};
     double next_joint_s = 0;
     RingBank rings;
@@ -172,6 +175,11 @@ struct Excitation::State {
                         Rng(seed, "proprio.leafy", 0)};
   BandNoise leafy_air{fm, pm.veg_soft.scrape_hz[0], pm.veg_soft.scrape_hz[1],
                       Rng(seed, "proprio.leafy", 1)};
+  Times times;
+  // The block being made (Begin()).
+  const std::vector<double>* t_block = nullptr;
+  int64_t j0 = 0;
+  size_t n = 0;
   // Timeline events in time order, consumed block by block.
   size_t ev_next = 0;
   std::vector<const sim::Event*> events;
@@ -261,95 +269,106 @@ void Excitation::State::Events(int64_t j0, size_t n) {
 }
 
 // Per-sample sources under each wheel: rolling texture, its events, gear mesh and motor noise.
-void Excitation::State::Wheels(int64_t j0, size_t n) {
-  for (auto& wa : wheel_air) wa.assign(n, 0.0);
-  for (int w = 0; w < 2; ++w) {
-    auto& ws = wheel[w];
-    std::vector<double> ev(n, 0.0);
-    for (size_t i = 0; i < n; ++i) {
-      const double omega = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_omega[w]; });
-      const double angle = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_angle[w]; });
-      const double torque = LerpAt(i, [&](const sim::StateSample& s) { return s.torque[w]; });
-      // The ground class under the wheel: the scene's class map at the contact point of the
-      // nearest physics step (sim/trial.cc), the same query the cameras and lidar see.
-      const int cls = WheelClass(i, w);
-      ws.cls[i] = static_cast<uint8_t>(cls);
-      const double v = std::abs(omega) * r;
-      const double speed_gain = v / 0.5;
-      // Class weights follow the surface under the wheel within ~20 ms.
-      for (int c = 0; c < 3; ++c)
-        ws.weight[c] += ((c == cls ? 1.0 : 0.0) - ws.weight[c]) * (1.0 / (0.02 * fm));
-      double tex = 0;
-      const double white = kSqrt12 * (ws.noise.Uniform() - 0.5);
-      // The texture level wanders along the track: a first-order process in distance, one step
-      // per centimetre rolled.
-      const double rolled = std::abs(angle) * r;
-      while (rolled - ws.patch_s >= 0.01) {
-        const double rho = std::exp(-0.01 / pm.Texture(cls).patch_length_m);
-        ws.patch = rho * ws.patch + std::sqrt(1 - rho * rho) * ws.patch_rng.Normal();
-        ws.patch_s += 0.01;
-      }
-      for (int c = 0; c < 3; ++c) {
-        if (ws.weight[c] < 1e-4 && c != cls) continue;
-        const auto& tx = pm.Texture(c);
-        if (std::abs(v - ws.cached_v[c]) > 0.002) {
-          // The spatial corner moves with speed; recompute only when the speed has changed.
-          const double fc = std::max(1.0, v * tx.corner_cycles_per_m);
-          ws.cached_v[c] = v;
-          ws.cached_a[c] = std::exp(-2 * kPi * fc / fm);
-          // Unit rms for white input: one-pole variance (1-a)/(1+a).
-          ws.cached_norm[c] = 1.0 / std::sqrt((1 - ws.cached_a[c]) / (1 + ws.cached_a[c]));
-        }
-        const double a = ws.cached_a[c];
-        ws.state[c] = a * ws.state[c] + (1 - a) * white;
-        double x = ws.state[c] * ws.cached_norm[c];
-        if (!ws.cushion[c].empty()) x = ws.cushion[c].Step(x);
-        tex += ws.weight[c] * tx.force_n * rough * speed_gain * x * Db(tx.patchiness_db * ws.patch);
-      }
-      // Texture events: crackle, grit; pavement joints.
-      const double ds = v / fm;
-      const double rate = pm.Texture(cls).event_rate_per_m *
-                          (cls == 1 ? std::clamp(1.4 - 0.8 * moist, 0.2, 1.4) : 1.0);
-      if (rate > 0 && ws.events.Uniform() < rate * ds) {
-        const auto& tx = pm.Texture(cls);
-        const double f =
-            tx.event_hz[0] * std::pow(tx.event_hz[1] / tx.event_hz[0], ws.events.Uniform());
-        ws.rings.Add(j0 + static_cast<int64_t>(i),
-                     tx.event_force_n * std::exp(0.8 * ws.events.Normal()), f, tx.event_decay_s,
-                     fm);
-      }
-      const double s_rolled = std::abs(angle) * r;
-      if (pm.pavement.joint_spacing_m > 0 && s_rolled >= ws.next_joint_s) {
-        if (cls == 2)
-          ws.rings.Add(j0 + static_cast<int64_t>(i), pm.pavement.joint_force_n, 650.0, 0.006, fm);
-        ws.next_joint_s += pm.pavement.joint_spacing_m * ws.events.Uniform(0.6, 1.4);
-      }
-      ws.tex[i] = tex;
-      ws.motor[i] = 0;
-      // Gear mesh lines: the mesh phase follows the wheel angle through the gearbox.
-      const double phi = pm.drivetrain.gear_teeth * pm.drivetrain.gear_ratio * angle;
-      const double on = std::clamp(std::abs(omega) / 0.3, 0.0, 1.0);
-      const double amp =
-          on * (pm.drivetrain.mesh_force_n + pm.drivetrain.mesh_force_per_nm * std::abs(torque));
-      if (amp > 0) {
-        // Mesh fundamental with its 2nd and 3rd harmonics, modulated at the motor shaft rate.
-        const double s1 = std::sin(phi), c1 = std::cos(phi);
-        const double s2 = 2 * s1 * c1, s3 = s1 * (3 - 4 * s1 * s1);
-        ws.mesh[i] = amp * (s1 + 0.6 * s2 + 0.3 * s3) *
-                     (1 + 0.25 * std::sin(pm.drivetrain.gear_ratio * angle));
-        if (pm.drivetrain.brush_noise_pa > 0)
-          ws.motor[i] = pm.drivetrain.brush_noise_pa * std::min(1.5, speed_gain) * amp /
-                        std::max(1e-3, pm.drivetrain.mesh_force_n) * motor_noise[w].Step();
-      } else {
-        ws.mesh[i] = 0;
-      }
+void Excitation::State::Wheel(int w, int64_t j0, size_t n) {
+  wheel_air[w].assign(n, 0.0);
+  auto& ws = wheel[w];
+  std::vector<double> ev(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const double omega = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_omega[w]; });
+    const double angle = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_angle[w]; });
+    const double torque = LerpAt(i, [&](const sim::StateSample& s) { return s.torque[w]; });
+    // The ground class under the wheel: the scene's class map at the contact point of the
+    // nearest physics step (sim/trial.cc), the same query the cameras and lidar see.
+    const int cls = WheelClass(i, w);
+    ws.cls[i] = static_cast<uint8_t>(cls);
+    const double v = std::abs(omega) * r;
+    const double speed_gain = v / 0.5;
+    // Class weights follow the surface under the wheel within ~20 ms.
+    for (int c = 0; c < 3; ++c)
+      ws.weight[c] += ((c == cls ? 1.0 : 0.0) - ws.weight[c]) * (1.0 / (0.02 * fm));
+    double tex = 0;
+    const double white = kSqrt12 * (ws.noise.Uniform() - 0.5);
+    // The texture level wanders along the track: a first-order process in distance, one step
+    // per centimetre rolled.
+    const double rolled = std::abs(angle) * r;
+    while (rolled - ws.patch_s >= 0.01) {
+      const double rho = std::exp(-0.01 / pm.Texture(cls).patch_length_m);
+      ws.patch = rho * ws.patch + std::sqrt(1 - rho * rho) * ws.patch_rng.Normal();
+      ws.patch_s += 0.01;
+      ws.patch_gain_of = std::nan("");
     }
-    ws.rings.Render(j0, n, ev.data());
-    for (size_t i = 0; i < n; ++i) {
-      ws.tex[i] += ev[i];
-      const double air = pm.Texture(ws.cls[i]).air_pa * ws.tex[i];
-      wheel_air[w][i] = rad_hz > 0 ? rolling_rad[w].Step(air) : air;
+    // The level's gain per class, recomputed only when the level has moved.
+    if (!(ws.patch_gain_of == ws.patch)) {
+      for (int c = 0; c < 3; ++c) ws.patch_gain[c] = Db(pm.Texture(c).patchiness_db * ws.patch);
+      ws.patch_gain_of = ws.patch;
     }
+    for (int c = 0; c < 3; ++c) {
+      if (ws.weight[c] < 1e-4 && c != cls) continue;
+      const auto& tx = pm.Texture(c);
+      if (std::abs(v - ws.cached_v[c]) > 0.002) {
+        // The spatial corner moves with speed; recompute only when the speed has changed.
+        const double fc = std::max(1.0, v * tx.corner_cycles_per_m);
+        ws.cached_v[c] = v;
+        ws.cached_a[c] = std::exp(-2 * kPi * fc / fm);
+        // Unit rms for white input: one-pole variance (1-a)/(1+a).
+        ws.cached_norm[c] = 1.0 / std::sqrt((1 - ws.cached_a[c]) / (1 + ws.cached_a[c]));
+      }
+      const double a = ws.cached_a[c];
+      ws.state[c] = a * ws.state[c] + (1 - a) * white;
+      double x = ws.state[c] * ws.cached_norm[c];
+      if (!ws.cushion[c].empty()) x = ws.cushion[c].Step(x);
+      tex += ws.weight[c] * tx.force_n * rough * speed_gain * x * ws.patch_gain[c];
+    }
+    // Texture events: crackle, grit; pavement joints.
+    const double ds = v / fm;
+    const double rate = pm.Texture(cls).event_rate_per_m *
+                        (cls == 1 ? std::clamp(1.4 - 0.8 * moist, 0.2, 1.4) : 1.0);
+    if (rate > 0 && ws.events.Uniform() < rate * ds) {
+      const auto& tx = pm.Texture(cls);
+      const double f =
+          tx.event_hz[0] * std::pow(tx.event_hz[1] / tx.event_hz[0], ws.events.Uniform());
+      ws.rings.Add(j0 + static_cast<int64_t>(i),
+                   tx.event_force_n * std::exp(0.8 * ws.events.Normal()), f, tx.event_decay_s,
+                   fm);
+    }
+    const double s_rolled = std::abs(angle) * r;
+    if (pm.pavement.joint_spacing_m > 0 && s_rolled >= ws.next_joint_s) {
+      if (cls == 2)
+        ws.rings.Add(j0 + static_cast<int64_t>(i), pm.pavement.joint_force_n, 650.0, 0.006, fm);
+      ws.next_joint_s += pm.pavement.joint_spacing_m * ws.events.Uniform(0.6, 1.4);
+    }
+    ws.tex[i] = tex;
+    ws.motor[i] = 0;
+    // Gear mesh lines: the mesh phase follows the wheel angle through the gearbox.
+    const double phi = pm.drivetrain.gear_teeth * pm.drivetrain.gear_ratio * angle;
+    const double on = std::clamp(std::abs(omega) / 0.3, 0.0, 1.0);
+    const double amp =
+        on * (pm.drivetrain.mesh_force_n + pm.drivetrain.mesh_force_per_nm * std::abs(torque));
+    if (amp > 0) {
+      // Mesh fundamental with its 2nd and 3rd harmonics, modulated at the motor shaft rate.
+      const double s1 = std::sin(phi), c1 = std::cos(phi);
+      const double s2 = 2 * s1 * c1, s3 = s1 * (3 - 4 * s1 * s1);
+      ws.mesh[i] = amp * (s1 + 0.6 * s2 + 0.3 * s3) *
+                   (1 + 0.25 * std::sin(pm.drivetrain.gear_ratio * angle));
+      if (pm.drivetrain.brush_noise_pa > 0)
+        ws.motor[i] = pm.drivetrain.brush_noise_pa * std::min(1.5, speed_gain) * amp /
+                      std::max(1e-3, pm.drivetrain.mesh_force_n) * motor_noise[w].Step();
+    } else {
+      ws.mesh[i] = 0;
+    }
+  }
+  ws.rings.Render(j0, n, ev.data());
+  for (size_t i = 0; i < n; ++i) {
+    ws.tex[i] += ev[i];
+    const double air = pm.Texture(ws.cls[i]).air_pa * ws.tex[i];
+    wheel_air[w][i] = rad_hz > 0 ? rolling_rad[w].Step(air) : air;
+  }
+  // The wheel's and its motor's sound streams.
+  double* wheel_src = air_src[w == 0 ? kAirWheelL : kAirWheelR].block();
+  double* motor_src = air_src[w == 0 ? kAirMotorL : kAirMotorR].block();
+  for (size_t i = 0; i < n; ++i) {
+    wheel_src[i] = wheel_air[w][i];
+    motor_src[i] = pm.drivetrain.motor_air_pa * ws.mesh[i] + ws.motor[i];
   }
 }
 
@@ -424,13 +443,6 @@ void Excitation::State::Finish(int64_t j0, size_t n) {
       bump_up_hf[i] = bump_hp_up.Step(bump_up[i]);
     }
   }
-  for (int w = 0; w < 2; ++w)
-    for (size_t i = 0; i < n; ++i) {
-      air_src[w == 0 ? kAirWheelL : kAirWheelR].block()[i] = wheel_air[w][i];
-      air_src[w == 0 ? kAirMotorL : kAirMotorR].block()[i] =
-          pm.drivetrain.motor_air_pa * wheel[w].mesh[i] + wheel[w].motor[i];
-    }
-
   // Gravity in V per sample (from the attitude of the nearest timeline step).
   {
     const sim::StateSample* last = nullptr;
@@ -464,18 +476,48 @@ Excitation::~Excitation() = default;
 
 void Excitation::Block(const BlockTimeline& bt, const std::vector<double>& t_block, int64_t j0,
                        size_t n) {
+  Begin(bt, t_block, j0, n);
+  Wheel(0);
+  Wheel(1);
+  Rest();
+}
+
+void Excitation::Begin(const BlockTimeline& bt, const std::vector<double>& t_block, int64_t j0,
+                       size_t n) {
   State& s = *s_;
   s.bt = &bt;
+  s.t_block = &t_block;
+  s.j0 = j0;
+  s.n = n;
   for (auto& a : s.air_src) a.Begin(n);
   std::fill(s.bump_fwd.begin(), s.bump_fwd.end(), 0.0);
   std::fill(s.bump_up.begin(), s.bump_up.end(), 0.0);
   std::fill(s.bump_hf.begin(), s.bump_hf.end(), 0.0);
   std::fill(s.axle_mallet.begin(), s.axle_mallet.end(), 0.0);
-  s.Events(j0, n);
-  s.Wheels(j0, n);
-  s.Bumper(j0, n, t_block);
-  s.Finish(j0, n);
 }
+
+void Excitation::Wheel(int w) {
+  State& s = *s_;
+  const double c0 = CpuNow();
+  s.Wheel(w, s.j0, s.n);
+  s.times.wheels[w] += CpuNow() - c0;
+}
+
+void Excitation::Rest() {
+  State& s = *s_;
+  const double c0 = CpuNow();
+  s.Events(s.j0, s.n);
+  const double c1 = CpuNow();
+  s.Bumper(s.j0, s.n, *s.t_block);
+  const double c2 = CpuNow();
+  s.Finish(s.j0, s.n);
+  const double c3 = CpuNow();
+  s.times.events += c1 - c0;
+  s.times.bumper += c2 - c1;
+  s.times.finish += c3 - c2;
+}
+
+const Excitation::Times& Excitation::times() const { return s_->times; }
 
 TransferInputs Excitation::Inputs(const BlockTimeline& bt) const {
   const State& s = *s_;
@@ -497,6 +539,10 @@ TransferParams Excitation::Params() const { return {&s_->pm, s_->iso, s_->cross}
 double Excitation::AmbientStep() {
   State& s = *s_;
   return s.amb_gain * s.amb_shape.Step(kSqrt12 * (s.amb_rng.Uniform() - 0.5));
+}
+
+void Excitation::Ambient(size_t n, double* out) {
+  for (size_t i = 0; i < n; ++i) out[i] = AmbientStep();
 }
 
 }  // namespace lagr::sensors::proprio

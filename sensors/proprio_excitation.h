@@ -25,8 +25,15 @@ class Excitation {
   Excitation(const Excitation&) = delete;
   Excitation& operator=(const Excitation&) = delete;
 
-  /// The sources of master samples [j0, j0 + n) at robot times t_block (positions `bt`).
+  /// The sources of master samples [j0, j0 + n) at robot times t_block (positions `bt`):
+  /// Begin(), then Wheel(0), Wheel(1) and Rest() in any order or at once (each writes its own
+  /// sources' state and streams; `bt` and `t_block` must live until they are done).
   void Block(const BlockTimeline& bt, const std::vector<double>& t_block, int64_t j0, size_t n);
+  void Begin(const BlockTimeline& bt, const std::vector<double>& t_block, int64_t j0, size_t n);
+  /// Wheel w's rolling texture, its events, gear mesh and motor noise, and their sound streams.
+  void Wheel(int w);
+  /// The timeline's events, the bumper's forces and sound, the rendered rings, gravity, gusts.
+  void Rest();
   /// The last block's signals, for the transfer paths (valid until the next Block()).
   TransferInputs Inputs(const BlockTimeline& bt) const;
   TransferParams Params() const;
@@ -35,6 +42,15 @@ class Excitation {
   const std::vector<uint8_t>& WheelClasses(int w) const;
   /// The next sample of the diffuse ambient sound, the same field at every microphone, Pa.
   double AmbientStep();
+  /// The next n samples of the ambient sound into out (its own stream: may run alongside the
+  /// other sources).
+  void Ambient(size_t n, double* out);
+
+  /// Wall-clock seconds spent on each group of sources, summed over blocks (for the profile).
+  struct Times {
+    double events = 0, wheels[2] = {0, 0}, bumper = 0, finish = 0;
+  };
+  const Times& times() const;
 
  private:
   struct State;

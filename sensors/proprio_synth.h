@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "core/profile.h"
 #include "scenarios/scenario.h"
 #include "scenarios/suite.h"
 #include "scenes/scene.h"
@@ -57,10 +58,28 @@ class SignalSink {
 using SignalSinkFactory =
     std::function<std::unique_ptr<SignalSink>(const std::string& name, int rate_hz)>;
 
+/// How a synthesis runs; none of it changes the samples beyond float rounding (see `path`).
+struct SynthesisOptions {
+  /// Workers (0 = all cores) processing the mounts and sensors of each block; the samples do
+  /// not depend on it.
+  int threads = 0;
+  /// Called once per block with (done_s, total_s).
+  std::function<void(double, double)> progress;
+  /// Optional: where the time goes, as stages within "proprio synthesis" (excitation per group
+  /// of sources, transfer per mount, conditioning per sensor type, resampling per board,
+  /// quantisation, the sinks' writing); stages run by several workers sum their times.
+  core::StageProfile* profile = nullptr;
+  /// kFast (the default) or kReference, the straightforward per-sample path the fast one was
+  /// derived from, kept for its tests and benchmark (docs/proprio_model.md, "Speed").
+  enum class Path { kFast, kReference } path = Path::kFast;
+};
+
 /// Synthesises every sensor of `suite` for the trial into the sinks `make_sink` returns.
-/// `threads` workers (0 = all cores) process the sensors of each block; the result does not
-/// depend on it. `progress(done_s, total_s)` is called once per block. Throws
-/// std::runtime_error for an inconsistent suite and passes on the sinks' exceptions.
+/// Throws std::runtime_error for an inconsistent suite and passes on the sinks' exceptions.
+ProprioResult SynthesizeProprio(const scenarios::Scenario& scenario,
+                                const scenarios::SuiteSpec& suite, const sim::Timeline& timeline,
+                                const SignalSinkFactory& make_sink, const SynthesisOptions& options);
+/// The same with `threads` workers and a progress callback.
 ProprioResult SynthesizeProprio(const scenarios::Scenario& scenario,
                                 const scenarios::SuiteSpec& suite, const sim::Timeline& timeline,
                                 const SignalSinkFactory& make_sink, int threads = 0,

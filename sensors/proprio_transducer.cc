@@ -1,5 +1,7 @@
 #include "sensors/proprio_transducer.h"
 
+#include "sensors/proprio_transfer.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -54,10 +56,12 @@ std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, doub
   return sensors;
 }
 
-void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
-                    const std::vector<double> (&grav)[3], const std::vector<double>& p, int64_t j0,
-                    size_t n, bool last, double t0, double fm) {
-  // Conditioned signal at the master rate.
+namespace {
+
+
+// The conditioned signal at the master rate, appended to the sensor's history.
+void Condition(SensorState& s, const std::vector<double> (&a)[3],
+               const std::vector<double> (&grav)[3], const std::vector<double>& p, size_t n) {
   const size_t old = s.hist.size();
   s.hist.resize(old + n);
   for (size_t i = 0; i < n; ++i) {
@@ -75,29 +79,42 @@ void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
     x += s.noise_rms * kSqrt12 * (s.noise.Uniform() - 0.5);
     s.hist[old + i] = static_cast<float>(s.gain * s.chain.Step(x));
   }
-  // Output samples whose kernel lies within the conditioned history.
+}
+
+// The board's samples whose kernel lies within the conditioned history (all when `last`), into
+// s.resampled.
+void Resample(SensorState& s, int64_t have_end, bool last, double t0, double fm) {
   const double rate = s.board->rate_hz, d = 1 + s.board->clock_drift_ppm * 1e-6;
-  const int64_t have_end = j0 + static_cast<int64_t>(n);
-  std::vector<float> out;
-  while (s.next_k < s.total_k) {
-    const double t = (s.next_k / rate - s.board->clock_offset_s) / d;
+  s.resampled.clear();
+  for (int64_t k = s.next_k; k < s.total_k; ++k) {
+    const double t = (k / rate - s.board->clock_offset_s) / d;
     const double pos = (t - t0) * fm;
     if (!last && pos + s.interp->reach() + 1 >= static_cast<double>(have_end)) break;
-    double y = s.interp->At(s.hist.data(), static_cast<long>(s.hist.size()), pos - s.hist_start);
+    s.resampled.push_back(
+        s.interp->At(s.hist.data(), static_cast<long>(s.hist.size()), pos - s.hist_start));
+  }
+  s.next_k += static_cast<int64_t>(s.resampled.size());
+}
+
+// Clipping at the full range and dithered quantisation of s.resampled into s.stored.
+void Quantise(SensorState& s) {
+  s.stored.clear();
+  for (double y : s.resampled) {
     if (std::abs(y) >= s.range) {
       ++s.stats.clipped;
       y = y > 0 ? s.range : -s.range;
     }
     // Quantise with a triangular dither of one LSB.
-    y = s.lsb * std::round(y / s.lsb + (s.dither.Uniform() - s.dither.Uniform()));
+    y = s.lsb * dsp::RoundHalfAway(y / s.lsb + (s.dither.Uniform() - s.dither.Uniform()));
     y = std::clamp(y, -s.range, s.range) / s.range;
     s.sum_sq += y * y;
-    out.push_back(static_cast<float>(y));
-    ++s.next_k;
+    s.stored.push_back(static_cast<float>(y));
   }
-  s.out->Write(out);
-  s.stats.samples += static_cast<int64_t>(out.size());
-  // Drop history no output will need again.
+}
+
+// Drops the history no output will need again.
+void DropHistory(SensorState& s, double t0, double fm) {
+  const double rate = s.board->rate_hz, d = 1 + s.board->clock_drift_ppm * 1e-6;
   const double t_next = (s.next_k / rate - s.board->clock_offset_s) / d;
   const int64_t need = static_cast<int64_t>(std::floor((t_next - t0) * fm)) - s.interp->reach() - 2;
   if (need > s.hist_start) {
@@ -106,6 +123,28 @@ void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
     s.hist.erase(s.hist.begin(), s.hist.begin() + static_cast<long>(drop));
     s.hist_start += static_cast<int64_t>(drop);
   }
+}
+
+}  // namespace
+
+void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
+                    const std::vector<double> (&grav)[3], const std::vector<double>& p, int64_t j0,
+                    size_t n, bool last, double t0, double fm) {
+  const double c0 = CpuNow();
+  Condition(s, a, grav, p, n);
+  const double c1 = CpuNow();
+  Resample(s, j0 + static_cast<int64_t>(n), last, t0, fm);
+  const double c2 = CpuNow();
+  Quantise(s);
+  const double c3 = CpuNow();
+  s.out->Write(s.stored);
+  s.stats.samples += static_cast<int64_t>(s.stored.size());
+  const double c4 = CpuNow();
+  DropHistory(s, t0, fm);
+  s.times.conditioning += c1 - c0;
+  s.times.resampling += c2 - c1 + CpuNow() - c4;
+  s.times.quantisation += c3 - c2;
+  s.times.writing += c4 - c3;
 }
 
 SignalStats FinishTransducer(SensorState& s) {

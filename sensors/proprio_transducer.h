@@ -37,6 +37,12 @@ struct SensorState {
   std::unique_ptr<SignalSink> out;
   SignalStats stats;
   double sum_sq = 0;
+  /// Wall-clock seconds spent in each step, summed over blocks (for the synthesis's profile).
+  struct Times {
+    double conditioning = 0, resampling = 0, quantisation = 0, writing = 0;
+  } times;
+  std::vector<double> resampled;  // this block's output samples before clipping, scratch
+  std::vector<float> stored;      // this block's stored samples, scratch
 };
 
 /// The transducers of `suite`'s sensors, in suite order, for a trial ending at robot time t_end

@@ -1,6 +1,7 @@
 #include "sensors/proprio_transfer.h"
 
 #include <cmath>
+#include <cstdint>
 #include <complex>
 
 namespace lagr::sensors::proprio {
@@ -161,6 +162,10 @@ void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioS
                          ri / pm.air.speed_of_sound_mps * fm});
       }
       InitStructure(veh, pm.structure, fm, &m);
+      m.kind = m.structure == "axle"     ? MountState::Kind::kAxle
+               : m.structure == "bumper" ? MountState::Kind::kBumper
+               : m.structure == "mast"   ? MountState::Kind::kMast
+                                         : MountState::Kind::kOther;
       for (auto& c : m.rigid_lp2) c.AddButterworthLowPass(fm, 150.0, 2);
       m.wind_rng = Rng(seed, "proprio.wind." + m.name);
       {
@@ -196,6 +201,10 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
   } wheel[2] = {{*in.tex[0], *in.mesh[0]}, {*in.tex[1], *in.mesh[1]}};
   auto NearAt = [&](size_t i) -> const sim::StateSample& { return in.timeline.Near(i); };
   const bool any_air = m.any_air, any_solid = m.any_solid;
+  // The site's rigid-body acceleration at the two timeline steps around the sample, computed
+  // once per step (many master samples fall between two steps).
+  size_t site_lo = SIZE_MAX;
+  std::array<double, 3> a0{}, a1{};
   for (size_t i = 0; i < n; ++i) {
     if (any_solid) {
       // Rigid-body acceleration at the site from MuJoCo's body state (V frame, g), smoothed
@@ -203,10 +212,13 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
       double rigid[3];
       {
         const size_t lo = in.timeline.lo[i];
-        const size_t hi = std::min(lo + 1, in.timeline.tl.samples.size() - 1);
+        if (lo != site_lo) {
+          const size_t hi = std::min(lo + 1, in.timeline.tl.samples.size() - 1);
+          a0 = SiteAcceleration(in.timeline.tl.samples[lo], m);
+          a1 = SiteAcceleration(in.timeline.tl.samples[hi], m);
+          site_lo = lo;
+        }
         const double f = in.timeline.frac[i];
-        const auto a0 = SiteAcceleration(in.timeline.tl.samples[lo], m);
-        const auto a1 = SiteAcceleration(in.timeline.tl.samples[hi], m);
         for (int k = 0; k < 3; ++k) rigid[k] = ((1 - f) * a0[k] + f * a1[k]) / kG;
       }
       // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
@@ -225,17 +237,17 @@ void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n,
                             m.chassis_w[1] * (wheel[1].tex[i] + 0.5 * wheel[1].mesh[i])) /
                            (st.unsprung_mass_kg * kG);
       const double bumper_direct = bump_hf[i] / (st.bumper_mass_kg * kG);
-      if (m.structure == "axle") {
+      if (m.kind == MountState::Kind::kAxle) {
         a[0] = axle_fwd + cross * bumper_direct * 0.6;
         a[1] = axle_lat;
         a[2] = axle_up + cross * bumper_direct * 0.3 + axle_mallet[i] / (st.unsprung_mass_kg * kG);
-      } else if (m.structure == "bumper") {
+      } else if (m.kind == MountState::Kind::kBumper) {
         // The bumper's panel modes ring under its own contact forces and the chassis vibration.
         const double ring = m.panel.Step(bumper_direct + 0.5 * ch_up);
         a[0] = bumper_direct + 3.0 * ring;
         a[1] = 0.2 * ring + 0.1 * ch_up;
         a[2] = 0.5 * bump_up_hf[i] / (st.bumper_mass_kg * kG) + ch_up + 1.5 * ring;
-      } else if (m.structure == "mast") {
+      } else if (m.kind == MountState::Kind::kMast) {
         // The mast's cantilever modes under its base's motion, in their shapes at the site.
         const double base = ch_up + 0.2 * bumper_direct * cross;
         const double sway =

@@ -5,6 +5,8 @@
 // suspension's isolation, the bumper's panel modes and the mast's sway mode. Air mounts get sound
 // pressure (Pa) from each source position with 1/r spreading, r/c delay and a ground-reflected
 // image, plus wind noise.
+#include <time.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -17,6 +19,14 @@
 #include "sim/timeline.h"
 
 namespace lagr::sensors::proprio {
+
+/// CPU seconds of the calling thread (for the synthesis's per-stage profile: time another
+/// process takes from this one's core is not counted).
+inline double CpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 /// One air path: a source position seen from a microphone, direct and ground-reflected.
 struct AirPath {
@@ -64,6 +74,8 @@ enum AirSource {
 struct MountState {
   std::string name;
   std::string structure;
+  /// `structure` as a kind, set by InitMountPaths (the paths branch on it per sample).
+  enum class Kind { kAxle, kBumper, kMast, kOther } kind = Kind::kOther;
   bool axle = false;
   int side = 0;  // for axle mounts: 0 left, 1 right
   scenarios::Vec3 pos;
