@@ -52,6 +52,78 @@ Biquad Biquad::HighPass1(double fs, double f) {
   return q;
 }
 
+namespace {
+
+// N sections in cascade, sample by sample, their coefficients and state in locals.
+template <int N>
+void Cascade(Biquad* s, double* x, size_t n) {
+  double b0[N], b1[N], b2[N], a1[N], a2[N], z1[N], z2[N];
+  for (int k = 0; k < N; ++k) {
+    b0[k] = s[k].b0, b1[k] = s[k].b1, b2[k] = s[k].b2, a1[k] = s[k].a1, a2[k] = s[k].a2;
+    z1[k] = s[k].z1, z2[k] = s[k].z2;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    double v = x[i];
+    for (int k = 0; k < N; ++k) {
+      // Biquad::Step, term for term.
+      const double y = b0[k] * v + z1[k];
+      z1[k] = b1[k] * v - a1[k] * y + z2[k];
+      z2[k] = b2[k] * v - a2[k] * y;
+      v = y;
+    }
+    x[i] = v;
+  }
+  for (int k = 0; k < N; ++k) s[k].z1 = z1[k], s[k].z2 = z2[k];
+}
+
+// N parallel modes with gains g, sample by sample: y[i] += g_k * mode_k(x[i]) in mode order.
+template <int N>
+void Parallel(Biquad* s, const double* g, const double* x, double* y, size_t n) {
+  double b0[N], b1[N], b2[N], a1[N], a2[N], z1[N], z2[N];
+  for (int k = 0; k < N; ++k) {
+    b0[k] = s[k].b0, b1[k] = s[k].b1, b2[k] = s[k].b2, a1[k] = s[k].a1, a2[k] = s[k].a2;
+    z1[k] = s[k].z1, z2[k] = s[k].z2;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const double v = x[i];
+    double acc = y[i];
+    for (int k = 0; k < N; ++k) {
+      const double out = b0[k] * v + z1[k];
+      z1[k] = b1[k] * v - a1[k] * out + z2[k];
+      z2[k] = b2[k] * v - a2[k] * out;
+      acc += g[k] * out;
+    }
+    y[i] = acc;
+  }
+  for (int k = 0; k < N; ++k) s[k].z1 = z1[k], s[k].z2 = z2[k];
+}
+
+}  // namespace
+
+void ModalBank::Run(const double* x, double* y, size_t n) {
+  for (size_t k = 0; k < m_.size(); k += 4) {
+    Biquad* s = m_.data() + k;
+    const double* g = g_.data() + k;
+    switch (std::min<size_t>(4, m_.size() - k)) {
+      case 1: Parallel<1>(s, g, x, y, n); break;
+      case 2: Parallel<2>(s, g, x, y, n); break;
+      case 3: Parallel<3>(s, g, x, y, n); break;
+      default: Parallel<4>(s, g, x, y, n); break;
+    }
+  }
+}
+
+void CascadeInPlace(Biquad* s, size_t count, double* x, size_t n) {
+  for (size_t k = 0; k < count; k += 4) {
+    switch (std::min<size_t>(4, count - k)) {
+      case 1: Cascade<1>(s + k, x, n); break;
+      case 2: Cascade<2>(s + k, x, n); break;
+      case 3: Cascade<3>(s + k, x, n); break;
+      default: Cascade<4>(s + k, x, n); break;
+    }
+  }
+}
+
 void Chain::AddButterworthLowPass(double fs, double f, int order) {
   for (int k = 0; k < order / 2; ++k) {
     const double q = 1.0 / (2 * std::sin(kPi * (2 * k + 1) / (2.0 * order)));
@@ -125,6 +197,10 @@ double SincInterpolator::Dot(const float* x, long n, int64_t base, int ph) const
     }
   }
   return acc;
+}
+
+void SincInterpolator::AtInPlace(const float* x, long n, double* v, size_t m) const {
+  for (size_t j = 0; j < m; ++j) v[j] = At(x, n, v[j]);
 }
 
 // Stops once a term is below 1e-17 of the sum: less than half an ulp, so no later (smaller) term

@@ -27,6 +27,12 @@ struct Biquad {
   static Biquad HighPass1(double fs, double f);
 };
 
+/// Runs the biquads s[0, count) in cascade over x[0, n) in place, sample by sample through up to
+/// four sections at a time with their state in registers. Each section does the arithmetic of
+/// Biquad::Step in the same order, so the values are those of calling Step() per section and
+/// sample; the sections' state is updated.
+void CascadeInPlace(Biquad* s, size_t count, double* x, size_t n);
+
 /// A cascade of biquads.
 class Chain {
  public:
@@ -42,6 +48,8 @@ class Chain {
     for (auto& b : s_)
       for (size_t i = 0; i < n; ++i) x[i] = b.Step(x[i]);
   }
+  /// The same values as Process() (and as Step() per sample), faster: CascadeInPlace().
+  void Run(double* x, size_t n) { CascadeInPlace(s_.data(), s_.size(), x, n); }
   bool empty() const { return s_.empty(); }
 
  private:
@@ -62,6 +70,9 @@ class ModalBank {
   /// Frequency of mode k, Hz (as placed by the constructor).
   double ModeHz(size_t k) const { return k < f_.size() ? f_[k] : 0.0; }
   size_t size() const { return m_.size(); }
+  /// y[i] += Step(x[i]) for i in [0, n), the same values, faster (the modes' state in locals,
+  /// up to four modes at a time; each sample's terms added in mode order).
+  void Run(const double* x, double* y, size_t n);
   double Step(double x) {
     double y = 0;
     for (size_t k = 0; k < m_.size(); ++k) y += g_[k] * m_[k].Step(x);
@@ -84,8 +95,9 @@ inline double RoundHalfAway(double x) {
   if (!(std::fabs(x) < 0x1p52)) return x;  // already an integer (or not finite)
   const auto t = static_cast<int64_t>(x);
   const double frac = x - static_cast<double>(t);  // exact
-  const double r = static_cast<double>(frac >= 0.5 ? t + 1 : frac <= -0.5 ? t - 1 : t);
-  return std::copysign(r, x);
+  // Branch-free: the fraction of a dithered value is random.
+  const int64_t up = frac >= 0.5, down = frac <= -0.5;
+  return std::copysign(static_cast<double>(t + up - down), x);
 }
 
 /// Windowed-sinc (Kaiser) interpolation of a uniformly sampled stream at arbitrary positions,
@@ -101,8 +113,11 @@ class SincInterpolator {
     // The nearest phase: lround of a non-negative value, without a library call.
     const double u = (pos - static_cast<double>(base)) * phases_;
     const auto ph = static_cast<int64_t>(u);
-    return Dot(x, n, base, static_cast<int>(u - static_cast<double>(ph) >= 0.5 ? ph + 1 : ph));
+    const int64_t up = u - static_cast<double>(ph) >= 0.5;  // branch-free: the phase is random
+    return Dot(x, n, base, static_cast<int>(ph + up));
   }
+  /// At() of every position v[0, m), in place.
+  void AtInPlace(const float* x, long n, double* v, size_t m) const;
   /// Input samples needed on each side of a position.
   int reach() const { return reach_; }
 

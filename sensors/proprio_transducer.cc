@@ -59,11 +59,14 @@ std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, doub
 namespace {
 
 
-// The conditioned signal at the master rate, appended to the sensor's history.
+// The conditioned signal at the master rate, appended to the sensor's history. The sensor's
+// input and noise into a scratch block, then its filters over the block (the state in locals:
+// the same values as a per-sample loop).
 void Condition(SensorState& s, const std::vector<double> (&a)[3],
                const std::vector<double> (&grav)[3], const std::vector<double>& p, size_t n) {
-  const size_t old = s.hist.size();
-  s.hist.resize(old + n);
+  s.block.resize(n);
+  double* xb = s.block.data();
+  Rng noise = s.noise;
   for (size_t i = 0; i < n; ++i) {
     double x;
     if (s.air) {
@@ -76,9 +79,15 @@ void Condition(SensorState& s, const std::vector<double> (&a)[3],
       }
     }
     // Uniform white noise of the same rms: Gaussian after the sensor's own filtering.
-    x += s.noise_rms * kSqrt12 * (s.noise.Uniform() - 0.5);
-    s.hist[old + i] = static_cast<float>(s.gain * s.chain.Step(x));
+    x += s.noise_rms * kSqrt12 * (noise.Uniform() - 0.5);
+    xb[i] = x;
   }
+  s.noise = noise;
+  s.chain.Run(xb, n);
+  const size_t old = s.hist.size();
+  s.hist.resize(old + n);
+  float* h = s.hist.data() + old;
+  for (size_t i = 0; i < n; ++i) h[i] = static_cast<float>(s.gain * xb[i]);
 }
 
 // The board's samples whose kernel lies within the conditioned history (all when `last`), into
@@ -90,26 +99,40 @@ void Resample(SensorState& s, int64_t have_end, bool last, double t0, double fm)
     const double t = (k / rate - s.board->clock_offset_s) / d;
     const double pos = (t - t0) * fm;
     if (!last && pos + s.interp->reach() + 1 >= static_cast<double>(have_end)) break;
-    s.resampled.push_back(
-        s.interp->At(s.hist.data(), static_cast<long>(s.hist.size()), pos - s.hist_start));
+    s.resampled.push_back(pos - s.hist_start);  // the position in the history
   }
+  s.interp->AtInPlace(s.hist.data(), static_cast<long>(s.hist.size()), s.resampled.data(),
+                      s.resampled.size());
   s.next_k += static_cast<int64_t>(s.resampled.size());
 }
 
-// Clipping at the full range and dithered quantisation of s.resampled into s.stored.
+// Clipping at the full range and dithered quantisation of s.resampled into s.stored (the state
+// in locals for the loop).
 void Quantise(SensorState& s) {
-  s.stored.clear();
-  for (double y : s.resampled) {
-    if (std::abs(y) >= s.range) {
-      ++s.stats.clipped;
-      y = y > 0 ? s.range : -s.range;
+  const size_t m = s.resampled.size();
+  s.stored.resize(m);
+  const double* in = s.resampled.data();
+  float* out = s.stored.data();
+  const double range = s.range, lsb = s.lsb;
+  Rng dither = s.dither;
+  double sum_sq = s.sum_sq;
+  int64_t clipped = s.stats.clipped;
+  for (size_t j = 0; j < m; ++j) {
+    double y = in[j];
+    if (std::abs(y) >= range) {
+      ++clipped;
+      y = y > 0 ? range : -range;
     }
     // Quantise with a triangular dither of one LSB.
-    y = s.lsb * dsp::RoundHalfAway(y / s.lsb + (s.dither.Uniform() - s.dither.Uniform()));
-    y = std::clamp(y, -s.range, s.range) / s.range;
-    s.sum_sq += y * y;
-    s.stored.push_back(static_cast<float>(y));
+    const double u1 = dither.Uniform(), u2 = dither.Uniform();
+    y = lsb * dsp::RoundHalfAway(y / lsb + (u1 - u2));
+    y = std::clamp(y, -range, range) / range;
+    sum_sq += y * y;
+    out[j] = static_cast<float>(y);
   }
+  s.dither = dither;
+  s.sum_sq = sum_sq;
+  s.stats.clipped = clipped;
 }
 
 // Drops the history no output will need again.

@@ -41,6 +41,7 @@ struct SensorState {
   struct Times {
     double conditioning = 0, resampling = 0, quantisation = 0, writing = 0;
   } times;
+  std::vector<double> block;      // this block's conditioning, scratch
   std::vector<double> resampled;  // this block's output samples before clipping, scratch
   std::vector<float> stored;      // this block's stored samples, scratch
 };

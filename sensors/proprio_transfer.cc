@@ -184,102 +184,135 @@ void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioS
   }
 }
 
-void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n, MountState* mp) {
-  MountState& m = *mp;
-  const scenarios::ProprioSpec& pm = *tp.pm;
-  const auto& st = pm.structure;
-  const double iso = tp.iso, cross = tp.cross;
-  const auto& gravity = in.gravity;
-  const auto& bump_hf = in.bump_hf;
-  const auto& bump_up_hf = in.bump_up_hf;
-  const auto& axle_mallet = in.axle_mallet;
-  const auto& gust = in.gust;
-  const DelayStream* air_src = in.air_src;
-  struct WheelView {
-    const std::vector<double>& tex;
-    const std::vector<double>& mesh;
-  } wheel[2] = {{*in.tex[0], *in.mesh[0]}, {*in.tex[1], *in.mesh[1]}};
-  auto NearAt = [&](size_t i) -> const sim::StateSample& { return in.timeline.Near(i); };
-  const bool any_air = m.any_air, any_solid = m.any_solid;
+namespace {
+
+// Per sample of the block, into the mount's scratch: the rigid-body acceleration at the site
+// (V frame, g) in m.a, the chassis's vibration behind the suspension and the bumper's direct
+// response (g).
+void RigidAndChassis(const TransferInputs& in, const TransferParams& tp, size_t n, MountState& m) {
+  const auto& st = tp.pm->structure;
+  const auto& tex = in.tex;
+  const auto& mesh = in.mesh;
+  m.ch_up.resize(n), m.bumper_direct.resize(n);
   // The site's rigid-body acceleration at the two timeline steps around the sample, computed
   // once per step (many master samples fall between two steps).
   size_t site_lo = SIZE_MAX;
   std::array<double, 3> a0{}, a1{};
   for (size_t i = 0; i < n; ++i) {
-    if (any_solid) {
-      // Rigid-body acceleration at the site from MuJoCo's body state (V frame, g), smoothed
-      // above 150 Hz.
-      double rigid[3];
-      {
-        const size_t lo = in.timeline.lo[i];
-        if (lo != site_lo) {
-          const size_t hi = std::min(lo + 1, in.timeline.tl.samples.size() - 1);
-          a0 = SiteAcceleration(in.timeline.tl.samples[lo], m);
-          a1 = SiteAcceleration(in.timeline.tl.samples[hi], m);
-          site_lo = lo;
-        }
-        const double f = in.timeline.frac[i];
-        for (int k = 0; k < 3; ++k) rigid[k] = ((1 - f) * a0[k] + f * a1[k]) / kG;
-      }
-      // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
-      const double* grav = gravity[i].data();
-      const int w = m.side;
-      const double tex = wheel[w].tex[i], tex_other = wheel[1 - w].tex[i];
-      const double mesh = wheel[w].mesh[i];
-      double a[3] = {0, 0, 0};
-      // Direct response of the unsprung axle to the tyre and drivetrain forces.
-      const double axle_up = (tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
-      const double axle_fwd = (0.25 * tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
-      const double axle_lat = 0.15 * (tex_other + 0.3 * mesh) / (st.unsprung_mass_kg * kG);
-      // Chassis: both axles behind the suspension's isolation, plus the bumper's forces.
-      const double ch_up = iso *
-                           (m.chassis_w[0] * (wheel[0].tex[i] + 0.5 * wheel[0].mesh[i]) +
-                            m.chassis_w[1] * (wheel[1].tex[i] + 0.5 * wheel[1].mesh[i])) /
-                           (st.unsprung_mass_kg * kG);
-      const double bumper_direct = bump_hf[i] / (st.bumper_mass_kg * kG);
-      if (m.kind == MountState::Kind::kAxle) {
-        a[0] = axle_fwd + cross * bumper_direct * 0.6;
-        a[1] = axle_lat;
-        a[2] = axle_up + cross * bumper_direct * 0.3 + axle_mallet[i] / (st.unsprung_mass_kg * kG);
-      } else if (m.kind == MountState::Kind::kBumper) {
-        // The bumper's panel modes ring under its own contact forces and the chassis vibration.
-        const double ring = m.panel.Step(bumper_direct + 0.5 * ch_up);
-        a[0] = bumper_direct + 3.0 * ring;
-        a[1] = 0.2 * ring + 0.1 * ch_up;
-        a[2] = 0.5 * bump_up_hf[i] / (st.bumper_mass_kg * kG) + ch_up + 1.5 * ring;
-      } else if (m.kind == MountState::Kind::kMast) {
-        // The mast's cantilever modes under its base's motion, in their shapes at the site.
-        const double base = ch_up + 0.2 * bumper_direct * cross;
-        const double sway =
-            m.mast_shape[0] * m.mast[0].Step(base) + m.mast_shape[1] * m.mast[1].Step(base);
-        a[0] = 0.3 * ch_up + 2.0 * sway;
-        a[1] = 1.2 * sway;
-        a[2] = ch_up;
-      } else {
-        a[0] = 0.3 * ch_up + 0.5 * cross * bumper_direct;
-        a[1] = 0.2 * ch_up;
-        a[2] = ch_up;
-      }
-      for (int k = 0; k < 3; ++k) {
-        m.a[k][i] = m.rigid_lp2[k].Step(rigid[k]) + grav[k] + a[k];
-        m.grav[k][i] = grav[k];
-      }
+    const size_t lo = in.timeline.lo[i];
+    if (lo != site_lo) {
+      const size_t hi = std::min(lo + 1, in.timeline.tl.samples.size() - 1);
+      a0 = SiteAcceleration(in.timeline.tl.samples[lo], m);
+      a1 = SiteAcceleration(in.timeline.tl.samples[hi], m);
+      site_lo = lo;
     }
-    if (any_air) {
-      double p = 0;
-      const sim::StateSample& s = NearAt(i);
-      const bool hard = s.contact[0].cls == static_cast<uint8_t>(TerrainClass::kPavement);
-      const double refl = hard ? pm.air.ground_reflection_pavement : pm.air.ground_reflection_grass;
-      for (int src = 0; src < kNumAirSources; ++src) {
-        const AirPath& ap = m.air[src];
-        p += ap.gain_direct * air_src[src].Delayed(i, ap.delay_direct) +
-             refl * ap.gain_image * air_src[src].Delayed(i, ap.delay_image);
-      }
-      double wn = kSqrt12 * (m.wind_rng.Uniform() - 0.5);
-      for (auto& b : m.wind_shape) wn = b.Step(wn);
-      m.p[i] = p + m.wind_gain * gust[i] * wn;
+    const double f = in.timeline.frac[i];
+    for (int k = 0; k < 3; ++k) m.a[k][i] = ((1 - f) * a0[k] + f * a1[k]) / kG;
+    // Chassis: both axles behind the suspension's isolation, plus the bumper's forces.
+    m.ch_up[i] = tp.iso *
+                 (m.chassis_w[0] * ((*tex[0])[i] + 0.5 * (*mesh[0])[i]) +
+                  m.chassis_w[1] * ((*tex[1])[i] + 0.5 * (*mesh[1])[i])) /
+                 (st.unsprung_mass_kg * kG);
+    m.bumper_direct[i] = in.bump_hf[i] / (st.bumper_mass_kg * kG);
+  }
+}
+
+// The structure's modes over the block into m.modal: the bumper's panel ringing, or the mast's
+// sway at the site.
+void Modes(const TransferParams& tp, size_t n, MountState& m) {
+  m.modal.assign(n, 0.0);
+  m.drive.resize(n);
+  if (m.kind == MountState::Kind::kBumper) {
+    // The bumper's panel modes ring under its own contact forces and the chassis vibration.
+    for (size_t i = 0; i < n; ++i) m.drive[i] = m.bumper_direct[i] + 0.5 * m.ch_up[i];
+    m.panel.Run(m.drive.data(), m.modal.data(), n);
+  } else if (m.kind == MountState::Kind::kMast) {
+    // The mast's cantilever modes under its base's motion, in their shapes at the site.
+    for (size_t i = 0; i < n; ++i) m.drive[i] = m.ch_up[i] + 0.2 * m.bumper_direct[i] * tp.cross;
+    std::vector<double>& y1 = m.wind;  // scratch (a solid pass)
+    y1.assign(n, 0.0);
+    m.mast[0].Run(m.drive.data(), m.modal.data(), n);
+    m.mast[1].Run(m.drive.data(), y1.data(), n);
+    for (size_t i = 0; i < n; ++i)
+      m.modal[i] = m.mast_shape[0] * m.modal[i] + m.mast_shape[1] * y1[i];
+  }
+}
+
+// Solid mounts: 3-axis acceleration (m.a) and its static gravity part (m.grav), g.
+void SolidBlock(const TransferInputs& in, const TransferParams& tp, size_t n, MountState& m) {
+  const auto& st = tp.pm->structure;
+  const double cross = tp.cross;
+  const auto& axle_mallet = in.axle_mallet;
+  RigidAndChassis(in, tp, n, m);
+  // Smoothed above 150 Hz.
+  for (int k = 0; k < 3; ++k) m.rigid_lp2[k].Run(m.a[k].data(), n);
+  Modes(tp, n, m);
+  const int w = m.side;
+  for (size_t i = 0; i < n; ++i) {
+    // Gravity seen by an accelerometer at rest: +1 g along V's up, tilted by roll/pitch.
+    const double* grav = in.gravity[i].data();
+    const double tex = (*in.tex[w])[i], tex_other = (*in.tex[1 - w])[i];
+    const double mesh = (*in.mesh[w])[i];
+    const double ch_up = m.ch_up[i], bumper_direct = m.bumper_direct[i];
+    double a[3] = {0, 0, 0};
+    // Direct response of the unsprung axle to the tyre and drivetrain forces.
+    const double axle_up = (tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
+    const double axle_fwd = (0.25 * tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
+    const double axle_lat = 0.15 * (tex_other + 0.3 * mesh) / (st.unsprung_mass_kg * kG);
+    if (m.kind == MountState::Kind::kAxle) {
+      a[0] = axle_fwd + cross * bumper_direct * 0.6;
+      a[1] = axle_lat;
+      a[2] = axle_up + cross * bumper_direct * 0.3 + axle_mallet[i] / (st.unsprung_mass_kg * kG);
+    } else if (m.kind == MountState::Kind::kBumper) {
+      const double ring = m.modal[i];
+      a[0] = bumper_direct + 3.0 * ring;
+      a[1] = 0.2 * ring + 0.1 * ch_up;
+      a[2] = 0.5 * in.bump_up_hf[i] / (st.bumper_mass_kg * kG) + ch_up + 1.5 * ring;
+    } else if (m.kind == MountState::Kind::kMast) {
+      const double sway = m.modal[i];
+      a[0] = 0.3 * ch_up + 2.0 * sway;
+      a[1] = 1.2 * sway;
+      a[2] = ch_up;
+    } else {
+      a[0] = 0.3 * ch_up + 0.5 * cross * bumper_direct;
+      a[1] = 0.2 * ch_up;
+      a[2] = ch_up;
+    }
+    for (int k = 0; k < 3; ++k) {
+      m.a[k][i] = m.a[k][i] + grav[k] + a[k];
+      m.grav[k][i] = grav[k];
     }
   }
+}
+
+// Air mounts: sound pressure (Pa) from every source, direct and ground-reflected, and wind noise.
+void AirBlock(const TransferInputs& in, const TransferParams& tp, size_t n, MountState& m) {
+  const auto& air = tp.pm->air;
+  // Wind noise: white noise through Strasberg's filters, over the block.
+  m.wind.resize(n);
+  core::Rng rng = m.wind_rng;
+  for (size_t i = 0; i < n; ++i) m.wind[i] = kSqrt12 * (rng.Uniform() - 0.5);
+  m.wind_rng = rng;
+  dsp::CascadeInPlace(m.wind_shape.data(), m.wind_shape.size(), m.wind.data(), n);
+  for (size_t i = 0; i < n; ++i) {
+    double p = 0;
+    const sim::StateSample& s = in.timeline.Near(i);
+    const bool hard = s.contact[0].cls == static_cast<uint8_t>(TerrainClass::kPavement);
+    const double refl = hard ? air.ground_reflection_pavement : air.ground_reflection_grass;
+    for (int src = 0; src < kNumAirSources; ++src) {
+      const AirPath& ap = m.air[src];
+      p += ap.gain_direct * in.air_src[src].Delayed(i, ap.delay_direct) +
+           refl * ap.gain_image * in.air_src[src].Delayed(i, ap.delay_image);
+    }
+    m.p[i] = p + m.wind_gain * in.gust[i] * m.wind[i];
+  }
+}
+
+}  // namespace
+
+void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n, MountState* mp) {
+  if (mp->any_solid) SolidBlock(in, tp, n, *mp);
+  if (mp->any_air) AirBlock(in, tp, n, *mp);
 }
 
 }  // namespace lagr::sensors::proprio

@@ -95,6 +95,9 @@ struct MountState {
   std::vector<double> p;                      // block: pressure (Pa) — air
   std::vector<double> grav[3];              // block: static gravity part of the specific force (g)
   bool any_air = false, any_solid = false;  // which media its sensors measure
+  // Scratch of one block: chassis vibration and bumper response (g), the modes' drive and
+  // output, the wind noise.
+  std::vector<double> ch_up, bumper_direct, drive, modal, wind;
 };
 
 /// The timeline at the master samples of one block: where each falls, computed once per block.
