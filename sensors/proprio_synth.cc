@@ -38,7 +38,8 @@ using proprio::TransferParams;
 /// transducers work on this one.
 struct Frame {
   Frame(const sim::Timeline& tl_in, size_t B)
-      : tl(tl_in), t(B), lo(B), near(B), frac(B), bt{tl, lo, near, frac}, amb(B) {}
+      : tl(tl_in), t(B), lo(B), near(B), frac(B), bt{tl, lo, near, frac}, amb(B),
+        air(kNumAirSources, DelayStream(0)) {}
   Frame(const Frame&) = delete;
   Frame& operator=(const Frame&) = delete;
   /// Master samples [j0, j0 + n), sample 0 at robot time t0.
@@ -51,15 +52,26 @@ struct Frame {
       const double p = std::clamp(t[i] / tl.dt, 0.0, last);
       lo[i] = static_cast<size_t>(p);
       frac[i] = p - lo[i];
-      near[i] = static_cast<size_t>(std::lround(p));
+      // std::lround(p) of a non-negative p, without a library call.
+      near[i] = lo[i] + (frac[i] >= 0.5 ? 1 : 0);
     }
   }
-  /// Copies the sources' signals of this block.
-  void Keep(const TransferInputs& in) {
-    for (int w = 0; w < 2; ++w) tex[w] = *in.tex[w], mesh[w] = *in.mesh[w];
+  /// Copies the sources' signals of this block: wheel w's (KeepWheel), the rest (KeepRest), or
+  /// all (Keep).
+  void KeepWheel(const TransferInputs& in, int w) {
+    tex[w] = *in.tex[w], mesh[w] = *in.mesh[w];
+    for (int src : {w == 0 ? proprio::kAirWheelL : proprio::kAirWheelR,
+                    w == 0 ? proprio::kAirMotorL : proprio::kAirMotorR})
+      air[src] = in.air_src[src];
+  }
+  void KeepRest(const TransferInputs& in) {
     bump_hf = in.bump_hf, bump_up_hf = in.bump_up_hf, axle_mallet = in.axle_mallet;
     gust = in.gust, gravity = in.gravity;
-    air.assign(in.air_src, in.air_src + kNumAirSources);
+    for (int src : {proprio::kAirBumper, proprio::kAirMalletBumper, proprio::kAirMalletAxle})
+      air[src] = in.air_src[src];
+  }
+  void Keep(const TransferInputs& in) {
+    KeepWheel(in, 0), KeepWheel(in, 1), KeepRest(in);
   }
   TransferInputs Inputs() const {
     return TransferInputs{bt,          {&tex[0], &tex[1]}, {&mesh[0], &mesh[1]}, bump_hf, bump_up_hf,
@@ -230,8 +242,15 @@ void Synth::FastStep(core::WorkerPool& pool, const Frame& cur, Frame* next) {
   std::atomic<size_t> claim{0};
   auto task = [&](size_t i) {
     if (i < n_src) {
-      if (i < 2) return sources->Wheel(static_cast<int>(i));
-      if (i == 2) return sources->Rest();
+      // Each source task keeps a copy of its signals for the next step.
+      if (i < 2) {
+        sources->Wheel(static_cast<int>(i));
+        return next->KeepWheel(sources->Inputs(next->bt), static_cast<int>(i));
+      }
+      if (i == 2) {
+        sources->Rest();
+        return next->KeepRest(sources->Inputs(next->bt));
+      }
       const double c0 = proprio::CpuNow();
       sources->Ambient(next->n, next->amb.data());
       ambient_s += proprio::CpuNow() - c0;
@@ -256,7 +275,6 @@ void Synth::FastStep(core::WorkerPool& pool, const Frame& cur, Frame* next) {
   });
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
-  if (next) next->Keep(sources->Inputs(next->bt));
 }
 
 // The synthesis's stages into `profile`, within "proprio synthesis".

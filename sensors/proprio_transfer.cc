@@ -294,18 +294,25 @@ void AirBlock(const TransferInputs& in, const TransferParams& tp, size_t n, Moun
   for (size_t i = 0; i < n; ++i) m.wind[i] = kSqrt12 * (rng.Uniform() - 0.5);
   m.wind_rng = rng;
   dsp::CascadeInPlace(m.wind_shape.data(), m.wind_shape.size(), m.wind.data(), n);
+  // The ground's reflection under the robot per sample.
+  std::vector<double>& refl = m.drive;  // scratch (after the solid pass)
+  refl.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    double p = 0;
-    const sim::StateSample& s = in.timeline.Near(i);
-    const bool hard = s.contact[0].cls == static_cast<uint8_t>(TerrainClass::kPavement);
-    const double refl = hard ? air.ground_reflection_pavement : air.ground_reflection_grass;
-    for (int src = 0; src < kNumAirSources; ++src) {
-      const AirPath& ap = m.air[src];
-      p += ap.gain_direct * in.air_src[src].Delayed(i, ap.delay_direct) +
-           refl * ap.gain_image * in.air_src[src].Delayed(i, ap.delay_image);
-    }
-    m.p[i] = p + m.wind_gain * in.gust[i] * m.wind[i];
+    const bool hard =
+        in.timeline.Near(i).contact[0].cls == static_cast<uint8_t>(TerrainClass::kPavement);
+    refl[i] = hard ? air.ground_reflection_pavement : air.ground_reflection_grass;
   }
+  // Source by source over the block, each sample's terms added in source order.
+  double* p = m.p.data();
+  std::fill(p, p + n, 0.0);
+  for (int src = 0; src < kNumAirSources; ++src) {
+    const AirPath& ap = m.air[src];
+    const DelayStream& d = in.air_src[src];
+    for (size_t i = 0; i < n; ++i)
+      p[i] += ap.gain_direct * d.Delayed(i, ap.delay_direct) +
+              refl[i] * ap.gain_image * d.Delayed(i, ap.delay_image);
+  }
+  for (size_t i = 0; i < n; ++i) p[i] = p[i] + m.wind_gain * in.gust[i] * m.wind[i];
 }
 
 }  // namespace
