@@ -105,10 +105,18 @@ void ModalBank::Run(const double* x, double* y, size_t n) {
     Biquad* s = m_.data() + k;
     const double* g = g_.data() + k;
     switch (std::min<size_t>(4, m_.size() - k)) {
-      case 1: Parallel<1>(s, g, x, y, n); break;
-      case 2: Parallel<2>(s, g, x, y, n); break;
-      case 3: Parallel<3>(s, g, x, y, n); break;
-      default: Parallel<4>(s, g, x, y, n); break;
+      case 1:
+        Parallel<1>(s, g, x, y, n);
+        break;
+      case 2:
+        Parallel<2>(s, g, x, y, n);
+        break;
+      case 3:
+        Parallel<3>(s, g, x, y, n);
+        break;
+      default:
+        Parallel<4>(s, g, x, y, n);
+        break;
     }
   }
 }
@@ -116,10 +124,18 @@ void ModalBank::Run(const double* x, double* y, size_t n) {
 void CascadeInPlace(Biquad* s, size_t count, double* x, size_t n) {
   for (size_t k = 0; k < count; k += 4) {
     switch (std::min<size_t>(4, count - k)) {
-      case 1: Cascade<1>(s + k, x, n); break;
-      case 2: Cascade<2>(s + k, x, n); break;
-      case 3: Cascade<3>(s + k, x, n); break;
-      default: Cascade<4>(s + k, x, n); break;
+      case 1:
+        Cascade<1>(s + k, x, n);
+        break;
+      case 2:
+        Cascade<2>(s + k, x, n);
+        break;
+      case 3:
+        Cascade<3>(s + k, x, n);
+        break;
+      default:
+        Cascade<4>(s + k, x, n);
+        break;
     }
   }
 }

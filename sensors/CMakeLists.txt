@@ -1,7 +1,7 @@
 # The sensor models only: spec and inputs in, products out, no file I/O (the TrialLog's types
 # come from triallog/; pipeline/ writes the products). From sim/ only the header-only
 # lagr_timeline: the sensors never see MuJoCo.
-add_library(lagr_sensors odometry.cc proprio_synth.cc proprio_excitation.cc proprio_transducer.cc proprio_transfer.cc)
+add_library(lagr_sensors odometry.cc proprio_synth.cc proprio_excitation.cc proprio_transducer.cc proprio_transfer.cc proprio_reference.cc)
 lagr_target_defaults(lagr_sensors)
 target_link_libraries(lagr_sensors PUBLIC lagr_timeline lagr_scenes lagr_triallog lagr_core Threads::Threads)
 # Cameras: headless OpenGL through OSMesa (llvmpipe), used only by camera*.cc and gl_context.cc.

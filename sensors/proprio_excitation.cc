@@ -19,7 +19,6 @@ const double kSqrt12 = std::sqrt(12.0);
 
 double Db(double db) { return std::pow(10.0, db / 20.0); }
 
-
 /// A decaying sinusoid: one texture, contact or snap event.
 struct Ring {
   double re, im, cr, ci, decay;  // phasor, its per-sample rotation and decay
@@ -118,8 +117,8 @@ struct Excitation::State {
     double state[3] = {0, 0, 0};
     double weight[3] = {1, 0, 0};
     double cached_v[3] = {-1, -1, -1}, cached_a[3] = {0, 0, 0}, cached_norm[3] = {1, 1, 1};
-    double patch = 0, patch_s = 0;  // slowly varying texture level along the track (unit normal)
-    double patch_gain[3] = {1, 1, 1};   // Db(patchiness_db * patch) per class
+    double patch = 0, patch_s = 0;     // slowly varying texture level along the track (unit normal)
+    double patch_gain[3] = {1, 1, 1};  // Db(patchiness_db * patch) per class
     double patch_gain_of = std::nan("");  // the patch level patch_gain was computed for
     Rng patch_rng{0, "unused"};
     double next_joint_s = 0;
@@ -328,8 +327,7 @@ void Excitation::State::Wheel(int w, int64_t j0, size_t n) {
       const double f =
           tx.event_hz[0] * std::pow(tx.event_hz[1] / tx.event_hz[0], ws.events.Uniform());
       ws.rings.Add(j0 + static_cast<int64_t>(i),
-                   tx.event_force_n * std::exp(0.8 * ws.events.Normal()), f, tx.event_decay_s,
-                   fm);
+                   tx.event_force_n * std::exp(0.8 * ws.events.Normal()), f, tx.event_decay_s, fm);
     }
     const double s_rolled = std::abs(angle) * r;
     if (pm.pavement.joint_spacing_m > 0 && s_rolled >= ws.next_joint_s) {

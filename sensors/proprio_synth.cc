@@ -32,13 +32,18 @@ using proprio::TransferBlock;
 using proprio::TransferInputs;
 using proprio::TransferParams;
 
-
 /// One block: where its master samples fall in the timeline and (fast path) a copy of the
 /// sources' signals, so that the next block's sources can be made while the paths and the
 /// transducers work on this one.
 struct Frame {
   Frame(const sim::Timeline& tl_in, size_t B)
-      : tl(tl_in), t(B), lo(B), near(B), frac(B), bt{tl, lo, near, frac}, amb(B),
+      : tl(tl_in),
+        t(B),
+        lo(B),
+        near(B),
+        frac(B),
+        bt{tl, lo, near, frac},
+        amb(B),
         air(kNumAirSources, DelayStream(0)) {}
   Frame(const Frame&) = delete;
   Frame& operator=(const Frame&) = delete;
@@ -70,12 +75,11 @@ struct Frame {
     for (int src : {proprio::kAirBumper, proprio::kAirMalletBumper, proprio::kAirMalletAxle})
       air[src] = in.air_src[src];
   }
-  void Keep(const TransferInputs& in) {
-    KeepWheel(in, 0), KeepWheel(in, 1), KeepRest(in);
-  }
+  void Keep(const TransferInputs& in) { KeepWheel(in, 0), KeepWheel(in, 1), KeepRest(in); }
   TransferInputs Inputs() const {
-    return TransferInputs{bt,          {&tex[0], &tex[1]}, {&mesh[0], &mesh[1]}, bump_hf, bump_up_hf,
-                          axle_mallet, gust,               gravity,              air.data()};
+    return TransferInputs{
+        bt,      {&tex[0], &tex[1]}, {&mesh[0], &mesh[1]}, bump_hf, bump_up_hf, axle_mallet, gust,
+        gravity, air.data()};
   }
 
   const sim::Timeline& tl;
@@ -106,11 +110,10 @@ struct Synth {
   double ambient_s = 0;
 
   Synth(const scenarios::Scenario& sc, const scenarios::SuiteSpec& suite,
-        const sim::Timeline& tl_in, const SignalSinkFactory& make_sink,
-        const SynthesisOptions& o);
+        const sim::Timeline& tl_in, const SignalSinkFactory& make_sink, const SynthesisOptions& o);
   int Workers() const {
-    return std::max(1, std::min<int>(core::ResolveThreads(opt.threads),
-                                     static_cast<int>(sensors.size())));
+    return std::max(
+        1, std::min<int>(core::ResolveThreads(opt.threads), static_cast<int>(sensors.size())));
   }
   void Progress(const Frame& f) const {
     if (opt.progress) opt.progress(std::min(t_end, f.t[f.n - 1]) - t0, t_end - t0);
@@ -119,7 +122,10 @@ struct Synth {
   void Transduce(const Frame& f, size_t si) {
     const MountState& m = mounts[sensors[si].mount];
     const bool last = f.j0 + static_cast<int64_t>(f.n) >= n_master;
-    TransduceBlock(sensors[si], m.a, m.grav, m.p, f.j0, f.n, last, t0, fm);
+    if (opt.path == SynthesisOptions::Path::kReference)
+      proprio::TransduceBlockReference(sensors[si], m.a, m.grav, m.p, f.j0, f.n, last, t0, fm);
+    else
+      TransduceBlock(sensors[si], m.a, m.grav, m.p, f.j0, f.n, last, t0, fm);
   }
   void Reference();
   void Fast();
@@ -181,7 +187,10 @@ void Synth::Transfer(const TransferInputs& in, const std::vector<double>& amb, s
                      size_t mi) {
   const double c0 = proprio::CpuNow();
   MountState& m = mounts[mi];
-  TransferBlock(in, tp, n, &m);
+  if (opt.path == SynthesisOptions::Path::kReference)
+    proprio::TransferBlockReference(in, tp, n, &m);
+  else
+    TransferBlock(in, tp, n, &m);
   for (size_t i = 0; i < n; ++i) m.p[i] += amb[i];
   mount_s[mi] += proprio::CpuNow() - c0;
 }

@@ -69,8 +69,11 @@ struct SynthesisOptions {
   /// of sources, transfer per mount, conditioning per sensor type, resampling per board,
   /// quantisation, the sinks' writing); stages run by several workers sum their times.
   core::StageProfile* profile = nullptr;
-  /// kFast (the default) or kReference, the straightforward per-sample path the fast one was
-  /// derived from, kept for its tests and benchmark (docs/proprio_model.md, "Speed").
+  /// kFast (the default): the next block's sources made while the paths and transducers work
+  /// on this one, every filter run over the block with its state in locals. kReference: the
+  /// implementation the fast path was derived from (sources, then paths, then transducers, a
+  /// barrier between them, each path and transducer sample by sample). The same bytes (a test);
+  /// kept for that test and the benchmark's before/after (docs/proprio_model.md, "Speed").
   enum class Path { kFast, kReference } path = Path::kFast;
 };
 
@@ -78,7 +81,8 @@ struct SynthesisOptions {
 /// Throws std::runtime_error for an inconsistent suite and passes on the sinks' exceptions.
 ProprioResult SynthesizeProprio(const scenarios::Scenario& scenario,
                                 const scenarios::SuiteSpec& suite, const sim::Timeline& timeline,
-                                const SignalSinkFactory& make_sink, const SynthesisOptions& options);
+                                const SignalSinkFactory& make_sink,
+                                const SynthesisOptions& options);
 /// The same with `threads` workers and a progress callback.
 ProprioResult SynthesizeProprio(const scenarios::Scenario& scenario,
                                 const scenarios::SuiteSpec& suite, const sim::Timeline& timeline,

@@ -58,7 +58,6 @@ std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, doub
 
 namespace {
 
-
 // The conditioned signal at the master rate, appended to the sensor's history. The sensor's
 // input and noise into a scratch block, then its filters over the block (the state in locals:
 // the same values as a per-sample loop).

@@ -61,6 +61,12 @@ void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
                     const std::vector<double> (&grav)[3], const std::vector<double>& p, int64_t j0,
                     size_t n, bool last, double t0, double fm);
 
+/// The same, sample by sample with the filters stepped per sample (the reference path,
+/// proprio_reference.cc): the same values.
+void TransduceBlockReference(SensorState& s, const std::vector<double> (&a)[3],
+                             const std::vector<double> (&grav)[3], const std::vector<double>& p,
+                             int64_t j0, size_t n, bool last, double t0, double fm);
+
 /// Closes the sensor's sink and returns its statistics.
 SignalStats FinishTransducer(SensorState& s);
 

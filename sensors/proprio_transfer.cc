@@ -1,8 +1,8 @@
 #include "sensors/proprio_transfer.h"
 
 #include <cmath>
-#include <cstdint>
 #include <complex>
+#include <cstdint>
 
 namespace lagr::sensors::proprio {
 namespace {

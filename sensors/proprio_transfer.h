@@ -159,5 +159,9 @@ std::array<double, 3> SiteAcceleration(const sim::StateSample& s, const MountSta
 
 /// Mount m's signals of the block's n samples (m->a, m->grav for solid, m->p for air sensors).
 void TransferBlock(const TransferInputs& in, const TransferParams& tp, size_t n, MountState* mp);
+/// The same, sample by sample with every filter stepped per sample (the reference path,
+/// proprio_reference.cc): the same values.
+void TransferBlockReference(const TransferInputs& in, const TransferParams& tp, size_t n,
+                            MountState* mp);
 
 }  // namespace lagr::sensors::proprio

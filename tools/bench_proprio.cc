@@ -99,8 +99,8 @@ void PrintStages(const lagr::core::StageProfile& prof, double wall, int threads)
     std::printf("| %s | %.3f | %.1f %% |\n", s.name.c_str(), s.seconds,
                 cpu > 0 ? 100 * s.seconds / cpu : 0.0);
   std::printf("| **all stages** | %.3f | 100 %% |\n\n", cpu);
-  std::printf("the stages fill %.0f %% of %d workers x %.3f s wall\n",
-              100 * cpu / (threads * wall), threads, wall);
+  std::printf("the stages fill %.0f %% of %d workers x %.3f s wall\n", 100 * cpu / (threads * wall),
+              threads, wall);
 }
 
 }  // namespace
@@ -132,9 +132,10 @@ int main(int argc, char** argv) {
     const double w = Synthesize(t, o);
     if (w < fast) fast = w, prof = p;
   }
-  std::printf("bench proprio: %s, 19 signals of a 20 m trial (%.1f s of trial), %d threads, "
-              "best of %d:\n",
-              t.sc.name.c_str(), trial_s, threads, repeats);
+  std::printf(
+      "bench proprio: %s, 19 signals of a 20 m trial (%.1f s of trial), %d threads, "
+      "best of %d:\n",
+      t.sc.name.c_str(), trial_s, threads, repeats);
   PrintStages(prof, fast, threads);
   std::printf(
       "bench proprio: reference path %.2f s => %.1fx real time; fast path %.2f s => %.1fx real "

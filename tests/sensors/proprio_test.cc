@@ -716,16 +716,13 @@ TEST(ProprioTest, TrunkImpactIsAHalfSineWhosePeakFollowsTheImpulse) {
   fs::remove_all(f.dir);
 }
 
-TEST(ProprioTest, SameSeedSameSignalsAtOneAndTwoThreads) {
-  Fixture a = Thesis("det1"), b = Thesis("det2");
-  const auto tl = MakeTimeline(5, [](double t) { return Act{t > 2 ? 0.5 : 0.0, true, 1}; });
-  SynthesizeProprio(a.sc, a.suite, tl, pipeline::WavSinks(a.dir.string()), 1);
-  SynthesizeProprio(b.sc, b.suite, tl, pipeline::WavSinks(b.dir.string()), 2);
-  ASSERT_FALSE(a.suite.sensors.empty());
-  for (const auto& s : a.suite.sensors) {
+// Every signal of suite `suite` in folders a and b has the same bytes (and more than a header).
+void ExpectSameWavs(const scenarios::SuiteSpec& suite, const fs::path& a, const fs::path& b) {
+  ASSERT_FALSE(suite.sensors.empty());
+  for (const auto& s : suite.sensors) {
     // Two missing (or empty) files would read as equal empty strings: both must exist and hold
     // more than a WAV header before their bytes are compared.
-    const fs::path pa = a.dir / (s.name + ".wav"), pb = b.dir / (s.name + ".wav");
+    const fs::path pa = a / (s.name + ".wav"), pb = b / (s.name + ".wav");
     ASSERT_TRUE(fs::is_regular_file(pa)) << pa;
     ASSERT_TRUE(fs::is_regular_file(pb)) << pb;
     EXPECT_GT(fs::file_size(pa), 44u) << pa;
@@ -740,8 +737,51 @@ TEST(ProprioTest, SameSeedSameSignalsAtOneAndTwoThreads) {
     EXPECT_TRUE(x == y) << s.name << " sizes " << x.size() << " " << y.size()
                         << " first difference at byte " << first;
   }
+}
+
+TEST(ProprioTest, SameSeedSameSignalsAtOneAndTwoThreads) {
+  Fixture a = Thesis("det1"), b = Thesis("det2");
+  const auto tl = MakeTimeline(5, [](double t) { return Act{t > 2 ? 0.5 : 0.0, true, 1}; });
+  SynthesizeProprio(a.sc, a.suite, tl, pipeline::WavSinks(a.dir.string()), 1);
+  SynthesizeProprio(b.sc, b.suite, tl, pipeline::WavSinks(b.dir.string()), 2);
+  ExpectSameWavs(a.suite, a.dir, b.dir);
   fs::remove_all(a.dir);
   fs::remove_all(b.dir);
+}
+
+// The fast path (filters over blocks, the next block's sources made alongside) promises the
+// reference path's bytes: rolling on every class, bramble against the bumper, the mallet bangs,
+// at one and two workers, with a block length that does not divide the trial.
+TEST(ProprioTest, FastPathGivesTheReferencePathsBytesAtOneAndTwoThreads) {
+  Fixture ref = Thesis("ref"), f1 = Thesis("fast1"), f2 = Thesis("fast2");
+  const auto tl = MakeTimeline(4.3, [](double t) {
+    Act a{t > 1.8 ? 0.6 : 0.0, true, t < 2.6 ? 0 : t < 3.4 ? 1 : 2};
+    if (t > 3.0)
+      a.bumper_n = 60, a.veg_class = static_cast<int>(TerrainClass::kBramble), a.stems = 3;
+    return a;
+  });
+  for (Fixture* f : {&ref, &f1, &f2}) f->sc.proprio.block_s = 0.037;
+  SynthesisOptions o;
+  o.threads = 2;
+  o.path = SynthesisOptions::Path::kReference;
+  SynthesizeProprio(ref.sc, ref.suite, tl, pipeline::WavSinks(ref.dir.string()), o);
+  o.path = SynthesisOptions::Path::kFast;
+  o.threads = 1;
+  SynthesizeProprio(f1.sc, f1.suite, tl, pipeline::WavSinks(f1.dir.string()), o);
+  o.threads = 2;
+  core::StageProfile prof;
+  o.profile = &prof;
+  SynthesizeProprio(f2.sc, f2.suite, tl, pipeline::WavSinks(f2.dir.string()), o);
+  ExpectSameWavs(ref.suite, ref.dir, f1.dir);
+  ExpectSameWavs(ref.suite, ref.dir, f2.dir);
+  // The profile names each group of sources, each mount and each board.
+  std::string names;
+  for (const auto& st : prof.Stages()) names += st.name + ";";
+  for (const char* want :
+       {"excitation: left wheel", "transfer: mount bumper-suite", "conditioning: piezo_contact",
+        "resampling: board ni9234", "quantisation", "writing"})
+    EXPECT_NE(names.find(want), std::string::npos) << want << " in " << names;
+  for (Fixture* f : {&ref, &f1, &f2}) fs::remove_all(f->dir);
 }
 
 }  // namespace
