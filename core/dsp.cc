@@ -1,5 +1,7 @@
 #include "core/dsp.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cstdint>
 
@@ -192,20 +194,52 @@ SincInterpolator::SincInterpolator(double cutoff, int half_taps, int phases)
   }
 }
 
+namespace {
+
+// The tail and the fixed reduction tree of the eight partial sums.
+inline float Reduce(float* part, const float* xp, const float* k, int t, int taps) {
+  for (; t < taps; ++t) part[0] += xp[t] * k[t];
+  return ((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]));
+}
+
+// Eight independent partial sums: vectorisable without reassociating floating point.
+float PartialSums(const float* xp, const float* k, int taps) {
+  float part[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int t = 0;
+  for (; t + 8 <= taps; t += 8)
+    for (int j = 0; j < 8; ++j) part[j] += xp[t + j] * k[t + j];
+  return Reduce(part, xp, k, t, taps);
+}
+
+// The same sums, the eight lanes in one AVX register: each lane's products and additions are
+// those of PartialSums (no fused multiply-add), so the value is the same.
+__attribute__((target("avx2"))) float PartialSumsAvx2(const float* xp, const float* k, int taps) {
+  __m256 acc = _mm256_setzero_ps();
+  int t = 0;
+  for (; t + 8 <= taps; t += 8)
+    acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(xp + t), _mm256_loadu_ps(k + t)));
+  alignas(32) float part[8];
+  _mm256_store_ps(part, acc);
+  return Reduce(part, xp, k, t, taps);
+}
+
+bool HaveAvx2() {
+  static const bool have = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return have;
+}
+
+}  // namespace
+
 double SincInterpolator::Dot(const float* x, long n, int64_t base, int ph) const {
   const int taps = 2 * reach_;
   const float* k = &table_[static_cast<size_t>(ph) * taps];
   const long first = base - reach_ + 1;
   float acc = 0;
   if (first >= 0 && first + taps <= n) {
-    // Eight independent partial sums: vectorisable without reassociating floating point.
-    const float* xp = x + first;
-    float part[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    int t = 0;
-    for (; t + 8 <= taps; t += 8)
-      for (int j = 0; j < 8; ++j) part[j] += xp[t + j] * k[t + j];
-    for (; t < taps; ++t) part[0] += xp[t] * k[t];
-    acc = ((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]));
+    acc = HaveAvx2() ? PartialSumsAvx2(x + first, k, taps) : PartialSums(x + first, k, taps);
   } else {
     for (int t = 0; t < taps; ++t) {
       const long i = first + t;

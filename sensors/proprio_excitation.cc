@@ -272,6 +272,7 @@ void Excitation::State::Wheel(int w, int64_t j0, size_t n) {
   wheel_air[w].assign(n, 0.0);
   auto& ws = wheel[w];
   std::vector<double> ev(n, 0.0);
+  const double follow = 1.0 / (0.02 * fm);  // the class weights' step, once per block
   for (size_t i = 0; i < n; ++i) {
     const double omega = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_omega[w]; });
     const double angle = LerpAt(i, [&](const sim::StateSample& s) { return s.wheel_angle[w]; });
@@ -283,8 +284,7 @@ void Excitation::State::Wheel(int w, int64_t j0, size_t n) {
     const double v = std::abs(omega) * r;
     const double speed_gain = v / 0.5;
     // Class weights follow the surface under the wheel within ~20 ms.
-    for (int c = 0; c < 3; ++c)
-      ws.weight[c] += ((c == cls ? 1.0 : 0.0) - ws.weight[c]) * (1.0 / (0.02 * fm));
+    for (int c = 0; c < 3; ++c) ws.weight[c] += ((c == cls ? 1.0 : 0.0) - ws.weight[c]) * follow;
     double tex = 0;
     const double white = kSqrt12 * (ws.noise.Uniform() - 0.5);
     // The texture level wanders along the track: a first-order process in distance, one step

@@ -255,11 +255,11 @@ void SolidBlock(const TransferInputs& in, const TransferParams& tp, size_t n, Mo
     const double mesh = (*in.mesh[w])[i];
     const double ch_up = m.ch_up[i], bumper_direct = m.bumper_direct[i];
     double a[3] = {0, 0, 0};
-    // Direct response of the unsprung axle to the tyre and drivetrain forces.
-    const double axle_up = (tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
-    const double axle_fwd = (0.25 * tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
-    const double axle_lat = 0.15 * (tex_other + 0.3 * mesh) / (st.unsprung_mass_kg * kG);
     if (m.kind == MountState::Kind::kAxle) {
+      // Direct response of the unsprung axle to the tyre and drivetrain forces.
+      const double axle_up = (tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
+      const double axle_fwd = (0.25 * tex + 0.5 * mesh) / (st.unsprung_mass_kg * kG);
+      const double axle_lat = 0.15 * (tex_other + 0.3 * mesh) / (st.unsprung_mass_kg * kG);
       a[0] = axle_fwd + cross * bumper_direct * 0.6;
       a[1] = axle_lat;
       a[2] = axle_up + cross * bumper_direct * 0.3 + axle_mallet[i] / (st.unsprung_mass_kg * kG);

@@ -43,15 +43,25 @@ Trial Simulate(const std::string& file, double path_m) {
   return t;
 }
 
-// Wall-clock seconds of one synthesis of `t` into a scratch folder.
-double Synthesize(const Trial& t, const SynthesisOptions& o,
+double ProcessCpuSeconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_utime.tv_sec + ru.ru_stime.tv_sec +
+         1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+// Wall-clock seconds of one synthesis of `t` into a scratch folder; its CPU seconds (all
+// threads) into *cpu.
+double Synthesize(const Trial& t, const SynthesisOptions& o, double* cpu = nullptr,
                   lagr::sensors::ProprioResult* res = nullptr) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("lagr_bench_proprio_" + std::to_string(::getpid()));
+  const double c0 = ProcessCpuSeconds();
   const auto t0 = std::chrono::steady_clock::now();
   auto r = lagr::sensors::SynthesizeProprio(t.sc, t.suite, t.tl,
                                             lagr::pipeline::WavSinks(dir.string()), o);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (cpu) *cpu = ProcessCpuSeconds() - c0;
   std::filesystem::remove_all(dir);
   if (res) *res = std::move(r);
   return wall;
@@ -119,18 +129,20 @@ int main(int argc, char** argv) {
   const Trial t = Simulate(file, 20);
   const double trial_s = t.tl.samples.back().t;
   // Alternating runs, the best of each path: the machine's other load affects both alike.
-  double ref = 1e30, fast = 1e30;
+  double ref = 1e30, fast = 1e30, ref_cpu = 1e30, fast_cpu = 1e30, cpu = 0;
   lagr::core::StageProfile prof;
   for (int k = 0; k < repeats; ++k) {
     SynthesisOptions o;
     o.threads = threads;
     o.path = SynthesisOptions::Path::kReference;
-    ref = std::min(ref, Synthesize(t, o));
+    ref = std::min(ref, Synthesize(t, o, &cpu));
+    ref_cpu = std::min(ref_cpu, cpu);
     o.path = SynthesisOptions::Path::kFast;
     lagr::core::StageProfile p;
     o.profile = &p;
-    const double w = Synthesize(t, o);
+    const double w = Synthesize(t, o, &cpu);
     if (w < fast) fast = w, prof = p;
+    fast_cpu = std::min(fast_cpu, cpu);
   }
   std::printf(
       "bench proprio: %s, 19 signals of a 20 m trial (%.1f s of trial), %d threads, "
@@ -141,6 +153,13 @@ int main(int argc, char** argv) {
       "bench proprio: reference path %.2f s => %.1fx real time; fast path %.2f s => %.1fx real "
       "time (target >= %.0fx); speed-up %.2fx\n",
       ref, trial_s / ref, fast, trial_s / fast, kTarget, ref / fast);
+  // On a machine shared with other work the wall clock measures the others too; the CPU time
+  // (all threads) is the work itself.
+  std::printf(
+      "bench proprio: CPU time (all threads): reference %.2f s, fast %.2f s (%.2fx less); trial "
+      "time / (CPU time / %d threads): reference %.1fx, fast %.1fx\n",
+      ref_cpu, fast_cpu, ref_cpu / fast_cpu, threads, trial_s * threads / ref_cpu,
+      trial_s * threads / fast_cpu);
   const Memory a = InChild(file, 20, threads);
   const Memory b = InChild(file, 14, threads);
   std::printf(
