@@ -1,5 +1,7 @@
 #include "core/dsp.h"
 
+#include "core/parallel.h"
+
 #include <immintrin.h>
 
 #include <algorithm>
@@ -176,22 +178,30 @@ SincInterpolator::SincInterpolator(double cutoff, int half_taps, int phases)
   if (phases_ <= 0) phases_ = std::clamp(1024 * 1024 / taps, 64, 1024);
   const double beta = 8.0;
   table_.assign(static_cast<size_t>(phases_ + 1) * taps, 0.f);
-  for (int ph = 0; ph <= phases_; ++ph) {
-    const double frac = static_cast<double>(ph) / phases_;
-    double sum = 0;
+  const double i0_beta = BesselI0(beta);
+  // Rows of 64 phases over the cores: each row is written by one task (the same table at any
+  // thread count).
+  const int rows = (phases_ + 1 + 63) / 64;
+  ParallelFor(rows, 0, [&](int64_t row, int) {
     std::vector<double> k(taps);
-    for (int t = 0; t < taps; ++t) {
-      const double d = (t - reach_ + 1) - frac;  // distance from the position, in input samples
-      const double u = d / reach_;
-      if (std::abs(u) >= 1) continue;
-      const double x = 2 * cutoff * d;
-      const double sinc = std::abs(x) < 1e-12 ? 1.0 : std::sin(kPi * x) / (kPi * x);
-      k[t] = 2 * cutoff * sinc * BesselI0(beta * std::sqrt(1 - u * u)) / BesselI0(beta);
-      sum += k[t];
+    for (int ph = static_cast<int>(row) * 64;
+         ph <= std::min(phases_, static_cast<int>(row) * 64 + 63); ++ph) {
+      const double frac = static_cast<double>(ph) / phases_;
+      double sum = 0;
+      std::fill(k.begin(), k.end(), 0.0);
+      for (int t = 0; t < taps; ++t) {
+        const double d = (t - reach_ + 1) - frac;  // distance from the position, in input samples
+        const double u = d / reach_;
+        if (std::abs(u) >= 1) continue;
+        const double x = 2 * cutoff * d;
+        const double sinc = std::abs(x) < 1e-12 ? 1.0 : std::sin(kPi * x) / (kPi * x);
+        k[t] = 2 * cutoff * sinc * BesselI0(beta * std::sqrt(1 - u * u)) / i0_beta;
+        sum += k[t];
+      }
+      for (int t = 0; t < taps; ++t)
+        table_[static_cast<size_t>(ph) * taps + t] = static_cast<float>(sum > 0 ? k[t] / sum : 0);
     }
-    for (int t = 0; t < taps; ++t)
-      table_[static_cast<size_t>(ph) * taps + t] = static_cast<float>(sum > 0 ? k[t] / sum : 0);
-  }
+  });
 }
 
 namespace {

@@ -334,7 +334,11 @@ ProprioResult Synth::Finish() {
 ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::SuiteSpec& suite,
                                 const sim::Timeline& tl, const SignalSinkFactory& make_sink,
                                 const SynthesisOptions& options) {
+  const double c0 = proprio::CpuNow();
   Synth s(sc, suite, tl, make_sink, options);
+  if (options.profile)
+    options.profile->Add("setup (filters, resampling tables, sinks)", proprio::CpuNow() - c0,
+                         "proprio synthesis");
   if (options.path == SynthesisOptions::Path::kReference)
     s.Reference();
   else
