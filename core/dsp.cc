@@ -144,6 +144,17 @@ void CascadeInPlace(Biquad* s, size_t count, double* x, size_t n) {
   }
 }
 
+void Chain::Run3(Chain (&c)[3], double* const (&x)[3], size_t n) {
+  if (c[0].s_.size() != 1 || c[1].s_.size() != 1 || c[2].s_.size() != 1) {
+    for (int k = 0; k < 3; ++k) c[k].Run(x[k], n);
+    return;
+  }
+  Biquad q[3] = {c[0].s_[0], c[1].s_[0], c[2].s_[0]};
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) x[k][i] = q[k].Step(x[k][i]);
+  for (int k = 0; k < 3; ++k) c[k].s_[0] = q[k];
+}
+
 void Chain::AddButterworthLowPass(double fs, double f, int order) {
   for (int k = 0; k < order / 2; ++k) {
     const double q = 1.0 / (2 * std::sin(kPi * (2 * k + 1) / (2.0 * order)));

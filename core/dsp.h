@@ -50,6 +50,9 @@ class Chain {
   }
   /// The same values as Process() (and as Step() per sample), faster: CascadeInPlace().
   void Run(double* x, size_t n) { CascadeInPlace(s_.data(), s_.size(), x, n); }
+  /// Run() of three chains over their own blocks x[0], x[1], x[2]; single-section chains
+  /// interleaved sample by sample (three independent recurrences at once): the same values.
+  static void Run3(Chain (&c)[3], double* const (&x)[3], size_t n);
   bool empty() const { return s_.empty(); }
 
  private:

@@ -245,7 +245,7 @@ void SolidBlock(const TransferInputs& in, const TransferParams& tp, size_t n, Mo
   const auto& axle_mallet = in.axle_mallet;
   RigidAndChassis(in, tp, n, m);
   // Smoothed above 150 Hz.
-  for (int k = 0; k < 3; ++k) m.rigid_lp2[k].Run(m.a[k].data(), n);
+  dsp::Chain::Run3(m.rigid_lp2, {m.a[0].data(), m.a[1].data(), m.a[2].data()}, n);
   Modes(tp, n, m);
   const int w = m.side;
   for (size_t i = 0; i < n; ++i) {

@@ -137,6 +137,27 @@ TEST(DspTest, ChainRunGivesStepsValuesBitForBit) {
   for (size_t i = 0; i < x.size(); ++i) ASSERT_TRUE(SameBits(x[i], y[i])) << i;
 }
 
+TEST(DspTest, ChainRun3GivesStepsValuesBitForBitForOneAndMoreSections) {
+  Rng rng(12, "dsp_test.run3");
+  for (int order : {2, 4}) {  // one section each (interleaved), two (chain by chain)
+    Chain a[3], b[3];
+    for (int k = 0; k < 3; ++k) {
+      a[k].AddButterworthLowPass(51200, 150 + 40 * k, order);
+      b[k].AddButterworthLowPass(51200, 150 + 40 * k, order);
+    }
+    std::vector<double> x[3], y[3];
+    for (int k = 0; k < 3; ++k) {
+      x[k].resize(2500);
+      for (auto& v : x[k]) v = rng.Uniform() - 0.5;
+      y[k] = x[k];
+      for (auto& v : y[k]) v = a[k].Step(v);
+    }
+    Chain::Run3(b, {x[0].data(), x[1].data(), x[2].data()}, 2500);
+    for (int k = 0; k < 3; ++k)
+      for (size_t i = 0; i < 2500; ++i) ASSERT_TRUE(SameBits(x[k][i], y[k][i])) << order << k << i;
+  }
+}
+
 TEST(DspTest, ModalBankRunGivesStepsValuesBitForBitForEveryModeCount) {
   Rng rng(9, "dsp_test.modes");
   for (int modes = 1; modes <= 10; ++modes) {
