@@ -487,16 +487,14 @@ void Excitation::Begin(const BlockTimeline& bt, const std::vector<double>& t_blo
   s.t_block = &t_block;
   s.j0 = j0;
   s.n = n;
-  for (auto& a : s.air_src) a.Begin(n);
-  std::fill(s.bump_fwd.begin(), s.bump_fwd.end(), 0.0);
-  std::fill(s.bump_up.begin(), s.bump_up.end(), 0.0);
-  std::fill(s.bump_hf.begin(), s.bump_hf.end(), 0.0);
-  std::fill(s.axle_mallet.begin(), s.axle_mallet.end(), 0.0);
 }
 
 void Excitation::Wheel(int w) {
   State& s = *s_;
   const double c0 = CpuNow();
+  // The streams this task writes start the block here (not in Begin: in the task's time).
+  s.air_src[w == 0 ? kAirWheelL : kAirWheelR].Begin(s.n);
+  s.air_src[w == 0 ? kAirMotorL : kAirMotorR].Begin(s.n);
   s.Wheel(w, s.j0, s.n);
   s.times.wheels[w] += CpuNow() - c0;
 }
@@ -504,6 +502,11 @@ void Excitation::Wheel(int w) {
 void Excitation::Rest() {
   State& s = *s_;
   const double c0 = CpuNow();
+  for (int src : {kAirBumper, kAirMalletBumper, kAirMalletAxle}) s.air_src[src].Begin(s.n);
+  std::fill(s.bump_fwd.begin(), s.bump_fwd.end(), 0.0);
+  std::fill(s.bump_up.begin(), s.bump_up.end(), 0.0);
+  std::fill(s.bump_hf.begin(), s.bump_hf.end(), 0.0);
+  std::fill(s.axle_mallet.begin(), s.axle_mallet.end(), 0.0);
   s.Events(s.j0, s.n);
   const double c1 = CpuNow();
   s.Bumper(s.j0, s.n, *s.t_block);
