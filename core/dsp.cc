@@ -1,5 +1,9 @@
 #include "core/dsp.h"
 
+#include "core/parallel.h"
+
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cstdint>
 
@@ -52,6 +56,105 @@ Biquad Biquad::HighPass1(double fs, double f) {
   return q;
 }
 
+namespace {
+
+// N sections in cascade, sample by sample, their coefficients and state in locals.
+template <int N>
+void Cascade(Biquad* s, double* x, size_t n) {
+  double b0[N], b1[N], b2[N], a1[N], a2[N], z1[N], z2[N];
+  for (int k = 0; k < N; ++k) {
+    b0[k] = s[k].b0, b1[k] = s[k].b1, b2[k] = s[k].b2, a1[k] = s[k].a1, a2[k] = s[k].a2;
+    z1[k] = s[k].z1, z2[k] = s[k].z2;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    double v = x[i];
+    for (int k = 0; k < N; ++k) {
+      // Biquad::Step, term for term.
+      const double y = b0[k] * v + z1[k];
+      z1[k] = b1[k] * v - a1[k] * y + z2[k];
+      z2[k] = b2[k] * v - a2[k] * y;
+      v = y;
+    }
+    x[i] = v;
+  }
+  for (int k = 0; k < N; ++k) s[k].z1 = z1[k], s[k].z2 = z2[k];
+}
+
+// N parallel modes with gains g, sample by sample: y[i] += g_k * mode_k(x[i]) in mode order.
+template <int N>
+void Parallel(Biquad* s, const double* g, const double* x, double* y, size_t n) {
+  double b0[N], b1[N], b2[N], a1[N], a2[N], z1[N], z2[N];
+  for (int k = 0; k < N; ++k) {
+    b0[k] = s[k].b0, b1[k] = s[k].b1, b2[k] = s[k].b2, a1[k] = s[k].a1, a2[k] = s[k].a2;
+    z1[k] = s[k].z1, z2[k] = s[k].z2;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const double v = x[i];
+    double acc = y[i];
+    for (int k = 0; k < N; ++k) {
+      const double out = b0[k] * v + z1[k];
+      z1[k] = b1[k] * v - a1[k] * out + z2[k];
+      z2[k] = b2[k] * v - a2[k] * out;
+      acc += g[k] * out;
+    }
+    y[i] = acc;
+  }
+  for (int k = 0; k < N; ++k) s[k].z1 = z1[k], s[k].z2 = z2[k];
+}
+
+}  // namespace
+
+void ModalBank::Run(const double* x, double* y, size_t n) {
+  for (size_t k = 0; k < m_.size(); k += 4) {
+    Biquad* s = m_.data() + k;
+    const double* g = g_.data() + k;
+    switch (std::min<size_t>(4, m_.size() - k)) {
+      case 1:
+        Parallel<1>(s, g, x, y, n);
+        break;
+      case 2:
+        Parallel<2>(s, g, x, y, n);
+        break;
+      case 3:
+        Parallel<3>(s, g, x, y, n);
+        break;
+      default:
+        Parallel<4>(s, g, x, y, n);
+        break;
+    }
+  }
+}
+
+void CascadeInPlace(Biquad* s, size_t count, double* x, size_t n) {
+  for (size_t k = 0; k < count; k += 4) {
+    switch (std::min<size_t>(4, count - k)) {
+      case 1:
+        Cascade<1>(s + k, x, n);
+        break;
+      case 2:
+        Cascade<2>(s + k, x, n);
+        break;
+      case 3:
+        Cascade<3>(s + k, x, n);
+        break;
+      default:
+        Cascade<4>(s + k, x, n);
+        break;
+    }
+  }
+}
+
+void Chain::Run3(Chain (&c)[3], double* const (&x)[3], size_t n) {
+  if (c[0].s_.size() != 1 || c[1].s_.size() != 1 || c[2].s_.size() != 1) {
+    for (int k = 0; k < 3; ++k) c[k].Run(x[k], n);
+    return;
+  }
+  Biquad q[3] = {c[0].s_[0], c[1].s_[0], c[2].s_[0]};
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) x[k][i] = q[k].Step(x[k][i]);
+  for (int k = 0; k < 3; ++k) c[k].s_[0] = q[k];
+}
+
 void Chain::AddButterworthLowPass(double fs, double f, int order) {
   for (int k = 0; k < order / 2; ++k) {
     const double q = 1.0 / (2 * std::sin(kPi * (2 * k + 1) / (2.0 * order)));
@@ -86,40 +189,78 @@ SincInterpolator::SincInterpolator(double cutoff, int half_taps, int phases)
   if (phases_ <= 0) phases_ = std::clamp(1024 * 1024 / taps, 64, 1024);
   const double beta = 8.0;
   table_.assign(static_cast<size_t>(phases_ + 1) * taps, 0.f);
-  for (int ph = 0; ph <= phases_; ++ph) {
-    const double frac = static_cast<double>(ph) / phases_;
-    double sum = 0;
+  const double i0_beta = BesselI0(beta);
+  // Rows of 64 phases over the cores: each row is written by one task (the same table at any
+  // thread count).
+  const int rows = (phases_ + 1 + 63) / 64;
+  ParallelFor(rows, 0, [&](int64_t row, int) {
     std::vector<double> k(taps);
-    for (int t = 0; t < taps; ++t) {
-      const double d = (t - reach_ + 1) - frac;  // distance from the position, in input samples
-      const double u = d / reach_;
-      if (std::abs(u) >= 1) continue;
-      const double x = 2 * cutoff * d;
-      const double sinc = std::abs(x) < 1e-12 ? 1.0 : std::sin(kPi * x) / (kPi * x);
-      k[t] = 2 * cutoff * sinc * BesselI0(beta * std::sqrt(1 - u * u)) / BesselI0(beta);
-      sum += k[t];
+    for (int ph = static_cast<int>(row) * 64;
+         ph <= std::min(phases_, static_cast<int>(row) * 64 + 63); ++ph) {
+      const double frac = static_cast<double>(ph) / phases_;
+      double sum = 0;
+      std::fill(k.begin(), k.end(), 0.0);
+      for (int t = 0; t < taps; ++t) {
+        const double d = (t - reach_ + 1) - frac;  // distance from the position, in input samples
+        const double u = d / reach_;
+        if (std::abs(u) >= 1) continue;
+        const double x = 2 * cutoff * d;
+        const double sinc = std::abs(x) < 1e-12 ? 1.0 : std::sin(kPi * x) / (kPi * x);
+        k[t] = 2 * cutoff * sinc * BesselI0(beta * std::sqrt(1 - u * u)) / i0_beta;
+        sum += k[t];
+      }
+      for (int t = 0; t < taps; ++t)
+        table_[static_cast<size_t>(ph) * taps + t] = static_cast<float>(sum > 0 ? k[t] / sum : 0);
     }
-    for (int t = 0; t < taps; ++t)
-      table_[static_cast<size_t>(ph) * taps + t] = static_cast<float>(sum > 0 ? k[t] / sum : 0);
-  }
+  });
 }
 
-double SincInterpolator::At(const float* x, long n, double pos) const {
-  const long base = static_cast<long>(std::floor(pos));
-  const int ph = static_cast<int>(std::lround((pos - base) * phases_));
+namespace {
+
+// The tail and the fixed reduction tree of the eight partial sums.
+inline float Reduce(float* part, const float* xp, const float* k, int t, int taps) {
+  for (; t < taps; ++t) part[0] += xp[t] * k[t];
+  return ((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]));
+}
+
+// Eight independent partial sums: vectorisable without reassociating floating point.
+float PartialSums(const float* xp, const float* k, int taps) {
+  float part[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  int t = 0;
+  for (; t + 8 <= taps; t += 8)
+    for (int j = 0; j < 8; ++j) part[j] += xp[t + j] * k[t + j];
+  return Reduce(part, xp, k, t, taps);
+}
+
+// The same sums, the eight lanes in one AVX register: each lane's products and additions are
+// those of PartialSums (no fused multiply-add), so the value is the same.
+__attribute__((target("avx2"))) float PartialSumsAvx2(const float* xp, const float* k, int taps) {
+  __m256 acc = _mm256_setzero_ps();
+  int t = 0;
+  for (; t + 8 <= taps; t += 8)
+    acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_loadu_ps(xp + t), _mm256_loadu_ps(k + t)));
+  alignas(32) float part[8];
+  _mm256_store_ps(part, acc);
+  return Reduce(part, xp, k, t, taps);
+}
+
+bool HaveAvx2() {
+  static const bool have = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return have;
+}
+
+}  // namespace
+
+double SincInterpolator::Dot(const float* x, long n, int64_t base, int ph) const {
   const int taps = 2 * reach_;
   const float* k = &table_[static_cast<size_t>(ph) * taps];
   const long first = base - reach_ + 1;
   float acc = 0;
   if (first >= 0 && first + taps <= n) {
-    // Eight independent partial sums: vectorisable without reassociating floating point.
-    const float* xp = x + first;
-    float part[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    int t = 0;
-    for (; t + 8 <= taps; t += 8)
-      for (int j = 0; j < 8; ++j) part[j] += xp[t + j] * k[t + j];
-    for (; t < taps; ++t) part[0] += xp[t] * k[t];
-    acc = ((part[0] + part[1]) + (part[2] + part[3])) + ((part[4] + part[5]) + (part[6] + part[7]));
+    acc = HaveAvx2() ? PartialSumsAvx2(x + first, k, taps) : PartialSums(x + first, k, taps);
   } else {
     for (int t = 0; t < taps; ++t) {
       const long i = first + t;
@@ -127,6 +268,10 @@ double SincInterpolator::At(const float* x, long n, double pos) const {
     }
   }
   return acc;
+}
+
+void SincInterpolator::AtInPlace(const float* x, long n, double* v, size_t m) const {
+  for (size_t j = 0; j < m; ++j) v[j] = At(x, n, v[j]);
 }
 
 // Stops once a term is below 1e-17 of the sum: less than half an ulp, so no later (smaller) term

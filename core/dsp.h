@@ -2,6 +2,7 @@
 // Small DSP building blocks for the signal models: biquads (RBJ cookbook designs), Butterworth
 // cascades, modal resonator banks, and a windowed-sinc resampler for arbitrary (drifting) rates.
 #include <cmath>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -26,6 +27,12 @@ struct Biquad {
   static Biquad HighPass1(double fs, double f);
 };
 
+/// Runs the biquads s[0, count) in cascade over x[0, n) in place, sample by sample through up to
+/// four sections at a time with their state in registers. Each section does the arithmetic of
+/// Biquad::Step in the same order, so the values are those of calling Step() per section and
+/// sample; the sections' state is updated.
+void CascadeInPlace(Biquad* s, size_t count, double* x, size_t n);
+
 /// A cascade of biquads.
 class Chain {
  public:
@@ -41,6 +48,11 @@ class Chain {
     for (auto& b : s_)
       for (size_t i = 0; i < n; ++i) x[i] = b.Step(x[i]);
   }
+  /// The same values as Process() (and as Step() per sample), faster: CascadeInPlace().
+  void Run(double* x, size_t n) { CascadeInPlace(s_.data(), s_.size(), x, n); }
+  /// Run() of three chains over their own blocks x[0], x[1], x[2]; single-section chains
+  /// interleaved sample by sample (three independent recurrences at once): the same values.
+  static void Run3(Chain (&c)[3], double* const (&x)[3], size_t n);
   bool empty() const { return s_.empty(); }
 
  private:
@@ -61,6 +73,9 @@ class ModalBank {
   /// Frequency of mode k, Hz (as placed by the constructor).
   double ModeHz(size_t k) const { return k < f_.size() ? f_[k] : 0.0; }
   size_t size() const { return m_.size(); }
+  /// y[i] += Step(x[i]) for i in [0, n), the same values, faster (the modes' state in locals,
+  /// up to four modes at a time; each sample's terms added in mode order).
+  void Run(const double* x, double* y, size_t n);
   double Step(double x) {
     double y = 0;
     for (size_t k = 0; k < m_.size(); ++k) y += g_[k] * m_[k].Step(x);
@@ -72,6 +87,22 @@ class ModalBank {
   std::vector<double> g_, f_;
 };
 
+/// std::floor(x) as an integer, without a library call (exact for |x| < 2^63).
+inline int64_t FloorToInt(double x) {
+  const auto t = static_cast<int64_t>(x);  // truncates toward zero
+  return static_cast<double>(t) > x ? t - 1 : t;
+}
+/// std::round(x) (halfway cases away from zero, the sign of zero kept), without a library call:
+/// the same value for every finite x.
+inline double RoundHalfAway(double x) {
+  if (!(std::fabs(x) < 0x1p52)) return x;  // already an integer (or not finite)
+  const auto t = static_cast<int64_t>(x);
+  const double frac = x - static_cast<double>(t);  // exact
+  // Branch-free: the fraction of a dithered value is random.
+  const int64_t up = frac >= 0.5, down = frac <= -0.5;
+  return std::copysign(static_cast<double>(t + up - down), x);
+}
+
 /// Windowed-sinc (Kaiser) interpolation of a uniformly sampled stream at arbitrary positions,
 /// band-limited to `cutoff` (a fraction of the input rate, < 0.5).
 class SincInterpolator {
@@ -80,11 +111,21 @@ class SincInterpolator {
   /// table size for < -70 dB timing error.
   SincInterpolator(double cutoff, int half_taps = 12, int phases = 0);
   /// Value at fractional input index `pos` of `x` (indices outside [0, n) read as 0).
-  double At(const float* x, long n, double pos) const;
+  double At(const float* x, long n, double pos) const {
+    const int64_t base = FloorToInt(pos);
+    // The nearest phase: lround of a non-negative value, without a library call.
+    const double u = (pos - static_cast<double>(base)) * phases_;
+    const auto ph = static_cast<int64_t>(u);
+    const int64_t up = u - static_cast<double>(ph) >= 0.5;  // branch-free: the phase is random
+    return Dot(x, n, base, static_cast<int>(ph + up));
+  }
+  /// At() of every position v[0, m), in place.
+  void AtInPlace(const float* x, long n, double* v, size_t m) const;
   /// Input samples needed on each side of a position.
   int reach() const { return reach_; }
 
  private:
+  double Dot(const float* x, long n, int64_t base, int ph) const;
   double cutoff_;
   int reach_, phases_;
   std::vector<float> table_;  // (phases + 1) x (2 * reach) taps

@@ -1,5 +1,7 @@
 #include "sensors/proprio_transducer.h"
 
+#include "sensors/proprio_transfer.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -54,12 +56,16 @@ std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, doub
   return sensors;
 }
 
-void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
-                    const std::vector<double> (&grav)[3], const std::vector<double>& p, int64_t j0,
-                    size_t n, bool last, double t0, double fm) {
-  // Conditioned signal at the master rate.
-  const size_t old = s.hist.size();
-  s.hist.resize(old + n);
+namespace {
+
+// The conditioned signal at the master rate, appended to the sensor's history. The sensor's
+// input and noise into a scratch block, then its filters over the block (the state in locals:
+// the same values as a per-sample loop).
+void Condition(SensorState& s, const std::vector<double> (&a)[3],
+               const std::vector<double> (&grav)[3], const std::vector<double>& p, size_t n) {
+  s.block.resize(n);
+  double* xb = s.block.data();
+  Rng noise = s.noise;
   for (size_t i = 0; i < n; ++i) {
     double x;
     if (s.air) {
@@ -72,32 +78,65 @@ void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
       }
     }
     // Uniform white noise of the same rms: Gaussian after the sensor's own filtering.
-    x += s.noise_rms * kSqrt12 * (s.noise.Uniform() - 0.5);
-    s.hist[old + i] = static_cast<float>(s.gain * s.chain.Step(x));
+    x += s.noise_rms * kSqrt12 * (noise.Uniform() - 0.5);
+    xb[i] = x;
   }
-  // Output samples whose kernel lies within the conditioned history.
+  s.noise = noise;
+  s.chain.Run(xb, n);
+  const size_t old = s.hist.size();
+  s.hist.resize(old + n);
+  float* h = s.hist.data() + old;
+  for (size_t i = 0; i < n; ++i) h[i] = static_cast<float>(s.gain * xb[i]);
+}
+
+// The board's samples whose kernel lies within the conditioned history (all when `last`), into
+// s.resampled.
+void Resample(SensorState& s, int64_t have_end, bool last, double t0, double fm) {
   const double rate = s.board->rate_hz, d = 1 + s.board->clock_drift_ppm * 1e-6;
-  const int64_t have_end = j0 + static_cast<int64_t>(n);
-  std::vector<float> out;
-  while (s.next_k < s.total_k) {
-    const double t = (s.next_k / rate - s.board->clock_offset_s) / d;
+  s.resampled.clear();
+  for (int64_t k = s.next_k; k < s.total_k; ++k) {
+    const double t = (k / rate - s.board->clock_offset_s) / d;
     const double pos = (t - t0) * fm;
     if (!last && pos + s.interp->reach() + 1 >= static_cast<double>(have_end)) break;
-    double y = s.interp->At(s.hist.data(), static_cast<long>(s.hist.size()), pos - s.hist_start);
-    if (std::abs(y) >= s.range) {
-      ++s.stats.clipped;
-      y = y > 0 ? s.range : -s.range;
+    s.resampled.push_back(pos - s.hist_start);  // the position in the history
+  }
+  s.interp->AtInPlace(s.hist.data(), static_cast<long>(s.hist.size()), s.resampled.data(),
+                      s.resampled.size());
+  s.next_k += static_cast<int64_t>(s.resampled.size());
+}
+
+// Clipping at the full range and dithered quantisation of s.resampled into s.stored (the state
+// in locals for the loop).
+void Quantise(SensorState& s) {
+  const size_t m = s.resampled.size();
+  s.stored.resize(m);
+  const double* in = s.resampled.data();
+  float* out = s.stored.data();
+  const double range = s.range, lsb = s.lsb;
+  Rng dither = s.dither;
+  double sum_sq = s.sum_sq;
+  int64_t clipped = s.stats.clipped;
+  for (size_t j = 0; j < m; ++j) {
+    double y = in[j];
+    if (std::abs(y) >= range) {
+      ++clipped;
+      y = y > 0 ? range : -range;
     }
     // Quantise with a triangular dither of one LSB.
-    y = s.lsb * std::round(y / s.lsb + (s.dither.Uniform() - s.dither.Uniform()));
-    y = std::clamp(y, -s.range, s.range) / s.range;
-    s.sum_sq += y * y;
-    out.push_back(static_cast<float>(y));
-    ++s.next_k;
+    const double u1 = dither.Uniform(), u2 = dither.Uniform();
+    y = lsb * dsp::RoundHalfAway(y / lsb + (u1 - u2));
+    y = std::clamp(y, -range, range) / range;
+    sum_sq += y * y;
+    out[j] = static_cast<float>(y);
   }
-  s.out->Write(out);
-  s.stats.samples += static_cast<int64_t>(out.size());
-  // Drop history no output will need again.
+  s.dither = dither;
+  s.sum_sq = sum_sq;
+  s.stats.clipped = clipped;
+}
+
+// Drops the history no output will need again.
+void DropHistory(SensorState& s, double t0, double fm) {
+  const double rate = s.board->rate_hz, d = 1 + s.board->clock_drift_ppm * 1e-6;
   const double t_next = (s.next_k / rate - s.board->clock_offset_s) / d;
   const int64_t need = static_cast<int64_t>(std::floor((t_next - t0) * fm)) - s.interp->reach() - 2;
   if (need > s.hist_start) {
@@ -106,6 +145,28 @@ void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
     s.hist.erase(s.hist.begin(), s.hist.begin() + static_cast<long>(drop));
     s.hist_start += static_cast<int64_t>(drop);
   }
+}
+
+}  // namespace
+
+void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
+                    const std::vector<double> (&grav)[3], const std::vector<double>& p, int64_t j0,
+                    size_t n, bool last, double t0, double fm) {
+  const double c0 = CpuNow();
+  Condition(s, a, grav, p, n);
+  const double c1 = CpuNow();
+  Resample(s, j0 + static_cast<int64_t>(n), last, t0, fm);
+  const double c2 = CpuNow();
+  Quantise(s);
+  const double c3 = CpuNow();
+  s.out->Write(s.stored);
+  s.stats.samples += static_cast<int64_t>(s.stored.size());
+  const double c4 = CpuNow();
+  DropHistory(s, t0, fm);
+  s.times.conditioning += c1 - c0;
+  s.times.resampling += c2 - c1 + CpuNow() - c4;
+  s.times.quantisation += c3 - c2;
+  s.times.writing += c4 - c3;
 }
 
 SignalStats FinishTransducer(SensorState& s) {

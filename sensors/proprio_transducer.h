@@ -37,6 +37,13 @@ struct SensorState {
   std::unique_ptr<SignalSink> out;
   SignalStats stats;
   double sum_sq = 0;
+  /// Wall-clock seconds spent in each step, summed over blocks (for the synthesis's profile).
+  struct Times {
+    double conditioning = 0, resampling = 0, quantisation = 0, writing = 0;
+  } times;
+  std::vector<double> block;      // this block's conditioning, scratch
+  std::vector<double> resampled;  // this block's output samples before clipping, scratch
+  std::vector<float> stored;      // this block's stored samples, scratch
 };
 
 /// The transducers of `suite`'s sensors, in suite order, for a trial ending at robot time t_end
@@ -53,6 +60,12 @@ std::vector<SensorState> MakeTransducers(const scenarios::SuiteSpec& suite, doub
 void TransduceBlock(SensorState& s, const std::vector<double> (&a)[3],
                     const std::vector<double> (&grav)[3], const std::vector<double>& p, int64_t j0,
                     size_t n, bool last, double t0, double fm);
+
+/// The same, sample by sample with the filters stepped per sample (the reference path,
+/// proprio_reference.cc): the same values.
+void TransduceBlockReference(SensorState& s, const std::vector<double> (&a)[3],
+                             const std::vector<double> (&grav)[3], const std::vector<double>& p,
+                             int64_t j0, size_t n, bool last, double t0, double fm);
 
 /// Closes the sensor's sink and returns its statistics.
 SignalStats FinishTransducer(SensorState& s);
