@@ -1,10 +1,13 @@
 #include "pipeline/assemble.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <string>
+#include <thread>
 
 #include "core/format.h"
 #include "pipeline/extero.h"
@@ -195,6 +198,61 @@ void WriteTruthWorld(const TrialProducts& p, triallog::TrialLogWriter& w) {
   triallog::WritePng(w.Path("truth/scene_map.png"), scenes::DrawTopView(scene, 20, {truth, est}));
 }
 
+// The proprioceptive synthesis and the exteroceptive stops, overlapped (p.overlap: the
+// synthesis in a thread of its own) or one after the other; then the truth and meta files.
+struct SensorOutputs {
+  sensors::ProprioResult signals;
+  ExteroResult extero;
+};
+
+SensorOutputs RunSensors(const TrialProducts& p, triallog::TrialLogWriter& w,
+                         core::StageProfile& prof) {
+  const bool proprio = p.suite && !p.suite->sensors.empty();
+  const std::string within = p.overlap ? kOverlapStage : "";
+  SensorOutputs out;
+  std::atomic<bool> abort{false};
+  auto synthesize = [&] {
+    const std::string stage = "proprio synthesis";
+    out.signals = prof.Time(
+        stage,
+        [&] {
+          return sensors::SynthesizeProprio(*p.scenario, *p.suite, *p.timeline,
+                                            WavSinks(w, &prof, p.overlap ? within : stage, &abort),
+                                            p.threads, p.progress);
+        },
+        within);
+  };
+  ExteroOptions eo;
+  eo.threads = p.threads, eo.profile = &prof, eo.within = within, eo.pipelined = p.overlap;
+  if (!p.overlap) {
+    if (proprio) synthesize();
+    out.extero = WriteExteroceptive(*p.scenario, *p.scene, *p.timeline, w, eo);
+    return out;
+  }
+  prof.Time(within, [&] {
+    std::exception_ptr proprio_error;
+    std::thread synth;
+    if (proprio)
+      synth = std::thread([&] {
+        try {
+          synthesize();
+        } catch (...) {
+          proprio_error = std::current_exception();
+        }
+      });
+    try {
+      out.extero = WriteExteroceptive(*p.scenario, *p.scene, *p.timeline, w, eo);
+    } catch (...) {
+      abort = true;
+      if (synth.joinable()) synth.join();
+      throw;
+    }
+    if (synth.joinable()) synth.join();
+    if (proprio_error) std::rethrow_exception(proprio_error);
+  });
+  return out;
+}
+
 }  // namespace
 
 void WriteTrialLog(const TrialProducts& p, const std::string& dir, bool overwrite) {
@@ -204,21 +262,15 @@ void WriteTrialLog(const TrialProducts& p, const std::string& dir, bool overwrit
   core::StageProfile& prof = p.profile ? *p.profile : scratch;
   triallog::TrialLogWriter w(dir, overwrite);
   const bool proprio = p.suite && !p.suite->sensors.empty();
-  sensors::ProprioResult signals;
-  if (proprio)
-    signals = prof.Time("proprio synthesis", [&] {
-      return sensors::SynthesizeProprio(sc, *p.suite, tl, WavSinks(w, &prof), p.threads,
-                                        p.progress);
-    });
-  const ExteroResult extero = WriteExteroceptive(sc, *p.scene, tl, w, p.threads, &prof);
+  const SensorOutputs s = RunSensors(p, w, prof);
   const auto t_meta = std::chrono::steady_clock::now();
 
   triallog::TrialYaml y;
   y.log = Header(sc, tl);
-  y.log.extero = extero.stops;
-  if (proprio) y.sensors = Sensors(sc, *p.suite, signals);
-  y.cameras = extero.calibration;
-  y.lidar = extero.lidar_extrinsics;
+  y.log.extero = s.extero.stops;
+  if (proprio) y.sensors = Sensors(sc, *p.suite, s.signals);
+  y.cameras = s.extero.calibration;
+  y.lidar = s.extero.lidar_extrinsics;
   y.simulator_truth = true;
   w.WriteTrialYaml(y);
   if (proprio) WriteClocks(*p.suite, w);

@@ -25,7 +25,15 @@ struct TrialProducts {
   int threads = 0;                               ///< synthesis workers (0 = all cores)
   std::function<void(double, double)> progress;  ///< synthesis progress (done, total), s
   core::StageProfile* profile = nullptr;         ///< per-stage wall-clock time (optional)
+  /// The proprioceptive synthesis in a thread of its own while the exteroceptive stops are
+  /// scanned, rendered and written (and each stop's files are written while the next one is
+  /// scanned and rendered). false: one after the other, the former path (kept for benchmarks).
+  /// The log's bytes are the same either way.
+  bool overlap = true;
 };
+
+/// The profile stage the overlapped sensors run within (TrialProducts::overlap).
+inline constexpr const char* kOverlapStage = "sensors, overlapped (proprio thread || extero)";
 
 /// Writes the TrialLog of `p` into `dir`. Refuses an existing `dir` unless `overwrite`.
 /// Throws std::runtime_error naming the path on any I/O failure; `dir` is then untouched.

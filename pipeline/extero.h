@@ -26,13 +26,23 @@ struct ExteroResult {
   size_t triangles = 0;                     ///< of the scene's triangulation
 };
 
+/// How WriteExteroceptive runs.
+struct ExteroOptions {
+  int threads = 0;                        ///< ray-casting workers (0 = all cores)
+  core::StageProfile* profile = nullptr;  ///< per-stage wall-clock time (optional)
+  std::string within;  ///< the profile stage these stages run within ("" = top level)
+  /// Each stop's PLY and PNG files are encoded and written in a thread of their own while the
+  /// next stop is scanned and rendered (at most one stop waits). false: one after the other.
+  bool pipelined = true;
+};
+
 /// Scans and renders every stop of `tl` into the log `w` is building. Stops shorter than the
 /// lidar window still get a cloud of the window centred on their midpoint (the robot is at rest
-/// there by construction of the stop). `threads`: ray-casting workers (0 = all cores). Throws
-/// std::runtime_error (EmbreeError/GlError) when Embree or OpenGL fail, and for an empty cloud
-/// or an all-black image at a stop: never a silent empty product.
+/// there by construction of the stop). Throws std::runtime_error (EmbreeError/GlError) when
+/// Embree or OpenGL fail, and for an empty cloud or an all-black image at a stop: never a silent
+/// empty product. The files' bytes do not depend on `opt`.
 ExteroResult WriteExteroceptive(const scenarios::Scenario& sc, const scenes::Scene& scene,
                                 const sim::Timeline& tl, triallog::TrialLogWriter& w,
-                                int threads = 0, core::StageProfile* profile = nullptr);
+                                const ExteroOptions& opt = {});
 
 }  // namespace lagr::pipeline

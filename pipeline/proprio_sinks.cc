@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 
 #include "core/atomic_file.h"
 
@@ -10,9 +11,12 @@ namespace {
 
 class WavSink : public sensors::SignalSink {
  public:
-  WavSink(std::unique_ptr<triallog::WavWriter> w, core::StageProfile* profile = nullptr)
-      : w_(std::move(w)), profile_(profile) {}
+  WavSink(std::unique_ptr<triallog::WavWriter> w, core::StageProfile* profile = nullptr,
+          std::string within = "", const std::atomic<bool>* abort = nullptr)
+      : w_(std::move(w)), profile_(profile), within_(std::move(within)), abort_(abort) {}
   void Write(const std::vector<float>& samples) override {
+    if (abort_ && abort_->load())
+      throw std::runtime_error("proprio synthesis: stopped, another part of the log failed");
     Timed([&] { w_->Write(samples); });
   }
   void Close() override {
@@ -23,22 +27,25 @@ class WavSink : public sensors::SignalSink {
   template <class F>
   void Timed(F&& f) {
     if (profile_)
-      profile_->Time(kStage, f, kWithin);
+      profile_->Time(kStage, f, within_);
     else
       f();
   }
-  static inline const std::string kStage = "WAV writing", kWithin = "proprio synthesis";
+  static inline const std::string kStage = "WAV writing";
   std::unique_ptr<triallog::WavWriter> w_;
   core::StageProfile* profile_;
+  std::string within_;
+  const std::atomic<bool>* abort_;
 };
 
 }  // namespace
 
-sensors::SignalSinkFactory WavSinks(triallog::TrialLogWriter& w, core::StageProfile* profile) {
-  return
-      [&w, profile](const std::string& name, int rate_hz) -> std::unique_ptr<sensors::SignalSink> {
-        return std::make_unique<WavSink>(w.OpenSignal(name, rate_hz), profile);
-      };
+sensors::SignalSinkFactory WavSinks(triallog::TrialLogWriter& w, core::StageProfile* profile,
+                                    const std::string& within, const std::atomic<bool>* abort) {
+  return [&w, profile, within, abort](const std::string& name,
+                                      int rate_hz) -> std::unique_ptr<sensors::SignalSink> {
+    return std::make_unique<WavSink>(w.OpenSignal(name, rate_hz), profile, within, abort);
+  };
 }
 
 sensors::SignalSinkFactory WavSinks(const std::string& dir) {

@@ -13,7 +13,7 @@ namespace lagr::pipeline {
 
 SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::SuiteSpec* suite,
                                const std::string& out_dir, bool overwrite,
-                               const sim::ProgressFn& progress, int threads) {
+                               const sim::ProgressFn& progress, int threads, bool overlap) {
   using Clock = std::chrono::steady_clock;
   if (!overwrite && std::filesystem::exists(out_dir))
     throw std::runtime_error(out_dir + ": already exists (pass --force to replace it)");
@@ -32,7 +32,7 @@ SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::S
   });
   const auto labels =
       prof.Time("human labels", [&] { return sim::MakeHumanLabels(tl, scene, sc.labels); });
-  TrialProducts products{&sc, &scene, &tl, &labels, suite, threads, nullptr, &prof};
+  TrialProducts products{&sc, &scene, &tl, &labels, suite, threads, nullptr, &prof, overlap};
   if (progress)
     products.progress = [&](double done, double total) {
       progress((0.5 + 0.5 * done / std::max(1e-9, total)) * t_phys, t_phys);

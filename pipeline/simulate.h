@@ -22,9 +22,10 @@ struct SimulationResult {
 /// Simulates `scenario` and writes its TrialLog to `out_dir` (atomically; refuses to replace an
 /// existing folder unless `overwrite`). Throws on any error, leaving `out_dir` untouched.
 /// `suite` null: no proprioceptive signals. `threads`: synthesis workers (0 = all cores).
+/// `overlap`: the sensors overlapped across threads (TrialProducts::overlap; the same bytes).
 SimulationResult SimulateToLog(const scenarios::Scenario& scenario,
                                const scenarios::SuiteSpec* suite, const std::string& out_dir,
                                bool overwrite, const sim::ProgressFn& progress = nullptr,
-                               int threads = 0);
+                               int threads = 0, bool overlap = true);
 
 }  // namespace lagr::pipeline

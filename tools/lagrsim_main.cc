@@ -127,8 +127,10 @@ int Simulate(const std::string& file, const std::string& out, int64_t seed, bool
         std::printf("%s", r.summary.Row(sc.name).c_str());
         std::printf("\nwhere the time went (%.1f s of trial):\n%s", r.summary.duration_s,
                     r.profile.Table(r.wall_s, r.summary.duration_s).c_str());
-        std::printf("wrote %s (%.1f s of trial in %.2f s, writing included: %.1fx real time)\n",
-                    out.c_str(), r.summary.duration_s, r.wall_s, r.RealTimeFactor());
+        std::printf(
+            "%.1fx real time, the whole trial, writing included (%.1f s of trial in "
+            "%.2f s): wrote %s\n",
+            r.RealTimeFactor(), r.summary.duration_s, r.wall_s, out.c_str());
         return 0;
       },
       file);

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 
@@ -19,19 +20,71 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The short scenario's text: a 4 m grass path ending at a tree.
+const char* kShortYaml =
+    "seed: 5\n"
+    "locale:\n"
+    "  id: short\n"
+    "  path_length_m: 4\n"
+    "  ground: [{class: grass}]\n"
+    "  above_ground: {class: treeBig}\n"
+    "  terrain: {behind_m: 2, half_width_m: 5}\n";
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// The sensors overlapped across threads (the proprio synthesis in its own thread, each stop
+// written while the next is cast and rendered) or one after the other, at 1 or 2 threads: the
+// same bytes, every file of the log.
+TEST(ShortTrialTest, OverlappedSensorsWriteTheSameBytesAtAnyThreadCount) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("lagr_short_overlap_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "short.yaml";
+  std::ofstream(yaml) << kShortYaml;
+  scenarios::SuiteSpec suite;
+  const auto sc = scenarios::LoadScenario(yaml.string(), &suite);
+  struct Variant {
+    const char* name;
+    int threads;
+    bool overlap;
+  };
+  const Variant variants[] = {
+      {"serial_1", 1, false}, {"overlap_1", 1, true}, {"overlap_2", 2, true}};
+  int stops = 0;
+  for (const auto& v : variants) {
+    const auto r = pipeline::SimulateToLog(sc, &suite, (dir / v.name).string(), false, nullptr,
+                                           v.threads, v.overlap);
+    stops = r.summary.stops;
+    ASSERT_GE(stops, 1) << v.name;
+  }
+  const fs::path ref = dir / "serial_1";
+  size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(ref)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), ref);
+    const std::string bytes = Slurp(e.path());
+    for (const char* other : {"overlap_1", "overlap_2"}) {
+      ASSERT_TRUE(fs::exists(dir / other / rel)) << other << "/" << rel;
+      EXPECT_EQ(bytes, Slurp(dir / other / rel)) << other << "/" << rel;
+    }
+    ++files;
+  }
+  // trial.yaml, pose, labels, the truth, 19 signals, and a cloud, images and masks per stop.
+  EXPECT_GE(files, 10u + 19u + 6u * static_cast<size_t>(stops));
+  fs::remove_all(dir);
+}
+
 TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
   const fs::path dir =
       fs::temp_directory_path() / ("lagr_short_trial_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path yaml = dir / "short.yaml";
-  std::ofstream(yaml) << "seed: 5\n"
-                         "locale:\n"
-                         "  id: short\n"
-                         "  path_length_m: 4\n"
-                         "  ground: [{class: grass}]\n"
-                         "  above_ground: {class: treeBig}\n"
-                         "  terrain: {behind_m: 2, half_width_m: 5}\n";
+  std::ofstream(yaml) << kShortYaml;
   scenarios::SuiteSpec suite;
   const auto sc = scenarios::LoadScenario(yaml.string(), &suite);
   const fs::path out = dir / "log";
