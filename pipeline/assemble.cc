@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <string>
 #include <thread>
 
@@ -198,15 +199,16 @@ void WriteTruthWorld(const TrialProducts& p, triallog::TrialLogWriter& w) {
   triallog::WritePng(w.Path("truth/scene_map.png"), scenes::DrawTopView(scene, 20, {truth, est}));
 }
 
-// The proprioceptive synthesis and the exteroceptive stops, overlapped (p.overlap: the
-// synthesis in a thread of its own) or one after the other; then the truth and meta files.
+// The proprioceptive synthesis and the exteroceptive stops, overlapped (p.overlap: the synthesis
+// on this thread while the extero thread writes the stops and then `truth_files`) or one after
+// the other (the caller then writes the truth files).
 struct SensorOutputs {
   sensors::ProprioResult signals;
   ExteroResult extero;
 };
 
 SensorOutputs RunSensors(const TrialProducts& p, triallog::TrialLogWriter& w,
-                         core::StageProfile& prof) {
+                         core::StageProfile& prof, const std::function<void()>& truth_files) {
   const bool proprio = p.suite && !p.suite->sensors.empty();
   const std::string within = p.overlap ? kOverlapStage : "";
   SensorOutputs out;
@@ -230,25 +232,23 @@ SensorOutputs RunSensors(const TrialProducts& p, triallog::TrialLogWriter& w,
     return out;
   }
   prof.Time(within, [&] {
-    std::exception_ptr proprio_error;
-    std::thread synth;
-    if (proprio)
-      synth = std::thread([&] {
-        try {
-          synthesize();
-        } catch (...) {
-          proprio_error = std::current_exception();
-        }
-      });
+    std::unique_ptr<ExteroThread> own;
+    ExteroThread* extero = p.extero;
+    if (!extero) extero = (own = std::make_unique<ExteroThread>(*p.scenario, *p.scene, eo)).get();
+    extero->Start(
+        *p.timeline, w, [&] { prof.Time("pose, labels, truth", truth_files, within); }, &abort);
     try {
-      out.extero = WriteExteroceptive(*p.scenario, *p.scene, *p.timeline, w, eo);
+      if (proprio) synthesize();
     } catch (...) {
-      abort = true;
-      if (synth.joinable()) synth.join();
+      // The extero thread writes into `w`: it must be done before `w` goes.
+      extero->Cancel();
+      try {
+        extero->Wait();
+      } catch (...) {
+      }
       throw;
     }
-    if (synth.joinable()) synth.join();
-    if (proprio_error) std::rethrow_exception(proprio_error);
+    out.extero = extero->Wait();
   });
   return out;
 }
@@ -262,7 +262,12 @@ void WriteTrialLog(const TrialProducts& p, const std::string& dir, bool overwrit
   core::StageProfile& prof = p.profile ? *p.profile : scratch;
   triallog::TrialLogWriter w(dir, overwrite);
   const bool proprio = p.suite && !p.suite->sensors.empty();
-  const SensorOutputs s = RunSensors(p, w, prof);
+  const auto truth_files = [&] {
+    WritePoseAndLabels(p, w);
+    WriteTruthTimeline(p, w);
+    WriteTruthWorld(p, w);
+  };
+  const SensorOutputs s = RunSensors(p, w, prof, truth_files);
   const auto t_meta = std::chrono::steady_clock::now();
 
   triallog::TrialYaml y;
@@ -274,10 +279,8 @@ void WriteTrialLog(const TrialProducts& p, const std::string& dir, bool overwrit
   y.simulator_truth = true;
   w.WriteTrialYaml(y);
   if (proprio) WriteClocks(*p.suite, w);
-  WritePoseAndLabels(p, w);
-  WriteTruthTimeline(p, w);
-  WriteTruthWorld(p, w);
-  prof.Add("trial.yaml, pose, labels, truth",
+  if (!p.overlap) truth_files();
+  prof.Add(p.overlap ? "trial.yaml, clocks" : "trial.yaml, pose, labels, truth",
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_meta).count());
   prof.Time("commit (rename into place)", [&] { w.Commit(); });
 }

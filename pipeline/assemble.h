@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/profile.h"
+#include "pipeline/extero.h"
 #include "scenarios/scenario.h"
 #include "scenarios/suite.h"
 #include "scenes/scene.h"
@@ -30,6 +31,9 @@ struct TrialProducts {
   /// scanned and rendered). false: one after the other, the former path (kept for benchmarks).
   /// The log's bytes are the same either way.
   bool overlap = true;
+  /// Overlapped: the exteroceptive sensors already being built in their own thread (started
+  /// with the same profile, within kOverlapStage); null: started here.
+  ExteroThread* extero = nullptr;
 };
 
 /// The profile stage the overlapped sensors run within (TrialProducts::overlap).

@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 #include "pipeline/assemble.h"
+#include "pipeline/extero.h"
 #include "scenes/scene.h"
 #include "sensors/odometry.h"
 #include "sim/labels.h"
@@ -23,16 +25,32 @@ SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::S
   const scenes::Scene scene = prof.Time("scene build", [&] { return scenes::BuildScene(sc); });
   sensors::PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m,
                                       sc.physics.timestep_s, sc.seed);
+  // Overlapped: the lidar's BVH and the cameras' GL scene are built in the extero thread while
+  // this one runs the physics, which they do not need.
+  const std::string within = overlap ? kOverlapStage : "";
+  const auto t_overlap = Clock::now();
+  std::unique_ptr<ExteroThread> extero;
+  if (overlap) {
+    prof.Add(within, 0);  // its place in the table: before the stages that follow it
+    ExteroOptions eo;
+    eo.threads = threads, eo.profile = &prof, eo.within = within;
+    extero = std::make_unique<ExteroThread>(sc, scene, eo);
+  }
   // Progress: physics first, then the signal synthesis, as one fraction of the whole.
   const double t_phys = sim::ExpectedDuration(sc, scene);
-  const sim::Timeline tl = prof.Time("physics and controller (MuJoCo)", [&] {
-    return sim::RunTrial(sc, scene, est, [&](double t, double e) {
-      if (progress) progress(0.5 * t / std::max(1e-9, e) * t_phys, t_phys);
-    });
-  });
-  const auto labels =
-      prof.Time("human labels", [&] { return sim::MakeHumanLabels(tl, scene, sc.labels); });
-  TrialProducts products{&sc, &scene, &tl, &labels, suite, threads, nullptr, &prof, overlap};
+  const sim::Timeline tl = prof.Time(
+      "physics and controller (MuJoCo)",
+      [&] {
+        return sim::RunTrial(sc, scene, est, [&](double t, double e) {
+          if (progress) progress(0.5 * t / std::max(1e-9, e) * t_phys, t_phys);
+        });
+      },
+      within);
+  const auto labels = prof.Time(
+      "human labels", [&] { return sim::MakeHumanLabels(tl, scene, sc.labels); }, within);
+  if (overlap) prof.Add(within, std::chrono::duration<double>(Clock::now() - t_overlap).count());
+  TrialProducts products{&sc,     &scene,  &tl,   &labels, suite,
+                         threads, nullptr, &prof, overlap, extero.get()};
   if (progress)
     products.progress = [&](double done, double total) {
       progress((0.5 + 0.5 * done / std::max(1e-9, total)) * t_phys, t_phys);

@@ -9,9 +9,12 @@
 // Usage: lagrsim_bench_trial [SCENARIO.yaml] [--threads N] [--new-only] [--no-memory]
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -28,16 +31,26 @@ using lagr::pipeline::SimulationResult;
 struct Run {
   SimulationResult r;
   std::string name;
+  double cpu_s = 0;  ///< process CPU time of the run, every thread
 };
+
+double CpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 Run Simulate(const std::string& file, const fs::path& dir, int threads, bool overlap,
              double path_length_m = 0) {
   lagr::scenarios::SuiteSpec suite;
   auto sc = lagr::scenarios::LoadScenario(file, &suite);
   if (path_length_m > 0) sc.locale.path_length_m = path_length_m;
-  return {lagr::pipeline::SimulateToLog(sc, sc.suite.empty() ? nullptr : &suite, dir.string(), true,
+  const double cpu0 = CpuSeconds();
+  Run run{lagr::pipeline::SimulateToLog(sc, sc.suite.empty() ? nullptr : &suite, dir.string(), true,
                                         nullptr, threads, overlap),
           sc.name};
+  run.cpu_s = CpuSeconds() - cpu0;
+  return run;
 }
 
 std::string Slurp(const fs::path& p) {
@@ -65,6 +78,9 @@ void Print(const char* what, const Run& run, int threads) {
   std::printf("whole trial %s, every sensor, writing included, %d threads, %s:\n%s",
               run.name.c_str(), threads, what,
               run.r.profile.Table(run.r.wall_s, run.r.summary.duration_s).c_str());
+  // On a shared machine the wall time depends on the others' load; the CPU time does not.
+  std::printf("CPU time %.2f s, every thread (%.1fx real time if %d idle cores were all busy)\n",
+              run.cpu_s, run.r.summary.duration_s / std::max(1e-9, run.cpu_s / threads), threads);
 }
 
 // Peak resident memory (MB) of a whole trial of `file` in a child process; < 0 on failure.
@@ -81,11 +97,13 @@ double PeakMemoryMb(const std::string& file, double path_length_m, const fs::pat
     } catch (const std::exception& e) {
       std::fprintf(stderr, "lagrsim_bench_trial: %s: %s\n", file.c_str(), e.what());
     }
-    if (::write(pipefd[1], &d, sizeof d) != sizeof d) d = -1;
+    if (::write(pipefd[1], &d, sizeof d) != static_cast<ssize_t>(sizeof d)) d = -1;
     ::_exit(d < 0 ? 1 : 0);
   }
   ::close(pipefd[1]);
-  if (pid < 0 || ::read(pipefd[0], trial_s, sizeof *trial_s) != sizeof *trial_s) *trial_s = -1;
+  if (pid < 0 ||
+      ::read(pipefd[0], trial_s, sizeof *trial_s) != static_cast<ssize_t>(sizeof *trial_s))
+    *trial_s = -1;
   ::close(pipefd[0]);
   int status = 0;
   rusage ru{};
@@ -152,10 +170,12 @@ int main(int argc, char** argv) {
     fs::remove_all(tmp);
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
+    double load[1] = {0};
+    if (getloadavg(load, 1) != 1) load[0] = -1;
     std::printf(
         "benchmark: whole trial %.1f s of trial in %.2f s wall, %.1fx real time (target 20x); "
-        "peak memory %.0f MB\n",
-        r.summary.duration_s, r.wall_s, r.RealTimeFactor(), ru.ru_maxrss / 1024.0);
+        "peak memory %.0f MB; load average %.1f\n",
+        r.summary.duration_s, r.wall_s, r.RealTimeFactor(), ru.ru_maxrss / 1024.0, load[0]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lagrsim_bench_trial: %s\n", e.what());
     fs::remove_all(tmp);
