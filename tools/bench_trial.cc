@@ -7,6 +7,7 @@
 // memory of a whole trial on a 20 m and a 200 m straight path (scenarios/bench/straight.yaml, its
 // path 10x longer set here), each in a process of its own (target: within 1.2x).
 // Usage: lagrsim_bench_trial [SCENARIO.yaml] [--threads N] [--new-only] [--no-memory]
+//        [--memory-only]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -135,7 +136,7 @@ int MemoryBenchmark(const fs::path& tmp, int threads) {
 int main(int argc, char** argv) {
   std::string file = std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/bramble1-1.yaml";
   int threads = 2;
-  bool old_path = true, memory = true;
+  bool old_path = true, memory = true, trial = true;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
       threads = std::atoi(argv[++i]);
@@ -143,6 +144,8 @@ int main(int argc, char** argv) {
       old_path = false;
     else if (!std::strcmp(argv[i], "--no-memory"))
       memory = false;
+    else if (!std::strcmp(argv[i], "--memory-only"))
+      trial = false;
     else
       file = argv[i];
   }
@@ -151,6 +154,7 @@ int main(int argc, char** argv) {
   try {
     // The memory trials first, while this process has no threads to fork with.
     if (memory && MemoryBenchmark(tmp, threads) != 0) return 1;
+    if (!trial) return 0;
     Run before;
     if (old_path) before = Simulate(file, tmp / "before", threads, false);
     const Run after = Simulate(file, tmp / "after", threads, true);
