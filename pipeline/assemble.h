@@ -36,8 +36,11 @@ struct TrialProducts {
   ExteroThread* extero = nullptr;
 };
 
-/// The profile stage the overlapped sensors run within (TrialProducts::overlap).
-inline constexpr const char* kOverlapStage = "sensors, overlapped (proprio thread || extero)";
+/// The profile stage of the overlapped part of a trial (TrialProducts::overlap): the physics and
+/// then the proprio synthesis on one thread, the extero sensors (built while the physics runs)
+/// and the truth files on another. Its parts overlap, so their times add up to more than it.
+inline constexpr const char* kOverlapStage =
+    "overlapped: physics, proprio || extero thread (parts overlap)";
 
 /// Writes the TrialLog of `p` into `dir`. Refuses an existing `dir` unless `overwrite`.
 /// Throws std::runtime_error naming the path on any I/O failure; `dir` is then untouched.
