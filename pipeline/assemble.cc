@@ -240,11 +240,14 @@ SensorOutputs RunSensors(const TrialProducts& p, triallog::TrialLogWriter& w,
     try {
       if (proprio) synthesize();
     } catch (...) {
-      // The extero thread writes into `w`: it must be done before `w` goes.
+      // The extero thread writes into `w`: it must be done before `w` goes. When it failed
+      // first (and so stopped the synthesis), its error is the one to report.
+      const bool extero_failed = abort.load();
       extero->Cancel();
       try {
         extero->Wait();
       } catch (...) {
+        if (extero_failed) throw;
       }
       throw;
     }

@@ -78,6 +78,35 @@ TEST(ShortTrialTest, OverlappedSensorsWriteTheSameBytesAtAnyThreadCount) {
   fs::remove_all(dir);
 }
 
+// A sensor that fails at a stop (here the lidar: its range window keeps no return, so the first
+// stop's cloud is empty) fails the whole trial with that sensor's error, overlapped or not, and
+// leaves nothing behind: no log, no hidden temporary folder.
+TEST(ShortTrialTest, AFailingSensorFailsTheTrialWithItsErrorAndWritesNothing) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("lagr_short_failing_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path yaml = dir / "short.yaml";
+  std::ofstream(yaml) << kShortYaml << "lidar: {scanner: {range_min_m: 0.01, range_max_m: 0.02}}\n";
+  scenarios::SuiteSpec suite;
+  const auto sc = scenarios::LoadScenario(yaml.string(), &suite);
+  for (const bool overlap : {false, true}) {
+    SCOPED_TRACE(overlap ? "overlapped" : "one after the other");
+    const fs::path out = dir / "log";
+    try {
+      pipeline::SimulateToLog(sc, &suite, out.string(), false, nullptr, 2, overlap);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("empty cloud"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(out));
+    size_t entries = 0;
+    for (const auto& e : fs::directory_iterator(dir)) entries += e.path() != yaml;
+    EXPECT_EQ(entries, 0u);
+  }
+  fs::remove_all(dir);
+}
+
 TEST(ShortTrialTest, WrittenLogReadsBackWhole) {
   const fs::path dir =
       fs::temp_directory_path() / ("lagr_short_trial_" + std::to_string(::getpid()));
