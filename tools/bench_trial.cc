@@ -7,7 +7,8 @@
 // memory of a whole trial on a 20 m and a 200 m straight path (scenarios/bench/straight.yaml, its
 // path 10x longer set here), each in a process of its own (target: within 1.2x).
 // Usage: lagrsim_bench_trial [SCENARIO.yaml] [--threads N] [--new-only] [--no-memory]
-//        [--memory-only]
+//        [--memory-only] [--memory-detail]
+// --memory-detail also measures both trials without lidar and cameras.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -41,11 +42,13 @@ double CpuSeconds() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+// `path_length_m` > 0: the scenario's path that long; `extero` false: without lidar and cameras.
 Run Simulate(const std::string& file, const fs::path& dir, int threads, bool overlap,
-             double path_length_m = 0) {
+             double path_length_m = 0, bool extero = true) {
   lagr::scenarios::SuiteSpec suite;
   auto sc = lagr::scenarios::LoadScenario(file, &suite);
   if (path_length_m > 0) sc.locale.path_length_m = path_length_m;
+  if (!extero) sc.lidar.enabled = sc.cameras.enabled = false;
   const double cpu0 = CpuSeconds();
   Run run{lagr::pipeline::SimulateToLog(sc, sc.suite.empty() ? nullptr : &suite, dir.string(), true,
                                         nullptr, threads, overlap),
@@ -85,8 +88,8 @@ void Print(const char* what, const Run& run, int threads) {
 }
 
 // Peak resident memory (MB) of a whole trial of `file` in a child process; < 0 on failure.
-double PeakMemoryMb(const std::string& file, double path_length_m, const fs::path& dir, int threads,
-                    double* trial_s) {
+double PeakMemoryMb(const std::string& file, double path_length_m, bool extero, const fs::path& dir,
+                    int threads, double* trial_s) {
   int pipefd[2];
   if (::pipe(pipefd) != 0) return -1;
   const pid_t pid = ::fork();
@@ -94,7 +97,7 @@ double PeakMemoryMb(const std::string& file, double path_length_m, const fs::pat
     ::close(pipefd[0]);
     double d = -1;
     try {
-      d = Simulate(file, dir, threads, true, path_length_m).r.summary.duration_s;
+      d = Simulate(file, dir, threads, true, path_length_m, extero).r.summary.duration_s;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "lagrsim_bench_trial: %s: %s\n", file.c_str(), e.what());
     }
@@ -115,19 +118,23 @@ double PeakMemoryMb(const std::string& file, double path_length_m, const fs::pat
   return ru.ru_maxrss / 1024.0;
 }
 
-int MemoryBenchmark(const fs::path& tmp, int threads) {
+// `detail`: also without lidar and cameras (what the timeline, physics and synthesis hold).
+int MemoryBenchmark(const fs::path& tmp, int threads, bool detail) {
   const std::string file = std::string(LAGR_SOURCE_DIR) + "/scenarios/bench/straight.yaml";
-  double t20 = 0, t200 = 0;
-  const double m20 = PeakMemoryMb(file, 20, tmp / "m20", threads, &t20);
-  const double m200 = PeakMemoryMb(file, 200, tmp / "m200", threads, &t200);
-  if (m20 < 0 || m200 < 0) {
-    std::fprintf(stderr, "lagrsim_bench_trial: the memory trials failed\n");
-    return 1;
+  for (const bool extero : {true, false}) {
+    if (!extero && !detail) break;
+    double t20 = 0, t200 = 0;
+    const double m20 = PeakMemoryMb(file, 20, extero, tmp / "m20", threads, &t20);
+    const double m200 = PeakMemoryMb(file, 200, extero, tmp / "m200", threads, &t200);
+    if (m20 < 0 || m200 < 0) {
+      std::fprintf(stderr, "lagrsim_bench_trial: the memory trials failed\n");
+      return 1;
+    }
+    std::printf(
+        "benchmark: peak memory of a whole trial%s, 20 m straight path (%.1f s of trial) %.0f MB, "
+        "200 m (%.1f s) %.0f MB: ratio %.2fx (target <= 1.2x)\n",
+        extero ? "" : " without lidar and cameras", t20, m20, t200, m200, m200 / m20);
   }
-  std::printf(
-      "benchmark: peak memory of a whole trial, 20 m straight path (%.1f s of trial) %.0f MB, "
-      "200 m (%.1f s) %.0f MB: ratio %.2fx (target <= 1.2x)\n",
-      t20, m20, t200, m200, m200 / m20);
   return 0;
 }
 
@@ -136,7 +143,7 @@ int MemoryBenchmark(const fs::path& tmp, int threads) {
 int main(int argc, char** argv) {
   std::string file = std::string(LAGR_SOURCE_DIR) + "/scenarios/locales/bramble1-1.yaml";
   int threads = 2;
-  bool old_path = true, memory = true, trial = true;
+  bool old_path = true, memory = true, trial = true, detail = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
       threads = std::atoi(argv[++i]);
@@ -146,6 +153,8 @@ int main(int argc, char** argv) {
       memory = false;
     else if (!std::strcmp(argv[i], "--memory-only"))
       trial = false;
+    else if (!std::strcmp(argv[i], "--memory-detail"))
+      detail = true;
     else
       file = argv[i];
   }
@@ -153,7 +162,7 @@ int main(int argc, char** argv) {
       fs::temp_directory_path() / ("lagr_bench_trial_" + std::to_string(::getpid()));
   try {
     // The memory trials first, while this process has no threads to fork with.
-    if (memory && MemoryBenchmark(tmp, threads) != 0) return 1;
+    if (memory && MemoryBenchmark(tmp, threads, detail) != 0) return 1;
     if (!trial) return 0;
     Run before;
     if (old_path) before = Simulate(file, tmp / "before", threads, false);
