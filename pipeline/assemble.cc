@@ -1,10 +1,14 @@
 #include "pipeline/assemble.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <functional>
 #include <string>
+#include <thread>
 
 #include "core/format.h"
 #include "pipeline/extero.h"
@@ -195,6 +199,63 @@ void WriteTruthWorld(const TrialProducts& p, triallog::TrialLogWriter& w) {
   triallog::WritePng(w.Path("truth/scene_map.png"), scenes::DrawTopView(scene, 20, {truth, est}));
 }
 
+// The proprioceptive synthesis and the exteroceptive stops, overlapped (p.overlap: the synthesis
+// on this thread while the extero thread writes the stops and then `truth_files`) or one after
+// the other (the caller then writes the truth files).
+struct SensorOutputs {
+  sensors::ProprioResult signals;
+  ExteroResult extero;
+};
+
+SensorOutputs RunSensors(const TrialProducts& p, triallog::TrialLogWriter& w,
+                         core::StageProfile& prof, const std::function<void()>& truth_files) {
+  const bool proprio = p.suite && !p.suite->sensors.empty();
+  const std::string within = p.overlap ? kOverlapStage : "";
+  SensorOutputs out;
+  std::atomic<bool> abort{false};
+  auto synthesize = [&] {
+    const std::string stage = "proprio synthesis";
+    out.signals = prof.Time(
+        stage,
+        [&] {
+          return sensors::SynthesizeProprio(*p.scenario, *p.suite, *p.timeline,
+                                            WavSinks(w, &prof, p.overlap ? within : stage, &abort),
+                                            p.threads, p.progress);
+        },
+        within);
+  };
+  ExteroOptions eo;
+  eo.threads = p.threads, eo.profile = &prof, eo.within = within, eo.pipelined = p.overlap;
+  if (!p.overlap) {
+    if (proprio) synthesize();
+    out.extero = WriteExteroceptive(*p.scenario, *p.scene, *p.timeline, w, eo);
+    return out;
+  }
+  prof.Time(within, [&] {
+    std::unique_ptr<ExteroThread> own;
+    ExteroThread* extero = p.extero;
+    if (!extero) extero = (own = std::make_unique<ExteroThread>(*p.scenario, *p.scene, eo)).get();
+    extero->Start(
+        *p.timeline, w, [&] { prof.Time("pose, labels, truth", truth_files, within); }, &abort);
+    try {
+      if (proprio) synthesize();
+    } catch (...) {
+      // The extero thread writes into `w`: it must be done before `w` goes. When it failed
+      // first (and so stopped the synthesis), its error is the one to report.
+      const bool extero_failed = abort.load();
+      extero->Cancel();
+      try {
+        extero->Wait();
+      } catch (...) {
+        if (extero_failed) throw;
+      }
+      throw;
+    }
+    out.extero = extero->Wait();
+  });
+  return out;
+}
+
 }  // namespace
 
 void WriteTrialLog(const TrialProducts& p, const std::string& dir, bool overwrite) {
@@ -204,28 +265,25 @@ void WriteTrialLog(const TrialProducts& p, const std::string& dir, bool overwrit
   core::StageProfile& prof = p.profile ? *p.profile : scratch;
   triallog::TrialLogWriter w(dir, overwrite);
   const bool proprio = p.suite && !p.suite->sensors.empty();
-  sensors::ProprioResult signals;
-  if (proprio)
-    signals = prof.Time("proprio synthesis", [&] {
-      return sensors::SynthesizeProprio(sc, *p.suite, tl, WavSinks(w, &prof), p.threads,
-                                        p.progress);
-    });
-  const ExteroResult extero = WriteExteroceptive(sc, *p.scene, tl, w, p.threads, &prof);
+  const auto truth_files = [&] {
+    WritePoseAndLabels(p, w);
+    WriteTruthTimeline(p, w);
+    WriteTruthWorld(p, w);
+  };
+  const SensorOutputs s = RunSensors(p, w, prof, truth_files);
   const auto t_meta = std::chrono::steady_clock::now();
 
   triallog::TrialYaml y;
   y.log = Header(sc, tl);
-  y.log.extero = extero.stops;
-  if (proprio) y.sensors = Sensors(sc, *p.suite, signals);
-  y.cameras = extero.calibration;
-  y.lidar = extero.lidar_extrinsics;
+  y.log.extero = s.extero.stops;
+  if (proprio) y.sensors = Sensors(sc, *p.suite, s.signals);
+  y.cameras = s.extero.calibration;
+  y.lidar = s.extero.lidar_extrinsics;
   y.simulator_truth = true;
   w.WriteTrialYaml(y);
   if (proprio) WriteClocks(*p.suite, w);
-  WritePoseAndLabels(p, w);
-  WriteTruthTimeline(p, w);
-  WriteTruthWorld(p, w);
-  prof.Add("trial.yaml, pose, labels, truth",
+  if (!p.overlap) truth_files();
+  prof.Add(p.overlap ? "trial.yaml, clocks" : "trial.yaml, pose, labels, truth",
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_meta).count());
   prof.Time("commit (rename into place)", [&] { w.Commit(); });
 }
