@@ -45,6 +45,7 @@ add_subdirectory(regress)
 add_subdirectory(sweep)
 add_subdirectory(perception)
 add_subdirectory(report)
+add_subdirectory(evaluate)
 add_subdirectory(tools)
 # The benchmarks run from the release build only (tools/run_tests.sh): the sanitizer build leaves
 # tools/lagrsim_bench* out of its default target (build one by name when wanted).

@@ -235,6 +235,24 @@ struct VisionSpec {
   }
 };
 
+/// Training counts of the VAE (`lagrsim train-vae`, docs/vae.md): reduced defaults; the thesis's
+/// full setting is patches 60000, epochs 100. train-vae's --patches, --epochs and --stops
+/// override these.
+struct VaeTrainingSpec {
+  int64_t patches = 12000;
+  int epochs = 10;
+  int stops = 5;
+  template <class V>
+  void Visit(V& v) {
+    v.Field("patches", patches,
+            {"random training patches (thesis: 60000)", "", core::Between(100, 100000000)});
+    v.Field("epochs", epochs, {"training epochs (thesis: 100)", "", core::Between(1, 100000)});
+    v.Field("stops", stops,
+            {"stops per non-test locale the patches come from (thesis: 5)", "",
+             core::Between(1, 10000)});
+  }
+};
+
 /// A whole experiment suite file.
 struct ExperimentSuite {
   std::string name;
@@ -248,6 +266,7 @@ struct ExperimentSuite {
   SelectionSpec selection;
   ProprioExperimentSpec proprio;
   VisionSpec vision;
+  VaeTrainingSpec vae;
   /// Folder of the suite file, set by LoadExperimentSuite before reading (not a YAML key): the
   /// scenario files and logs named relative to it must exist.
   std::string base_dir;
@@ -262,6 +281,7 @@ struct ExperimentSuite {
     v.Field("selection", selection, {"the learned sensor selection"});
     v.Field("proprio", proprio, {"the proprio experiment"});
     v.Field("vision", vision, {"the vision experiments (floor, ceiling, self-supervision)"});
+    v.Field("vae", vae, {"training counts of the VAE (lagrsim train-vae)"});
     if (!base_dir.empty())
       for (size_t i = 0; i < locales.size(); ++i) {
         const SuiteLocale& l = locales[i];

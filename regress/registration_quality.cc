@@ -19,10 +19,48 @@ namespace lagr::regress {
 
 using triallog::TerrainClass;
 
+namespace {
+
+// The scene's class map seen from a log's trial frame L: the scene rebuilt from
+// truth/scenario.yaml, and X_WL = X_WV(t0) * inverse(X_LV(t0)) in the plane (truth/pose.csv's
+// first sample, the pose estimate's first).
+class SceneClassMap {
+ public:
+  explicit SceneClassMap(const std::string& log_dir)
+      : scene_(scenes::BuildScene(scenarios::LoadScenario(log_dir + "/truth/scenario.yaml"))) {
+    const triallog::TrialLog log = triallog::ReadTrialLog(log_dir);
+    const auto truth = triallog::ReadTruthPose(log_dir);
+    const auto& w0 = truth.front();
+    const auto& l0 = log.pose.front();
+    const double yaw = w0.yaw - l0.yaw;
+    c_ = std::cos(yaw), s_ = std::sin(yaw);
+    tx_ = w0.x - (c_ * l0.x - s_ * l0.y), ty_ = w0.y - (s_ * l0.x + c_ * l0.y);
+    locale_ = log.locale_id;
+  }
+  /// The class at trial-frame (xl, yl): the above-ground region's where there is one, else the
+  /// ground's; -1 outside the scene.
+  int ClassAt(double xl, double yl) const {
+    const double xw = tx_ + c_ * xl - s_ * yl, yw = ty_ + s_ * xl + c_ * yl;
+    const auto& hf = scene_.ground;
+    if (!hf.Contains(xw, yw)) return -1;
+    scenes::TerrainClass region;
+    return static_cast<int>(hf.RegionAt(xw, yw, &region) ? region : hf.GroundAt(xw, yw));
+  }
+  const std::string& locale() const { return locale_; }
+
+ private:
+  scenes::Scene scene_;
+  double c_ = 1, s_ = 0, tx_ = 0, ty_ = 0;
+  std::string locale_;
+};
+
+}  // namespace
+
 RegistrationQuality MeasureRegistration(const perception::VisionLocale& l) {
   RegistrationQuality q;
   q.locale = l.name;
   q.stops = static_cast<int>(l.stops.size());
+  const SceneClassMap map(l.log.dir);
   for (size_t si = 0; si < l.stops.size(); ++si) {
     const auto& s = l.stops[si];
     const triallog::LidarCloud cloud = triallog::ReadStopCloud(l.log.dir, s.stop, true);
@@ -37,6 +75,10 @@ RegistrationQuality MeasureRegistration(const perception::VisionLocale& l) {
       const int truth = cloud.points.at(p.index).cls;
       ++q.confusion[lab][truth];
       q.agree += lab == truth;
+      if (const int under = map.ClassAt(p.p_l[0], p.p_l[1]); under >= 0) {
+        ++q.mapped;
+        q.agree_map += lab == under;
+      }
       const uint8_t m = l.painted[si][pi];
       if (m == triallog::kNoClassIndex) continue;
       ++q.painted;
@@ -80,13 +122,14 @@ std::string PerClass(const RegistrationQuality& q) {
 std::string RegistrationQualityMarkdown(const std::vector<RegistrationQuality>& qs) {
   std::ostringstream o;
   o << "| locale | stops | points | inside | labelled | agree | fraction | fraction agreeing with "
-       "the painted mask | per footprint class (agree/labelled) | disagreements (footprint label "
-       "-> true class: points) "
-       "|\n|---|---|---|---|---|---|---|---|---|---|\n";
+       "the painted mask | fraction agreeing with the scene's class map at (x, y) | per footprint "
+       "class (agree/labelled) | disagreements (footprint label -> true class: points) "
+       "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& q : qs)
     o << "| " << q.locale << " | " << q.stops << " | " << q.points << " | " << q.inside << " | "
       << q.labelled << " | " << q.agree << " | " << core::Fixed(q.Fraction(), 4) << " | "
-      << core::Fixed(q.PaintedFraction(), 4) << " (" << q.painted << ") | " << PerClass(q) << " | "
+      << core::Fixed(q.PaintedFraction(), 4) << " (" << q.painted << ") | "
+      << core::Fixed(q.MapFraction(), 4) << " (" << q.mapped << ") | " << PerClass(q) << " | "
       << Disagreements(q) << " |\n";
   return o.str();
 }
@@ -158,29 +201,14 @@ TerrainMapQuality MeasureTerrainMap(const perception::VisionLocale& l,
 TerrainMapQuality MeasureTerrainMapAgainstScene(const std::string& log_dir,
                                                 const std::string& map_yaml) {
   const MapFile m = ReadMap(map_yaml);
-  const triallog::TrialLog log = triallog::ReadTrialLog(log_dir);
-  const auto truth = triallog::ReadTruthPose(log_dir);
-  const scenes::Scene scene =
-      scenes::BuildScene(scenarios::LoadScenario(log_dir + "/truth/scenario.yaml"));
-  // X_WL = X_WV(t0) * inverse(X_LV(t0)), in the plane.
-  const auto& w0 = truth.front();
-  const auto& l0 = log.pose.front();
-  const double yaw = w0.yaw - l0.yaw, c = std::cos(yaw), s = std::sin(yaw);
-  const double tx = w0.x - (c * l0.x - s * l0.y), ty = w0.y - (s * l0.x + c * l0.y);
+  const SceneClassMap scene(log_dir);
   TerrainMapQuality q;
-  q.locale = log.locale_id;
-  const auto& hf = scene.ground;
+  q.locale = scene.locale();
   for (int r = 0; r < m.classes.rows; ++r)
     for (int col = 0; col < m.classes.cols; ++col) {
       const double xl = m.x0 + (col + 0.5) * m.res,
                    yl = m.y0 + (m.classes.rows - 1 - r + 0.5) * m.res;
-      const double xw = tx + c * xl - s * yl, yw = ty + s * xl + c * yl;
-      int cls = -1;
-      if (hf.Contains(xw, yw)) {
-        scenes::TerrainClass region;
-        cls = static_cast<int>(hf.RegionAt(xw, yw, &region) ? region : hf.GroundAt(xw, yw));
-      }
-      CountCell(m.classes.at<uint8_t>(r, col), cls, q);
+      CountCell(m.classes.at<uint8_t>(r, col), scene.ClassAt(xl, yl), q);
     }
   return q;
 }

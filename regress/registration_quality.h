@@ -25,16 +25,23 @@ struct RegistrationQuality {
   /// Of the labelled points, those whose patch centre is painted (labels/<camera>/) and those
   /// whose painted class is the footprint label: what the camera sees there.
   int64_t painted = 0, agree_painted = 0;
+  /// Of the labelled points, those whose (x, y) lies in the scene (truth/scenario.yaml rebuilt,
+  /// carried into the trial frame by the true start pose) and those whose footprint label is the
+  /// scene's class map there (the above-ground region's class where there is one, else the
+  /// ground's): what lies under the point, whatever part of the world the ray hit.
+  int64_t mapped = 0, agree_map = 0;
   /// confusion[footprint label][true class] of the labelled points.
   std::array<std::array<int64_t, triallog::kNumClasses>, triallog::kNumClasses> confusion{};
   double Fraction() const { return labelled ? static_cast<double>(agree) / labelled : 0.0; }
   double PaintedFraction() const {
     return painted ? static_cast<double>(agree_painted) / painted : 0.0;
   }
+  double MapFraction() const { return mapped ? static_cast<double>(agree_map) / mapped : 0.0; }
 };
 
 /// Compares the human-label registration of `l` (labelling perception::kHumanLabels) with the
-/// true class of each point (truth/lidar/stop_NNN.ply). Throws triallog::TrialLogError naming
+/// true class of each point (truth/lidar/stop_NNN.ply: the part the ray hit) and with the scene's
+/// class map at the point's (x, y) (truth/scenario.yaml, truth/pose.csv). Throws triallog::TrialLogError naming
 /// the file when the log has no truth.
 RegistrationQuality MeasureRegistration(const perception::VisionLocale& l);
 

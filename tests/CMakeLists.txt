@@ -43,7 +43,7 @@ endfunction()
 set(LAGR_MESA_LSAN "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sensors/mesa_lsan.supp")
 
 # Each test folder adds its sources to one test binary per library.
-foreach(dir core scenarios scenes sim sensors triallog importers pipeline regress sweep perception report tools)
+foreach(dir core scenarios scenes sim sensors triallog importers pipeline regress sweep perception report evaluate tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

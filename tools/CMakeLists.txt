@@ -8,6 +8,9 @@ target_sources(lagrsim PRIVATE sweep_commands.cc)
 target_link_libraries(lagrsim PRIVATE lagr_sweep)
 target_link_libraries(lagrsim PRIVATE lagr_scenarios lagr_scenes lagr_pipeline lagr_report lagr_importers
                       opencv_imgcodecs Threads::Threads)
+# `lagrsim evaluate`: the N-seed evaluation (tools/evaluate_commands.h, evaluate/).
+target_sources(lagrsim PRIVATE evaluate_commands.cc)
+target_link_libraries(lagrsim PRIVATE lagr_evaluate)
 # `lagrsim train-vae` (tools/vae_commands.h).
 target_sources(lagrsim PRIVATE vae_commands.cc)
 

@@ -33,6 +33,7 @@
 #include "scenarios/scenario.h"
 #include "scenes/scene.h"
 #include "scenes/top_view.h"
+#include "tools/evaluate_commands.h"
 #include "tools/experiment_commands.h"
 #include "tools/import_commands.h"
 #include "tools/regress_commands.h"
@@ -450,10 +451,13 @@ int main(int argc, char** argv) {
                      "wider figures are scaled down to this width (the full file is linked)");
 
   const auto sweeps = lagr::tools::AddSweepCommands(app);
+  const auto evaluate = lagr::tools::AddEvaluateCommands(app);
 
   CLI11_PARSE(app, argc, argv);
   if (*report) return Report(report_dir, report_out, report_title, report_px);
   if (const int rc = Guarded([&] { return lagr::tools::DispatchSweep(sweeps); }); rc != -1)
+    return rc;
+  if (const int rc = Guarded([&] { return lagr::tools::DispatchEvaluate(evaluate); }); rc != -1)
     return rc;
   if (*train_vae.sub) return Guarded([&] { return lagr::tools::TrainVae(*train_vae.args); });
   if (*rg) return Guarded([&] { return lagr::tools::Regress(rg_args); });

@@ -78,10 +78,16 @@ void WriteTables(const fs::path& dir, const perception::VaeTrainingData& data,
 
 }  // namespace
 
-int TrainVae(const TrainVaeArgs& a) {
-  if (a.patches < 100 || a.epochs < 1 || a.stops < 1)
+int TrainVae(const TrainVaeArgs& args) {
+  if ((args.patches != -1 && args.patches < 100) || (args.epochs != -1 && args.epochs < 1) ||
+      (args.stops != -1 && args.stops < 1))
     throw std::invalid_argument("train-vae: need --patches >= 100, --epochs >= 1, --stops >= 1");
-  const perception::ExperimentSuite suite = perception::LoadExperimentSuite(a.suite_file);
+  const perception::ExperimentSuite suite = perception::LoadExperimentSuite(args.suite_file);
+  // The command line overrides the suite's vae: counts.
+  TrainVaeArgs a = args;
+  if (a.patches == -1) a.patches = suite.vae.patches;
+  if (a.epochs == -1) a.epochs = suite.vae.epochs;
+  if (a.stops == -1) a.stops = suite.vae.stops;
   perception::VaePlugin();  // a missing libtorch plugin fails before anything is simulated
   core::AtomicDir out(a.out_dir, a.force);
   const auto logs = NonTestLogs(a, suite);
@@ -134,9 +140,9 @@ TrainVaeCommand AddTrainVaeCommand(CLI::App& app) {
   c.sub->add_option("--out", a.out_dir, "output folder")->required();
   c.sub->add_option("--cache", a.cache_dir,
                     "cache of simulated locales (default: the suite's, else OUT/../cache)");
-  c.sub->add_option("--patches", a.patches, "training patches (default 12000; thesis 60000)");
-  c.sub->add_option("--epochs", a.epochs, "epochs (default 10; thesis 100)");
-  c.sub->add_option("--stops", a.stops, "stops per locale (default 5)");
+  c.sub->add_option("--patches", a.patches, "training patches (default: the suite's vae.patches, 12000; thesis 60000)");
+  c.sub->add_option("--epochs", a.epochs, "epochs (default: the suite's vae.epochs, 10; thesis 100)");
+  c.sub->add_option("--stops", a.stops, "stops per locale (default: the suite's vae.stops, 5)");
   c.sub->add_option("--seed", a.seed, "seed (default: the suite's)");
   c.sub->add_option("--threads", a.threads, "worker threads (default: all cores)");
   c.sub->add_flag("--force", a.force, "replace an existing output folder");

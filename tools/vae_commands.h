@@ -13,9 +13,10 @@ namespace lagr::tools {
 
 struct TrainVaeArgs {
   std::string suite_file, out_dir, cache_dir;
-  int64_t patches = 12000;  ///< reduced default; the thesis: 60000
-  int epochs = 10;          ///< reduced default; the thesis: 100
-  int stops = 5;            ///< stops per locale
+  /// -1: the suite's `vae:` values (reduced defaults 12000, 10, 5; the thesis: 60000, 100, 5).
+  int64_t patches = -1;
+  int epochs = -1;
+  int stops = -1;  ///< stops per locale
   int64_t seed = -1;        ///< -1: the suite's seed
   int threads = 0;          ///< 0: all cores
   bool force = false;

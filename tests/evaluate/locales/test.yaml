@@ -1,0 +1,14 @@
+# A cheap locale of the evaluate tests: a 6 m path over two ground classes ending at a tree
+# line, two IMU signals at the lowest master rate, no lidar or cameras.
+name: test
+seed: 34
+suite: tiny_suite.yaml
+locale:
+  id: test
+  path_length_m: 6
+  ground: [{class: pavement, length_m: 3}, {class: grass}]
+  above_ground: {class: treeBig}
+  terrain: {behind_m: 2, half_width_m: 5}
+lidar: {enabled: false}
+cameras: {enabled: false}
+proprio: {master_rate_hz: 8000}
