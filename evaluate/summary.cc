@@ -171,11 +171,14 @@ std::string Header(const EvaluationInfo& info) {
   o << "# Evaluation of " << info.suite << " over " << info.seeds << " seeds\n\n"
     << "Variants: ";
   for (size_t i = 0; i < info.variants.size(); ++i) o << (i ? ", " : "") << info.variants[i];
-  o << ". Selection and proprio experiment on every seed; vision experiments (features "
-    << info.features << (info.vae.empty() ? "" : ", VAE " + info.vae) << ") on seeds 1-"
-    << info.vision_seeds << " of the default variant"
-    << (info.vision_seeds == 0 ? " (none)" : "")
-    << ". What varies per seed and what the control turns off: docs/evaluation.md.\n\n"
+  o << ". Selection and proprio experiment on every seed; ";
+  if (info.vision_seeds == 0)
+    o << "no vision experiments";
+  else
+    o << "vision experiments (features " << info.features
+      << (info.vae.empty() ? "" : ", VAE " + info.vae) << ") on seeds 1-" << info.vision_seeds
+      << " of the default variant";
+  o << "; registration quality on the default variant's seeds unless proprio-only. What varies per seed and what the control turns off: docs/evaluation.md.\n\n"
     << "Cells: mean ± sample standard deviation [min, max] (seeds); text: the most frequent "
        "value (seeds with it of seeds).\n\n";
   return o.str();
@@ -197,8 +200,9 @@ std::string SeedTable(const std::vector<SeedResult>& r, const std::string& varia
       for (const auto& [k, val] : u.metrics)
         if (k == c) v = val;
       double d;
-      o += " " + (Numeric(v, &d) && v.find('.') != std::string::npos ? core::Fixed(d, 3) : v) +
-           " |";
+      const std::string shown =
+          Numeric(v, &d) && v.find('.') != std::string::npos ? core::Fixed(d, 3) : v;
+      o.append(" ").append(shown).append(" |");
     }
     o += "\n";
   }
@@ -218,8 +222,11 @@ std::string EvaluationMarkdown(const std::vector<SeedResult>& r, const Evaluatio
   const auto metrics = MetricOrder(r);
   for (const auto& m : metrics) {
     const std::string t = ThesisValue(m);
-    o += "| " + m + " | " + (t.empty() ? "" : t) + " |";
-    for (const auto& v : variants) o += " " + MarkdownCell(Summary(Values(r, v, m))) + " |";
+    o.append("| ").append(m).append(" | ").append(t).append(" |");
+    for (const auto& v : variants) {
+      const std::string cell = MarkdownCell(Summary(Values(r, v, m)));
+      o.append(" ").append(cell).append(" |");
+    }
     o += "\n";
   }
   // Per seed: the headline metrics (every metric of every seed: evaluation_seeds.csv).

@@ -239,7 +239,7 @@ struct VisionSpec {
 /// full setting is patches 60000, epochs 100. train-vae's --patches, --epochs and --stops
 /// override these.
 struct VaeTrainingSpec {
-  int64_t patches = 12000;
+  int patches = 12000;
   int epochs = 10;
   int stops = 5;
   template <class V>

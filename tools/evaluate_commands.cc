@@ -49,7 +49,8 @@ struct Plan {
 
 Plan LoadPlan(const EvaluateArgs& a) {
   Plan p;
-  p.suite = perception::LoadExperimentSuite(a.suite_file);
+  // Loaded by absolute path, so the parent and its children see the same paths (and hashes).
+  p.suite = perception::LoadExperimentSuite(fs::absolute(a.suite_file).lexically_normal());
   for (size_t i = 0; i < p.suite.locales.size(); ++i) {
     const auto& l = p.suite.locales[i];
     if (l.role == "unused") continue;
@@ -60,7 +61,6 @@ Plan LoadPlan(const EvaluateArgs& a) {
                                "scenario, not by log");
     Plan::Locale loc{l.name, l.role, l.scenario, {}, {}};
     loc.base = scenarios::LoadScenario(l.scenario, &loc.sensors);
-    if (a.proprio_only) loc.base.lidar.enabled = loc.base.cameras.enabled = false;
     p.locales.push_back(std::move(loc));
   }
   return p;
@@ -84,6 +84,19 @@ void CheckArgs(const EvaluateArgs& a) {
     bad("--vae-patches must be at least 100 and --vae-epochs at least 1");
 }
 
+// The control runs the selection and the proprio experiment only (no lidar, cameras,
+// registration or vision), as does every unit with --proprio-only.
+bool UnitProprioOnly(const EvaluateArgs& a, const Unit& u) {
+  return a.proprio_only || u.variant != evaluate::kDefault;
+}
+
+// A locale's world in unit `u`: the seed's draw, the variant, and no extero when proprio-only.
+scenarios::Scenario UnitWorld(const Plan::Locale& l, const EvaluateArgs& a, const Unit& u) {
+  scenarios::Scenario sc = evaluate::VariantWorld(l.base, u.variant, u.seed);
+  if (UnitProprioOnly(a, u)) sc.lidar.enabled = sc.cameras.enabled = false;
+  return sc;
+}
+
 int VisionSeeds(const EvaluateArgs& a) {
   if (a.proprio_only) return 0;
   return a.vision_seeds < 0 ? a.seeds : a.vision_seeds;
@@ -104,11 +117,11 @@ std::string UnitConfig(const Plan& p, const EvaluateArgs& a, const Unit& u) {
   std::ostringstream o;
   o << "lagrsim evaluate unit v1\nvariant " << u.variant << "\nseed " << u.seed << "\nvision "
     << u.vision << "\nfeatures " << a.features << "\nvae " << a.vae_patches << " "
-    << a.vae_epochs << "\nproprio_only " << a.proprio_only << "\n"
+    << a.vae_epochs << "\nproprio_only " << UnitProprioOnly(a, u) << "\n"
     << core::ToYaml(p.suite) << "\n";
   for (const auto& l : p.locales)
     o << l.name << " " << l.role << "\n"
-      << scenarios::ScenarioToYaml(evaluate::VariantWorld(l.base, u.variant, u.seed)) << "\n"
+      << scenarios::ScenarioToYaml(UnitWorld(l, a, u)) << "\n"
       << core::ToYaml(l.sensors) << "\n";
   return evaluate::Hex(evaluate::Fnv1a(o.str()));
 }
@@ -243,7 +256,7 @@ fs::path SimulateUnit(const Plan& p, const EvaluateArgs& a, const Unit& u, const
     const auto it = std::find_if(p.locales.begin(), p.locales.end(),
                                  [&](const Plan::Locale& x) { return x.name == l.name; });
     if (it == p.locales.end()) continue;  // unused
-    const scenarios::Scenario sc = evaluate::VariantWorld(it->base, u.variant, u.seed);
+    const scenarios::Scenario sc = UnitWorld(*it, a, u);
     const fs::path log = dir / "logs" / l.name;
     core::Progress prog(evaluate::UnitId(u) + " " + l.name, "s simulated", 25);
     pipeline::SimulateToLog(
@@ -298,7 +311,7 @@ int EvaluateSeed(const EvaluateArgs& a) {
     ExperimentProprio(e);
     ProprioMetrics(dir / "proprio", m);
   }
-  if (!a.proprio_only) RegistrationMetrics(dir, p, a, m);
+  if (!UnitProprioOnly(a, u)) RegistrationMetrics(dir, p, a, m);
   evaluate::WriteUnitResult(dir, evaluate::UnitId(u), config, m);
   return 0;
 }
@@ -308,7 +321,7 @@ int EvaluateSeed(const EvaluateArgs& a) {
 std::vector<std::string> UnitArgv(const EvaluateArgs& a, const Unit& u) {
   std::vector<std::string> v = {fs::read_symlink("/proc/self/exe").string(),
                                 "evaluate-seed",
-                                fs::absolute(a.suite_file).string(),
+                                fs::absolute(a.suite_file).lexically_normal().string(),
                                 "--out",
                                 fs::absolute(a.out_dir).string(),
                                 "--variant",

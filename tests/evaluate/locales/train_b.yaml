@@ -1,11 +1,11 @@
-# A cheap locale of the evaluate tests: a 6 m path over two ground classes ending at a tree
+# A cheap locale of the evaluate tests: an 8 m path over two ground classes ending at a tree
 # line, two IMU signals at the lowest master rate, no lidar or cameras.
 name: train_b
 seed: 32
 suite: tiny_suite.yaml
 locale:
   id: train_b
-  path_length_m: 6
+  path_length_m: 8
   ground: [{class: pavement, length_m: 3}, {class: grass}]
   above_ground: {class: treeBig}
   terrain: {behind_m: 2, half_width_m: 5}
