@@ -54,7 +54,7 @@ $want"
     # Seeds differ: the seed-2 world is a new draw (scenario seed + 1000).
     grep -q '^seed: 1031$' "$work/j2/default/seed002/logs/train_a/truth/scenario.yaml" \
       || fail "seed 2 did not simulate train_a with seed 1031"
-    grep -q 'wind_mps: 0$' "$work/j2/nuisance-off/seed001/logs/train_a/truth/scenario.yaml" \
+    grep -Eq 'wind_mps: 0(\.0)?$' "$work/j2/nuisance-off/seed001/logs/train_a/truth/scenario.yaml" \
       || fail "the control kept the wind"
     # A rerun runs nothing.
     cp "$work/j2/evaluation.csv" "$work/ref.csv"

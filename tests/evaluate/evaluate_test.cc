@@ -27,8 +27,10 @@ TEST(EvaluateWorld, SeedOneIsTheLocaleAsWritten) {
   EXPECT_EQ(scenarios::ScenarioToYaml(s1), scenarios::ScenarioToYaml(base));
   // The YAML holds the draws of its own seed (docs/locales.md), so redrawing at the locale's
   // seed changes nothing either: the same priors, the same streams.
-  for (const auto& p : LocalePriors())
-    if (p.key == "air.wind_mps") EXPECT_DOUBLE_EQ(DrawPrior(base.seed, p), base.proprio.air.wind_mps);
+  const auto& pri = LocalePriors();
+  EXPECT_DOUBLE_EQ(DrawPrior(base.seed, pri[0]), base.locale.terrain.roughness_scale);
+  EXPECT_DOUBLE_EQ(DrawPrior(base.seed, pri[3]), base.proprio.air.wind_mps);
+  EXPECT_DOUBLE_EQ(DrawPrior(base.seed, pri[6]), base.locale.brush.at(0).fraction);
 }
 
 TEST(EvaluateWorld, LaterSeedsRedrawTheSceneSeedAndEveryPrior) {
