@@ -26,10 +26,10 @@ namespace {
 // first sample, the pose estimate's first).
 class SceneClassMap {
  public:
-  explicit SceneClassMap(const std::string& log_dir)
-      : scene_(scenes::BuildScene(scenarios::LoadScenario(log_dir + "/truth/scenario.yaml"))) {
+  explicit SceneClassMap(const std::string& log_dir) {
     const triallog::TrialLog log = triallog::ReadTrialLog(log_dir);
-    const auto truth = triallog::ReadTruthPose(log_dir);
+    const auto truth = triallog::ReadTruthPose(log_dir);  // names truth/pose.csv when missing
+    scene_ = scenes::BuildScene(scenarios::LoadScenario(log_dir + "/truth/scenario.yaml"));
     const auto& w0 = truth.front();
     const auto& l0 = log.pose.front();
     const double yaw = w0.yaw - l0.yaw;
@@ -78,6 +78,7 @@ RegistrationQuality MeasureRegistration(const perception::VisionLocale& l) {
       if (const int under = map.ClassAt(p.p_l[0], p.p_l[1]); under >= 0) {
         ++q.mapped;
         q.agree_map += lab == under;
+        ++q.confusion_map[lab][under];
       }
       const uint8_t m = l.painted[si][pi];
       if (m == triallog::kNoClassIndex) continue;
@@ -90,15 +91,17 @@ RegistrationQuality MeasureRegistration(const perception::VisionLocale& l) {
 
 namespace {
 
-std::string Disagreements(const RegistrationQuality& q) {
+using Confusion = std::array<std::array<int64_t, triallog::kNumClasses>, triallog::kNumClasses>;
+
+std::string Disagreements(const Confusion& c) {
   std::string s;
   for (int a = 0; a < triallog::kNumClasses; ++a)
     for (int b = 0; b < triallog::kNumClasses; ++b)
-      if (a != b && q.confusion[a][b] > 0) {
+      if (a != b && c[a][b] > 0) {
         if (!s.empty()) s += ", ";
         s += std::string(triallog::ClassName(static_cast<TerrainClass>(a))) + " -> " +
              std::string(triallog::ClassName(static_cast<TerrainClass>(b))) + ": " +
-             std::to_string(q.confusion[a][b]);
+             std::to_string(c[a][b]);
       }
   return s.empty() ? "none" : s;
 }
@@ -123,14 +126,15 @@ std::string RegistrationQualityMarkdown(const std::vector<RegistrationQuality>& 
   std::ostringstream o;
   o << "| locale | stops | points | inside | labelled | agree | fraction | fraction agreeing with "
        "the painted mask | fraction agreeing with the scene's class map at (x, y) | per footprint "
-       "class (agree/labelled) | disagreements (footprint label -> true class: points) "
-       "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "class (agree/labelled) | disagreements (footprint label -> true class: points) | "
+       "disagreements with the class map (footprint label -> map class: points) "
+       "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& q : qs)
     o << "| " << q.locale << " | " << q.stops << " | " << q.points << " | " << q.inside << " | "
       << q.labelled << " | " << q.agree << " | " << core::Fixed(q.Fraction(), 4) << " | "
       << core::Fixed(q.PaintedFraction(), 4) << " (" << q.painted << ") | "
       << core::Fixed(q.MapFraction(), 4) << " (" << q.mapped << ") | " << PerClass(q) << " | "
-      << Disagreements(q) << " |\n";
+      << Disagreements(q.confusion) << " | " << Disagreements(q.confusion_map) << " |\n";
   return o.str();
 }
 

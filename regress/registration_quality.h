@@ -32,6 +32,8 @@ struct RegistrationQuality {
   int64_t mapped = 0, agree_map = 0;
   /// confusion[footprint label][true class] of the labelled points.
   std::array<std::array<int64_t, triallog::kNumClasses>, triallog::kNumClasses> confusion{};
+  /// confusion_map[footprint label][class map class] of the mapped points.
+  std::array<std::array<int64_t, triallog::kNumClasses>, triallog::kNumClasses> confusion_map{};
   double Fraction() const { return labelled ? static_cast<double>(agree) / labelled : 0.0; }
   double PaintedFraction() const {
     return painted ? static_cast<double>(agree_painted) / painted : 0.0;

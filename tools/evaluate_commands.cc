@@ -267,12 +267,16 @@ fs::path SimulateUnit(const Plan& p, const EvaluateArgs& a, const Unit& u, const
     l.log = fs::absolute(log).string();
   }
   std::erase_if(suite.locales, [](const perception::SuiteLocale& l) { return l.role == "unused"; });
-  if (u.vision) {
-    suite.vision.features = a.features;
-    if (a.features == "vae") suite.vision.vae_model = fs::absolute(dir / "vae" / "vae.model").string();
-  }
   const fs::path file = dir / "suite.yaml";
   core::WriteFileAtomic(file, core::ToYaml(suite));
+  if (u.vision) {
+    // The vision experiments' suite: the same with the patch features (and the VAE to be
+    // trained, which the loader requires to exist: written before it is read).
+    suite.vision.features = a.features;
+    if (a.features == "vae")
+      suite.vision.vae_model = fs::absolute(dir / "vae" / "vae.model").string();
+    core::WriteFileAtomic(dir / "vision_suite.yaml", core::ToYaml(suite));
+  }
   return file;
 }
 
@@ -303,6 +307,7 @@ int EvaluateSeed(const EvaluateArgs& a) {
       TrainVae(v);
     }
     e.out_dir = (dir / "experiments").string();
+    e.suite_file = (dir / "vision_suite.yaml").string();
     ExperimentAll(e);
     ProprioMetrics(dir / "experiments" / "proprio", m);
     VisionMetrics(dir / "experiments" / "tables", m);

@@ -43,3 +43,11 @@ lagr_target_defaults(terrain_map_scene_test)
 target_link_libraries(terrain_map_scene_test PRIVATE lagr_regress GTest::gtest_main opencv_imgcodecs)
 target_compile_definitions(terrain_map_scene_test PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lagr_gtest(terrain_map_scene_test LABELS regress scenario TIMEOUT 600 ENVIRONMENT "${LAGR_MESA_LSAN}")
+
+# Registration quality against the scene's class map beside the hit part's class (a veg2-1
+# trial with lidar and cameras, about a minute).
+add_executable(registration_class_map_test registration_class_map_test.cc)
+lagr_target_defaults(registration_class_map_test)
+target_link_libraries(registration_class_map_test PRIVATE lagr_regress GTest::gtest_main)
+target_compile_definitions(registration_class_map_test PRIVATE LAGR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lagr_gtest(registration_class_map_test LABELS regress scenario slow TIMEOUT 900 ENVIRONMENT "${LAGR_MESA_LSAN}")
