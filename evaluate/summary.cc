@@ -115,8 +115,8 @@ std::string MarkdownCell(const Cell& c) {
   if (!c.numeric)
     return c.mode + " (" + std::to_string(c.mode_count) + " of " + std::to_string(c.n) + ")";
   return core::Fixed(c.s.mean, 3) + " ± " + core::Fixed(c.s.sd, 3) + " [" +
-         core::Fixed(c.s.min, 2) + ", " + core::Fixed(c.s.max, 2) + "] (" +
-         std::to_string(c.n) + ")";
+         core::Fixed(c.s.min, 2) + ", " + core::Fixed(c.s.max, 2) + "] (" + std::to_string(c.n) +
+         ")";
 }
 
 }  // namespace
@@ -178,7 +178,8 @@ std::string Header(const EvaluationInfo& info) {
     o << "vision experiments (features " << info.features
       << (info.vae.empty() ? "" : ", VAE " + info.vae) << ") on seeds 1-" << info.vision_seeds
       << " of the default variant";
-  o << "; registration quality on the default variant's seeds unless proprio-only. What varies per seed and what the control turns off: docs/evaluation.md.\n\n"
+  o << "; registration quality on the default variant's seeds unless proprio-only. What varies per "
+       "seed and what the control turns off: docs/evaluation.md.\n\n"
     << "Cells: mean ± sample standard deviation [min, max] (seeds); text: the most frequent "
        "value (seeds with it of seeds).\n\n";
   return o.str();
@@ -236,8 +237,7 @@ std::string EvaluationMarkdown(const std::vector<SeedResult>& r, const Evaluatio
     const bool reg = m.rfind("registration.", 0) == 0;
     if ((!ThesisValue(m).empty() && !per_class) || (reg && m.ends_with(".mean"))) cols.push_back(m);
   }
-  for (const auto& v : variants)
-    o += "\n## Per seed: " + v + "\n\n" + SeedTable(r, v, cols);
+  for (const auto& v : variants) o += "\n## Per seed: " + v + "\n\n" + SeedTable(r, v, cols);
   return o;
 }
 

@@ -43,8 +43,8 @@ struct RegistrationQuality {
 
 /// Compares the human-label registration of `l` (labelling perception::kHumanLabels) with the
 /// true class of each point (truth/lidar/stop_NNN.ply: the part the ray hit) and with the scene's
-/// class map at the point's (x, y) (truth/scenario.yaml, truth/pose.csv). Throws triallog::TrialLogError naming
-/// the file when the log has no truth.
+/// class map at the point's (x, y) (truth/scenario.yaml, truth/pose.csv). Throws
+/// triallog::TrialLogError naming the file when the log has no truth.
 RegistrationQuality MeasureRegistration(const perception::VisionLocale& l);
 
 /// Markdown table of several locales' qualities, with each locale's disagreements.

@@ -116,8 +116,8 @@ std::vector<Unit> Units(const EvaluateArgs& a) {
 std::string UnitConfig(const Plan& p, const EvaluateArgs& a, const Unit& u) {
   std::ostringstream o;
   o << "lagrsim evaluate unit v1\nvariant " << u.variant << "\nseed " << u.seed << "\nvision "
-    << u.vision << "\nfeatures " << a.features << "\nvae " << a.vae_patches << " "
-    << a.vae_epochs << "\nproprio_only " << UnitProprioOnly(a, u) << "\n"
+    << u.vision << "\nfeatures " << a.features << "\nvae " << a.vae_patches << " " << a.vae_epochs
+    << "\nproprio_only " << UnitProprioOnly(a, u) << "\n"
     << core::ToYaml(p.suite) << "\n";
   for (const auto& l : p.locales)
     o << l.name << " " << l.role << "\n"
@@ -150,9 +150,7 @@ std::vector<std::vector<std::string>> ReadCsv(const fs::path& p) {
   return rows;
 }
 
-std::string Num(const std::string& v) {
-  return v.empty() ? "NA" : core::General(std::stod(v), 10);
-}
+std::string Num(const std::string& v) { return v.empty() ? "NA" : core::General(std::stod(v), 10); }
 
 // Table 5.9: the winner, whether it is a microphone (air) plus a vibration sensor (solid), and
 // the baseline alone at the first window length.
@@ -227,9 +225,9 @@ void VisionMetrics(const fs::path& tables, Metrics& m) {
 void RegistrationMetrics(const fs::path& dir, const Plan& p, const EvaluateArgs& a, Metrics& m) {
   std::vector<regress::RegistrationQuality> qs;
   for (const auto& l : p.locales) {
-    const auto v = perception::LoadVisionLocale(
-        l.name, "", (dir / "logs" / l.name).string(), p.suite.vision, p.suite.proprio.window_s,
-        p.suite.pipeline.overlap, nullptr, UnitThreads(a));
+    const auto v = perception::LoadVisionLocale(l.name, "", (dir / "logs" / l.name).string(),
+                                                p.suite.vision, p.suite.proprio.window_s,
+                                                p.suite.pipeline.overlap, nullptr, UnitThreads(a));
     qs.push_back(regress::MeasureRegistration(v));
   }
   core::WriteFileAtomic(dir / "registration_quality.md", regress::RegistrationQualityMarkdown(qs));
@@ -388,7 +386,8 @@ int Evaluate(const EvaluateArgs& a) {
       std::fprintf(stderr, "evaluate: redoing %s: %s\n", id.c_str(), why.c_str());
     std::string log_name = id;
     std::replace(log_name.begin(), log_name.end(), '/', '_');
-    todo.push_back({id, UnitArgv(a, u), (fs::path(a.out_dir) / "logs" / (log_name + ".txt")).string()});
+    todo.push_back(
+        {id, UnitArgv(a, u), (fs::path(a.out_dir) / "logs" / (log_name + ".txt")).string()});
     todo_units.push_back(u);
   }
   std::fprintf(stderr, "evaluate: %zu units (%d seeds), %zu done, %zu to run on %d jobs\n",
@@ -412,8 +411,8 @@ int Evaluate(const EvaluateArgs& a) {
     for (const auto& f : failed)
       std::fprintf(stderr, "evaluate: %s not done: %s (log: %s/logs/)\n", f.id.c_str(),
                    f.reason.c_str(), a.out_dir.c_str());
-    std::fprintf(stderr, "evaluate: %zu of %zu units not done; rerun to redo them\n",
-                 failed.size(), units.size());
+    std::fprintf(stderr, "evaluate: %zu of %zu units not done; rerun to redo them\n", failed.size(),
+                 units.size());
     return 1;
   }
   WriteTables(a, units);
@@ -436,9 +435,11 @@ EvaluateCommands AddEvaluateCommands(CLI::App& app) {
         ->required();
     s->add_option("--out", a.out_dir, "output folder")->required();
     s->add_option("--threads", a.threads, "threads per unit (default: cores / jobs)");
-    s->add_option("--features", a.features, "patch features of the vision experiments: vae "
-                                            "(default), rgb, gabor or gabor_rgb");
-    s->add_option("--vae-patches", a.vae_patches, "VAE training patches (default: the suite's vae.patches)");
+    s->add_option("--features", a.features,
+                  "patch features of the vision experiments: vae "
+                  "(default), rgb, gabor or gabor_rgb");
+    s->add_option("--vae-patches", a.vae_patches,
+                  "VAE training patches (default: the suite's vae.patches)");
     s->add_option("--vae-epochs", a.vae_epochs, "VAE epochs (default: the suite's vae.epochs)");
     s->add_flag("--proprio-only", a.proprio_only,
                 "no lidar, cameras, registration or vision: selection and proprio only");

@@ -23,9 +23,9 @@ struct EvaluateArgs {
   int threads = 0;      ///< per unit; 0: cores / jobs (at least 1)
   std::string control;  ///< "" or nuisance-off
   std::string features = "vae";
-  int vision_seeds = -1;  ///< -1: every seed
-  int64_t vae_patches = -1;  ///< -1: the suite's vae.patches
-  int vae_epochs = -1;       ///< -1: the suite's vae.epochs
+  int vision_seeds = -1;      ///< -1: every seed
+  int64_t vae_patches = -1;   ///< -1: the suite's vae.patches
+  int vae_epochs = -1;        ///< -1: the suite's vae.epochs
   bool proprio_only = false;  ///< no lidar, cameras, registration or vision
   // evaluate-seed (one unit):
   std::string variant = "default";

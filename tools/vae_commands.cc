@@ -140,8 +140,10 @@ TrainVaeCommand AddTrainVaeCommand(CLI::App& app) {
   c.sub->add_option("--out", a.out_dir, "output folder")->required();
   c.sub->add_option("--cache", a.cache_dir,
                     "cache of simulated locales (default: the suite's, else OUT/../cache)");
-  c.sub->add_option("--patches", a.patches, "training patches (default: the suite's vae.patches, 12000; thesis 60000)");
-  c.sub->add_option("--epochs", a.epochs, "epochs (default: the suite's vae.epochs, 10; thesis 100)");
+  c.sub->add_option("--patches", a.patches,
+                    "training patches (default: the suite's vae.patches, 12000; thesis 60000)");
+  c.sub->add_option("--epochs", a.epochs,
+                    "epochs (default: the suite's vae.epochs, 10; thesis 100)");
   c.sub->add_option("--stops", a.stops, "stops per locale (default: the suite's vae.stops, 5)");
   c.sub->add_option("--seed", a.seed, "seed (default: the suite's)");
   c.sub->add_option("--threads", a.threads, "worker threads (default: all cores)");

@@ -16,9 +16,9 @@ struct TrainVaeArgs {
   /// -1: the suite's `vae:` values (reduced defaults 12000, 10, 5; the thesis: 60000, 100, 5).
   int64_t patches = -1;
   int epochs = -1;
-  int stops = -1;  ///< stops per locale
-  int64_t seed = -1;        ///< -1: the suite's seed
-  int threads = 0;          ///< 0: all cores
+  int stops = -1;     ///< stops per locale
+  int64_t seed = -1;  ///< -1: the suite's seed
+  int threads = 0;    ///< 0: all cores
   bool force = false;
 };
 

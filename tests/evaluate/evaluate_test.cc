@@ -120,7 +120,8 @@ TEST(EvaluateSummary, MeanSpreadAndTheThesis) {
   EXPECT_NE(csv.find("nuisance-off,selection.best.min_of_min,\"0.88\",1,0.5,0,0.5,0.5\n"),
             std::string::npos)
       << csv;
-  const std::string md = EvaluationMarkdown(r, {"s.yaml", 2, 0, "vae", "", {kDefault, kNuisanceOff}});
+  const std::string md =
+      EvaluationMarkdown(r, {"s.yaml", 2, 0, "vae", "", {kDefault, kNuisanceOff}});
   EXPECT_NE(md.find("| selection.best.min_of_min | 0.88 | 0.900 ± 0.141 [0.80, 1.00] (2) | 0.500 ± "
                     "0.000 [0.50, 0.50] (1) |"),
             std::string::npos)
