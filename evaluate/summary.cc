@@ -220,7 +220,8 @@ std::string EvaluationMarkdown(const std::vector<SeedResult>& r, const Evaluatio
   o += "\n|---|---|";
   for (size_t i = 0; i < variants.size(); ++i) o += "---|";
   o += "\n";
-  const auto metrics = MetricOrder(r);
+  auto metrics = MetricOrder(r);
+  std::erase(metrics, std::string(kUnitFailed));
   for (const auto& m : metrics) {
     const std::string t = ThesisValue(m);
     o.append("| ").append(m).append(" | ").append(t).append(" |");
@@ -238,6 +239,14 @@ std::string EvaluationMarkdown(const std::vector<SeedResult>& r, const Evaluatio
     if ((!ThesisValue(m).empty() && !per_class) || (reg && m.ends_with(".mean"))) cols.push_back(m);
   }
   for (const auto& v : variants) o += "\n## Per seed: " + v + "\n\n" + SeedTable(r, v, cols);
+  std::string failed;
+  for (const auto& u : r)
+    for (const auto& [k, val] : u.metrics)
+      if (k == kUnitFailed)
+        failed +=
+            "- " + u.unit.variant + " seed " + std::to_string(u.unit.seed) + ": " + val + "\n";
+  if (!failed.empty())
+    o += "\n## Seeds whose world did not simulate (no metrics; not in the means)\n\n" + failed;
   return o;
 }
 

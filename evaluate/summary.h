@@ -10,6 +10,9 @@
 
 namespace lagr::evaluate {
 
+/// The one metric of a unit whose world did not simulate at its seed: the locale and why.
+inline constexpr const char* kUnitFailed = "unit.failed";
+
 /// The thesis's value of a metric ("" when the thesis gives none).
 std::string ThesisValue(const std::string& metric);
 

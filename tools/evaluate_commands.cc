@@ -245,6 +245,12 @@ void RegistrationMetrics(const fs::path& dir, const Plan& p, const EvaluateArgs&
   m.push_back({"registration.class_map.min", core::General(mmin, 10)});
 }
 
+// A locale's trial at this seed did not complete (a world outcome, e.g. the robot held until
+// trial.max_duration_s): the unit records it as its result instead of failing.
+struct SimulationFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // The seed's locales, simulated into dir/logs/<name>/, and the suite over them.
 fs::path SimulateUnit(const Plan& p, const EvaluateArgs& a, const Unit& u, const fs::path& dir) {
   perception::ExperimentSuite suite = p.suite;
@@ -257,9 +263,13 @@ fs::path SimulateUnit(const Plan& p, const EvaluateArgs& a, const Unit& u, const
     const scenarios::Scenario sc = UnitWorld(*it, a, u);
     const fs::path log = dir / "logs" / l.name;
     core::Progress prog(evaluate::UnitId(u) + " " + l.name, "s simulated", 25);
-    pipeline::SimulateToLog(
-        sc, sc.suite.empty() ? nullptr : &it->sensors, log.string(), true,
-        [&](double t, double e) { prog.Update(t, e); }, UnitThreads(a));
+    try {
+      pipeline::SimulateToLog(
+          sc, sc.suite.empty() ? nullptr : &it->sensors, log.string(), true,
+          [&](double t, double e) { prog.Update(t, e); }, UnitThreads(a));
+    } catch (const std::exception& e) {
+      throw SimulationFailed(l.name + ": " + e.what());
+    }
     prog.Done();
     l.scenario.clear();
     l.log = fs::absolute(log).string();
@@ -285,7 +295,18 @@ int EvaluateSeed(const EvaluateArgs& a) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string config = UnitConfig(p, a, u);
-  const fs::path suite = SimulateUnit(p, a, u, dir);
+  fs::path suite;
+  try {
+    suite = SimulateUnit(p, a, u, dir);
+  } catch (const SimulationFailed& e) {
+    std::string why = e.what();
+    std::replace(why.begin(), why.end(), '\t', ' ');
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    std::fprintf(stderr, "evaluate: %s: the world did not simulate: %s\n",
+                 evaluate::UnitId(u).c_str(), why.c_str());
+    evaluate::WriteUnitResult(dir, evaluate::UnitId(u), config, {{"unit.failed", why}});
+    return 0;
+  }
   ExperimentArgs e;
   e.suite_file = suite.string();
   e.threads = UnitThreads(a);
