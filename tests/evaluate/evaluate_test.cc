@@ -130,7 +130,11 @@ TEST(EvaluateSummary, MeanSpreadAndTheThesis) {
   EXPECT_NE(md.find("## Per seed: nuisance-off"), std::string::npos);
   EXPECT_EQ(md.find("did not simulate"), std::string::npos);
   // A seed whose world did not simulate is listed, not averaged.
-  r.push_back({{kDefault, 3, false}, {{kUnitFailed, "bramble1-1: trial exceeded"}}});
+  SeedResult failed;
+  failed.unit.variant = kDefault;
+  failed.unit.seed = 3;
+  failed.metrics.emplace_back(kUnitFailed, "bramble1-1: trial exceeded");
+  r.push_back(failed);
   const std::string md3 = EvaluationMarkdown(r, {"s.yaml", 3, 0, "vae", "", {kDefault}});
   EXPECT_NE(md3.find("- default seed 3: bramble1-1: trial exceeded\n"), std::string::npos) << md3;
   EXPECT_NE(md3.find("0.900 ± 0.141 [0.80, 1.00] (2)"), std::string::npos) << md3;
