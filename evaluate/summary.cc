@@ -20,7 +20,6 @@ const std::map<std::string, std::string>& Thesis() {
       {"selection.best.window_s", "0.20"},
       {"selection.best.mic_plus_vibration", "1"},
       {"selection.baseline.min_of_min", "0.36"},
-      {"selection.baseline.rank", "11"},
       {"proprio.recall.mean", "0.81"},
       {"proprio.recall.grass-leaves", "0.71"},
       {"proprio.recall.pavement", "0.72"},
