@@ -34,6 +34,7 @@
 #include "scenarios/scenario.h"
 #include "scenes/scene.h"
 #include "scenes/top_view.h"
+#include "tools/evaluate_commands.h"
 #include "tools/experiment_commands.h"
 #include "tools/import_commands.h"
 #include "tools/regress_commands.h"
@@ -543,6 +544,13 @@ void AddSweeps(CLI::App& app, int& rc) {
         [&rc, sweeps] { rc = Guarded([&] { return lagr::tools::DispatchSweep(sweeps); }); });
 }
 
+void AddEvaluate(CLI::App& app, int& rc) {
+  const auto evaluate = lagr::tools::AddEvaluateCommands(app);
+  for (CLI::App* sub : {evaluate.evaluate, evaluate.seed})
+    sub->callback(
+        [&rc, evaluate] { rc = Guarded([&] { return lagr::tools::DispatchEvaluate(evaluate); }); });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -563,6 +571,7 @@ int main(int argc, char** argv) {
   AddRegress(app, rc);
   AddReport(app, rc);
   AddSweeps(app, rc);
+  AddEvaluate(app, rc);
   CLI11_PARSE(app, argc, argv);
   return rc;
 }
