@@ -39,4 +39,10 @@ double RoundTo(double v, int decimals) {
 
 std::string Rounded(double v, int decimals) { return Fixed(RoundTo(v, decimals), decimals); }
 
+std::string Hex64(uint64_t v) {
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
 }  // namespace lagr::core

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
+#include "core/format.h"
+#include "core/rng.h"
 
 namespace lagr::evaluate {
 namespace fs = std::filesystem;
@@ -17,21 +19,6 @@ std::string UnitId(const Unit& u) {
 }
 
 fs::path UnitDir(const fs::path& out, const Unit& u) { return out / UnitId(u); }
-
-uint64_t Fnv1a(std::string_view bytes) {
-  uint64_t h = 1469598103934665603ull;
-  for (const unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-std::string Hex(uint64_t h) {
-  char b[17];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
-  return b;
-}
 
 std::string ResultText(const Metrics& m) {
   std::string s;
@@ -71,7 +58,7 @@ std::string ReadAll(const fs::path& p) {
 std::string Marker(const std::string& id, const std::string& config_hash,
                    const std::string& result) {
   return "{\"unit\": \"" + id + "\", \"config\": \"" + config_hash + "\", \"result\": \"" +
-         Hex(Fnv1a(result)) + "\"}\n";
+         core::Hex64(core::HashName(result)) + "\"}\n";
 }
 
 }  // namespace

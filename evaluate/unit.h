@@ -28,10 +28,6 @@ struct Unit {
 std::string UnitId(const Unit& u);
 std::filesystem::path UnitDir(const std::filesystem::path& out, const Unit& u);
 
-/// 64-bit FNV-1a and its 16-digit hex.
-uint64_t Fnv1a(std::string_view bytes);
-std::string Hex(uint64_t h);
-
 using Metrics = std::vector<std::pair<std::string, std::string>>;
 
 /// result.txt's text and back; values are one line without tabs ("NA": not measured). Throws

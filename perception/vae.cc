@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
+#include "core/format.h"
 #include "core/rng.h"
 #include "triallog/camera_io.h"
 
@@ -18,12 +19,6 @@ namespace lagr::perception {
 namespace {
 
 constexpr const char* kHeaderEnd = "\n...\n";
-
-std::string Hex(uint64_t v) {
-  char b[17];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
 
 // Indices into the stops of `log` that have an image of `camera`: a seeded random choice of
 // at most `count`, in stop order.
@@ -102,7 +97,7 @@ void SaveVaeModel(const std::string& path, const VaeNet& net, VaeModelInfo info)
   info.latent = c.latent;
   const std::string weights = net.SerializeParameters();
   info.weights_bytes = weights.size();
-  info.weights_fnv1a = Hex(core::HashName(weights));
+  info.weights_fnv1a = core::Hex64(core::HashName(weights));
   std::string bytes = "# lagrsim VAE model (perception/vae.h): YAML header, '...', weights\n";
   bytes += core::ToYaml(info);
   bytes += kHeaderEnd;
@@ -135,9 +130,9 @@ std::pair<VaeNet, VaeModelInfo> LoadVaeModel(const std::string& path) {
   if (weights.size() != info.weights_bytes)
     throw fail("weights: " + std::to_string(weights.size()) + " bytes, the header says " +
                std::to_string(info.weights_bytes) + " (truncated or corrupt)");
-  if (Hex(core::HashName(weights)) != info.weights_fnv1a)
-    throw fail("weights: hash " + Hex(core::HashName(weights)) + " differs from the header's " +
-               info.weights_fnv1a + " (corrupt)");
+  if (core::Hex64(core::HashName(weights)) != info.weights_fnv1a)
+    throw fail("weights: hash " + core::Hex64(core::HashName(weights)) +
+               " differs from the header's " + info.weights_fnv1a + " (corrupt)");
   VaeNet net(VaeConfig{info.patch_px, info.channels, info.latent}, info.seed);
   try {
     net.DeserializeParameters(weights);

@@ -31,15 +31,9 @@ std::string ReadBytes(const fs::path& path, bool* ok = nullptr) {
   return s.str();
 }
 
-std::string Hex(uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 std::string Marker(const Point& p, const std::string& result_bytes) {
   return "{\"point\": \"" + p.id + "\", \"spec_hash\": \"" + p.hash + "\", \"result_hash\": \"" +
-         Hex(core::HashName(result_bytes)) + "\"}\n";
+         core::Hex64(core::HashName(result_bytes)) + "\"}\n";
 }
 
 // The value of "key": "..." in a marker ("" when absent).

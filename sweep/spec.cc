@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/executable.h"
+#include "core/format.h"
 #include "core/rng.h"
 #include "perception/experiment_suite.h"
 #include "scenarios/scenario.h"
@@ -296,12 +297,6 @@ Base LoadBase(const std::string& base_file) {
   return b;
 }
 
-std::string Hex(uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 }  // namespace
 }  // namespace lagr::sweep
 
@@ -426,7 +421,7 @@ void MakePoints(const std::string& path, const std::vector<std::vector<RawOverri
           BuildPoint(path, base, combo, seed, spec, p.id, section, check, tmp.path(), d);
       for (const auto& x : d)
         if (seen.insert(x.ToString()).second) diags.push_back(x);
-      p.hash = Hex(core::HashName(
+      p.hash = core::Hex64(core::HashName(
           p.scenario_yaml + "\n--suite--\n" + base.suite_bytes + "\n--metrics--\n" + metrics +
           (spec.keep_logs ? "keep_logs\n" : "") + "\n--simulator--\n" + simulator));
       spec.points.push_back(p);

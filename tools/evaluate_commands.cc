@@ -13,8 +13,10 @@
 
 #include "core/atomic_file.h"
 #include "core/config_io.h"
+#include "core/executable.h"
 #include "core/format.h"
 #include "core/progress.h"
+#include "core/rng.h"
 #include "evaluate/summary.h"
 #include "evaluate/unit.h"
 #include "evaluate/world.h"
@@ -111,8 +113,9 @@ std::vector<Unit> Units(const EvaluateArgs& a) {
   return u;
 }
 
-// Everything a unit's results depend on but the simulator binary: the settings, the suite and
-// every locale's world at the unit's seed (the scenario and its sensor suite, every field).
+// Everything a unit's results depend on: the simulator binary (core/executable.h), the settings,
+// the suite and every locale's world at the unit's seed (the scenario and its sensor suite, every
+// field).
 std::string UnitConfig(const Plan& p, const EvaluateArgs& a, const Unit& u) {
   std::ostringstream o;
   o << "lagrsim evaluate unit v1\nvariant " << u.variant << "\nseed " << u.seed << "\nvision "
@@ -123,7 +126,8 @@ std::string UnitConfig(const Plan& p, const EvaluateArgs& a, const Unit& u) {
     o << l.name << " " << l.role << "\n"
       << scenarios::ScenarioToYaml(UnitWorld(l, a, u)) << "\n"
       << core::ToYaml(l.sensors) << "\n";
-  return evaluate::Hex(evaluate::Fnv1a(o.str()));
+  o << "simulator " << core::ExecutableIdentity() << "\n";  // a rebuilt lagrsim redoes units
+  return core::Hex64(core::HashName(o.str()));
 }
 
 int UnitThreads(const EvaluateArgs& a) {
