@@ -280,7 +280,6 @@ struct AirSpec {
 struct ProprioSpec {
   double master_rate_hz = 51200;
   double block_s = 0.1;
-  double mallet_force_n = 400;
   TextureSpec grass =
       MakeTexture(3.0, 120.0, 350.0, 4.0, 1.5, {300, 1500}, 0.006, 0, 0, 0.015, 4.0, 0.5);
   TextureSpec grass_leaves =
@@ -299,8 +298,6 @@ struct ProprioSpec {
             {"rate at which sources and paths are synthesised (>= every board's rate)", "Hz",
              Between(8000, 400000)});
     v.Field("block_s", block_s, {"streaming block length", "s", Between(0.01, 2)});
-    v.Field("mallet_force_n", mallet_force_n,
-            {"peak force of a rubber-mallet bang (1 ms half-sine)", "N", Positive()});
     v.Field("grass", grass, {"rolling texture of grass"});
     v.Field("grass-leaves", grass_leaves, {"rolling texture of dead leaves on grass (crackle)"});
     v.Field("pavement", pavement, {"rolling texture of pavement (grit, joints)"});

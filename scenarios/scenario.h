@@ -436,6 +436,7 @@ struct VehicleSpec {
   double suspension_travel_m = 0.03;
   double tyre_stiffness_n_per_m = 60000.0;
   double tyre_damping_ratio = 0.3;
+  double tyre_mass_kg = 1.0;
   double contact_patch_m = 0.05;
   double motor_max_torque_nm = 10.0;
   double brake_torque_nm = 60.0;
@@ -478,7 +479,15 @@ struct VehicleSpec {
             {"suspension travel each way", "m", Positive()});
     v.Field("tyre_stiffness_n_per_m", tyre_stiffness_n_per_m,
             {"radial tyre stiffness", "N/m", Positive()});
-    v.Field("tyre_damping_ratio", tyre_damping_ratio, {"tyre damping ratio", "", Between(0.01, 2)});
+    v.Field("tyre_damping_ratio", tyre_damping_ratio,
+            {"damping ratio of the tyre's own radial mode (hub on the tyre, suspension aside); "
+             "the wheel-hop mode also has the suspension's damping",
+             "", Between(0.01, 2)});
+    v.Field("tyre_mass_kg", tyre_mass_kg,
+            {"mass of each tyre (tread and carcass) below its radial compliance; part of "
+             "wheel_mass_kg",
+             "kg", Positive()});
+    v.Require(tyre_mass_kg < wheel_mass_kg, "tyre_mass_kg", "must be < wheel_mass_kg");
     v.Field("contact_patch_m", contact_patch_m,
             {"tyre contact-patch length; the wheel rides on the terrain averaged over it", "m",
              Between(0, 0.3)});
@@ -557,6 +566,36 @@ inline std::array<VehicleBox, 4> VehicleBodyBoxes(const VehicleSpec& veh) {
   }};
 }
 
+/// A rubber-mallet bang at the trial start (thesis §3.4: the boards' clocks are synchronised from
+/// them): a half-sine blow on a mount site, felt by the physics (a force at the site) and by the
+/// synthesis (the timeline's mallet event) alike.
+struct MalletSpec {
+  std::string site;
+  double time_s = 1.0;
+  double force_n = 400.0;
+  double width_s = 0.001;
+  Vec3 direction = {0, 0, -1};
+  template <class V>
+  void Visit(V& v) {
+    v.Field("site", site, {"mount site struck (a name of vehicle.mounts)", "", {}, true});
+    v.Field("time_s", time_s, {"time of the blow on the robot clock", "s", NonNegative()});
+    v.Field("force_n", force_n, {"peak force of the half-sine blow", "N", Positive()});
+    v.Field(
+        "width_s", width_s,
+        {"duration of the half-sine contact (a rubber mallet: ~1 ms)", "s", Between(1e-5, 0.1)});
+    v.Field("direction", direction,
+            {"direction of the blow in the vehicle frame V (normalised; e.g. [0, 0, -1] down)"});
+    v.Require(std::hypot(direction[0], direction[1], direction[2]) > 1e-9, "direction",
+              "must not be the zero vector");
+  }
+};
+
+/// The thesis's procedure: a bang near the bumper suite, then one near the axle suite 0.5 s later.
+inline std::vector<MalletSpec> DefaultMallets() {
+  return {{"bumper-suite", 1.0, 400.0, 0.001, {-0.70710678118654752, 0, -0.70710678118654752}},
+          {"axle-suite", 1.5, 400.0, 0.001, {0, 0, -1}}};
+}
+
 /// The data-collection procedure of SPEC.md §3.
 struct TrialSpec {
   double speed_mps = 0.5;
@@ -565,7 +604,7 @@ struct TrialSpec {
   double stop_duration_s = 3.5;
   double final_drive_m = 4.0;
   double start_idle_s = 3.0;
-  double mallet_time_s = 1.0;
+  std::vector<MalletSpec> mallets = DefaultMallets();
   double end_idle_s = 1.0;
   double bumper_threshold_n = 80.0;
   double stall_speed_mps = 0.05;
@@ -591,10 +630,9 @@ struct TrialSpec {
     v.Field("final_drive_m", final_drive_m,
             {"maximum drive into the above-ground class", "m", Between(0.5, 20)});
     v.Field("start_idle_s", start_idle_s, {"idle time before the first move", "s", AtLeast(0.5)});
-    v.Field(
-        "mallet_time_s", mallet_time_s,
-        {"time of the first rubber-mallet bang (bumper suite); the axle bang follows 0.5 s later",
-         "s", NonNegative()});
+    v.Field("mallets", mallets,
+            {"rubber-mallet bangs before the first move (default: the bumper suite at 1 s, "
+             "the axle suite at 1.5 s, 400 N, 1 ms)"});
     v.Field("end_idle_s", end_idle_s,
             {"recording time after the robot came to rest at the end", "s", NonNegative()});
     v.Field("bumper_threshold_n", bumper_threshold_n,
@@ -627,8 +665,13 @@ struct TrialSpec {
             {"slack on the final drive's nominal duration before it times out", "s", Positive()});
     v.Field("max_yaw_rate_rps", max_yaw_rate_rps,
             {"limit of the yaw-rate command", "rad/s", Between(0.01, 5)});
-    v.Require(mallet_time_s + 0.5 < start_idle_s, "mallet_time_s",
-              "the two bangs (bumper, then axle 0.5 s later) must end before start_idle_s");
+    for (size_t i = 0; i < mallets.size(); ++i) {
+      const std::string key = "mallets[" + std::to_string(i) + "].time_s";
+      v.Require(mallets[i].time_s + mallets[i].width_s < start_idle_s, key.c_str(),
+                "the bang (" + FormatNumber(mallets[i].time_s) + " s + " +
+                    FormatNumber(mallets[i].width_s) + " s) must end before start_idle_s (" +
+                    FormatNumber(start_idle_s) + " s)");
+    }
   }
 };
 
@@ -735,6 +778,23 @@ struct Scenario {
     v.Field("cameras", cameras, {"the camera pair and the locale's appearance"});
     CheckCameraRig(v, cameras, vehicle);        // mounts and view against the body (camera_spec.h)
     CheckLidarMount(v, lidar, vehicle, trial);  // site, body, stop length (lidar_spec.h)
+    // The tyre's own mode on its stiff ground contact (sim/lagr_model.cc) is stable while the
+    // step resolves it: sqrt(k / m) dt <= 0.85 (measured stable up to there at 2 ms).
+    v.Require(
+        std::sqrt(vehicle.tyre_stiffness_n_per_m / vehicle.tyre_mass_kg) * physics.timestep_s <=
+            0.85,
+        "vehicle.tyre_mass_kg",
+        "the tyre's mode sqrt(tyre_stiffness_n_per_m / tyre_mass_kg) = " +
+            FormatNumber(std::sqrt(vehicle.tyre_stiffness_n_per_m / vehicle.tyre_mass_kg)) +
+            " rad/s is too fast for physics.timestep_s (must be <= 0.85 / timestep_s = " +
+            FormatNumber(0.85 / physics.timestep_s) + "): raise tyre_mass_kg or shorten the step");
+    for (size_t i = 0; i < trial.mallets.size(); ++i) {
+      bool known = false;
+      for (const auto& m : vehicle.mounts) known = known || m.name == trial.mallets[i].site;
+      const std::string key = "trial.mallets[" + std::to_string(i) + "].site";
+      v.Require(known, key.c_str(),
+                "unknown mount '" + trial.mallets[i].site + "' (not in vehicle.mounts)");
+    }
     double strips = 0;
     for (size_t i = 0; i + 1 < locale.ground.size(); ++i) strips += locale.ground[i].length_m;
     if (!locale.ground.empty() && locale.ground.back().length_m > 0)

@@ -125,7 +125,18 @@ struct Excitation::State {
     std::vector<uint8_t> cls;  // ground class under the wheel per sample, from the scene
   } wheel[2];
   RingBank bumper_rings, bumper_air_rings, mallet_air_bumper, mallet_air_axle;
-  std::vector<std::pair<double, bool>> mallets;    // time, at the bumper suite
+  struct Mallet {
+    double t, force_n, width_s;
+    std::array<double, 3> dir;  // unit, in V
+    bool axle;                  // struck on an axle mount (else through the bumper's path)
+  };
+  std::vector<Mallet> mallets;  // the timeline's mallet events
+  // True when mallet event `e` struck a mount on the axle structure.
+  bool AtAxle(const sim::Event& e) const {
+    for (const auto& m : sc.vehicle.mounts)
+      if (m.name == e.detail) return m.structure == "axle";
+    return false;
+  }
   std::vector<std::pair<double, double>> impacts;  // trunk impacts: time, peak force (N)
   dsp::Chain bump_hp_fwd, bump_hp_up;              // contact forces above the rigid-body band
   Rng veg_rng{seed, "proprio.vegetation_events"};
@@ -210,7 +221,7 @@ void Excitation::State::Init() {
     wheel[w].cls.assign(B, 0);
   }
   for (const auto& e : tl.events) {
-    if (e.kind == "mallet") mallets.push_back({e.t, e.detail == "bumper-suite"});
+    if (e.kind == "mallet") mallets.push_back({e.t, e.value, e.width_s, e.direction, AtAxle(e)});
     // A half-sine of impulse J = m v over T peaks at pi J / (2 T).
     if (e.kind == "trunk_impact")
       impacts.push_back({e.t, kPi * st.impact_mass_kg * e.value / (2 * st.impact_contact_s)});
@@ -252,10 +263,11 @@ void Excitation::State::Events(int64_t j0, size_t n) {
       bumper_air_rings.Add(at, st.impact_air_pa_per_n * peak, veg_rng.Uniform(400, 900), 0.008, fm);
     } else if (e.kind == "mallet") {
       // The force pulse is rendered below from its time; its knock in the air as a ring.
-      if (e.detail == "bumper-suite")
-        mallet_air_bumper.Add(at, 2.0, 900.0, 0.01, fm);
+      // 2 Pa at 1 m for a 400 N blow.
+      if (AtAxle(e))
+        mallet_air_axle.Add(at, 0.005 * e.value, 650.0, 0.01, fm);
       else
-        mallet_air_axle.Add(at, 2.0, 650.0, 0.01, fm);
+        mallet_air_bumper.Add(at, 0.005 * e.value, 900.0, 0.01, fm);
     }
   }
 }
@@ -393,15 +405,23 @@ void Excitation::State::Bumper(int64_t j0, size_t n, const std::vector<double>& 
       }
     }
     prev_bumper = fb;
-    // Mallet pulses (1 ms half-sine) at their suites.
-    double mallet_b = 0, mallet_a = 0;
-    for (const auto& [tm, at_bumper] : mallets)
-      (at_bumper ? mallet_b : mallet_a) += pm.mallet_force_n * HalfSine(t - tm, 0.001);
+    // Mallet pulses (half-sines) at their mounts: the bumper's push-back is the blow's rearward
+    // and downward parts, the axle's its downward part.
+    double mallet_fwd = 0, mallet_up = 0, mallet_a = 0;
+    for (const auto& ml : mallets) {
+      const double f = ml.force_n * HalfSine(t - ml.t, ml.width_s);
+      if (ml.axle) {
+        mallet_a -= f * ml.dir[2];
+      } else {
+        mallet_fwd -= f * ml.dir[0];
+        mallet_up -= f * ml.dir[2];
+      }
+    }
     // Trunk impacts: horizontal, along the bumper's forward axis.
     double impact = 0;
     for (const auto& [ti, fpk] : impacts) impact += fpk * HalfSine(t - ti, st.impact_contact_s);
-    bump_fwd[i] = fb + scrape + mallet_b * 0.7 + impact;
-    bump_up[i] = 0.35 * scrape + mallet_b * 0.7;
+    bump_fwd[i] = fb + scrape + mallet_fwd + impact;
+    bump_up[i] = 0.35 * scrape + mallet_up;
     axle_mallet[i] = mallet_a;
     air_src[kAirBumper].block()[i] = rustle;
   }

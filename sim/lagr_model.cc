@@ -35,9 +35,20 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
   const double front_load = v.chassis_mass_kg * g * front_share / 2;
   // Pre-load the suspension spring so the chassis rests at its nominal height.
   const double sag = front_load / v.suspension_stiffness_n_per_m;
-  // Tyre contact as MuJoCo soft contact: the time constant of the wheel-hop resonance.
-  const double w_hop = std::sqrt(v.tyre_stiffness_n_per_m / m_unsprung);
-  const double tc = std::max(1.0 / w_hop, 2.0 * sc.physics.timestep_s);
+  // The tyre's radial compliance as a slide joint between the hub (axle and wheel less the
+  // tyre) and the tyre, whose contact with the ground is stiff; the spring is pre-loaded with
+  // the static load so the wheel centre rests at the wheel radius.
+  const double m_hub = m_unsprung - v.tyre_mass_kg;
+  const double tyre_load = front_load + m_hub * g;
+  const double tyre_damping =
+      2 * v.tyre_damping_ratio * std::sqrt(v.tyre_stiffness_n_per_m * m_hub);
+  // The tyre-ground contact: a critically damped reference of time constant 2 steps, given as
+  // direct stiffness and damping (negative solref), at a constant impedance of 0.9. It holds the
+  // tyre at the ground (static penetration ~0.4 mm, stiffness ~0.5 MN/m in series with the
+  // tyre's 60 kN/m). Positive solref (timeconst, dampratio) at the same values halved the hub's
+  // damping at 2 ms steps, and an impedance of 0.99 left ~6 um of penetration that the ring-down
+  // lifted off (tests/sim/tyre_contact_test.cc, docs/proprio_model.md).
+  const double tc = 2.0 * sc.physics.timestep_s;
   const double tc_caster = std::max(0.02, 2.0 * sc.physics.timestep_s);
 
   Xml x;
@@ -111,7 +122,8 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
       << "\" type=\"slide\" axis=\"0 0 1\" stiffness=\"" << v.suspension_stiffness_n_per_m
       << "\" springref=\"" << -sag << "\" damping=\"" << v.suspension_damping_ns_per_m
       << "\" range=\"" << -v.suspension_travel_m << " " << v.suspension_travel_m << "\"/>\n";
-    o << "        <inertial pos=\"0 0 0\" mass=\"" << v.axle_mass_kg
+    o << "        <inertial pos=\"0 0 0\" mass=\""
+      << v.axle_mass_kg + v.wheel_mass_kg - v.tyre_mass_kg
       << "\" diaginertia=\"0.01 0.01 0.01\"/>\n";
     for (const auto& site : v.mounts) {
       if (site.body != names::kAxle[s]) continue;
@@ -119,9 +131,14 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
         << site.pos_m[1] - side * half_track << " " << site.pos_m[2] - r << "\" size=\"0.02\"/>\n";
     }
     o << "        <body name=\"" << names::kWheel[s] << "\">\n";
+    o << "          <joint name=\"" << names::kTyre[s]
+      << "\" type=\"slide\" axis=\"0 0 1\" stiffness=\"" << v.tyre_stiffness_n_per_m
+      << "\" springref=\"" << -tyre_load / v.tyre_stiffness_n_per_m << "\" damping=\""
+      << tyre_damping << "\"/>\n";
     o << "          <joint name=\"" << names::kWheel[s] << "\" type=\"hinge\" axis=\"0 1 0\"/>\n";
+    // The whole wheel's spin inertia turns with the tyre; its mass is split across the spring.
     const double iw = 0.5 * v.wheel_mass_kg * r * r;
-    o << "          <inertial pos=\"0 0 0\" mass=\"" << v.wheel_mass_kg << "\" diaginertia=\""
+    o << "          <inertial pos=\"0 0 0\" mass=\"" << v.tyre_mass_kg << "\" diaginertia=\""
       << iw / 2 << " " << iw << " " << iw / 2 << "\"/>\n";
     o << "          <geom name=\"" << names::kWheel[s] << "\" type=\"sphere\" size=\"" << r
       << "\" contype=\"0\" conaffinity=\"0\" mass=\"0\" rgba=\"0.1 0.1 0.1 1\"/>\n";
@@ -143,7 +160,8 @@ std::string BuildMjcf(const scenarios::Scenario& sc, const scenes::Scene& scene,
       const double fric = sc.classes.Ground(static_cast<scenarios::TerrainClass>(c)).friction;
       o << "    <pair geom1=\"" << names::kWheel[s] << "\" geom2=\"" << names::WheelProxyName(s, c)
         << "\" condim=\"3\" friction=\"" << fric << " " << fric
-        << " 0.005 0.0001 0.0001\" solref=\"" << tc << " " << v.tyre_damping_ratio * 2 << "\"/>\n";
+        << " 0.005 0.0001 0.0001\" solref=\"" << -1 / (tc * tc) << " " << -2 / tc
+        << "\" solimp=\"0.9 0.9 0.001\"/>\n";
     }
     o << "    <pair geom1=\"" << names::kCaster[s] << "\" geom2=\"" << names::kCasterProxy[s]
       << "\" condim=\"1\" solref=\"" << tc_caster << " 1\"/>\n";

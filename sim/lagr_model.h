@@ -2,14 +2,15 @@
 // The LAGR vehicle in MuJoCo and the MJCF of a locale.
 //
 // The vehicle: a sprung chassis (body box, front bumper, mast) on a free joint; two driven
-// front wheels, each on an unsprung axle stub with a vertical suspension slide; two rear
+// front wheels, each on an unsprung axle stub with a vertical suspension slide, the tyre's radial
+// compliance a second slide (spring and damper) between the hub and the tyre; two rear
 // casters fixed to the chassis and frictionless (an ideal swivel offers no lateral resistance).
 // Wheels and casters are spheres; each touches its own terrain proxy, a mocap plane placed
 // every step on the scene's height field under the wheel (the plane through the tyre's contact
-// patch), so MuJoCo's implicit contact solver handles tyre stiffness and friction on exactly the
-// ground Embree and OSMesa see. Each wheel has one proxy per ground class, with that class's
-// friction; only the proxy of the class under the wheel is placed, the others are parked far
-// below. Casters are frictionless and need one proxy each. Tree trunks are static capsules the
+// patch), so MuJoCo's contact solver handles the tyre's stiff ground contact and friction on
+// exactly the ground Embree and OSMesa see. Each wheel has one proxy per ground class, with that
+// class's friction; only the proxy of the class under the wheel is placed, the others are parked
+// far below. Casters are frictionless and need one proxy each. Tree trunks are static capsules the
 // body and bumper collide with. Vegetation compliance (stems, bushes) is applied as forces by
 // vegetation.h.
 #include <string>
@@ -27,6 +28,7 @@ inline constexpr const char* kBodyBox = "body";
 inline constexpr const char* kWheel[2] = {"wheel_left", "wheel_right"};
 inline constexpr const char* kAxle[2] = {"axle_left", "axle_right"};
 inline constexpr const char* kSuspension[2] = {"susp_left", "susp_right"};
+inline constexpr const char* kTyre[2] = {"tyre_left", "tyre_right"};
 inline constexpr const char* kCaster[2] = {"caster_left", "caster_right"};
 inline constexpr const char* kDrive[2] = {"drive_left", "drive_right"};
 inline constexpr const char* kCasterProxy[2] = {"proxy_caster_left", "proxy_caster_right"};

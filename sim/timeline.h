@@ -1,6 +1,7 @@
 #pragma once
 // The state timeline of a trial: everything the simulator knows, sampled at every physics step.
 // Sensors (sensors/) synthesise their signals from it; the TrialLog keeps its truth in truth/.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -58,6 +59,9 @@ struct Event {
   std::string detail;  ///< e.g. the class or the mount site
   double x = 0, y = 0, z = 0;
   double value = 0;  ///< e.g. a force in N
+  /// mallet: the half-sine's duration (s) and the blow's unit direction in V.
+  double width_s = 0;
+  std::array<double, 3> direction = {0, 0, 0};
 };
 
 /// A stop at a waypoint: from coming to rest to starting to move again (robot's own speed).

@@ -47,6 +47,7 @@ struct Ids {
   int wheel_body[2], axle_body[2], wheel_jnt_qpos[2], wheel_jnt_dof[2], susp_qpos[2];
   int wheel_geom[2], caster_geom[2], act[2];
   int wheel_proxy_mocap[2][3], wheel_proxy_geom[2][3], caster_proxy_mocap[2], caster_proxy_geom[2];
+  std::vector<int> mallet_site;  // MuJoCo site of each trial.mallets entry
 };
 
 // The chassis state before a step, as the controller and the record see it.
@@ -71,6 +72,8 @@ class Plant {
   void Drive(const ControllerCommand& cmd, double torque[2]);
   // Vegetation force and the mallet bangs as xfrc_applied.
   void ApplyExternal(double t, const VegetationForce& vf, double yaw, std::vector<Event>* events);
+  // Mallet `k`'s blow over the coming step as a force at its site; its event at the first.
+  void ApplyMallet(size_t k, double t, std::vector<Event>* events);
   void Step() { env_->Step(); }
   // The sample of the step just taken (everything but the controller's and estimator's parts).
   StateSample Record(double t, const PreStep& pre, const double torque[2],
@@ -106,7 +109,7 @@ class Plant {
   bool braking_[2] = {false, false};
   double wheel_angle0_[2] = {0, 0};
   double prev_axle_v_[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  bool mallet_done_[2] = {false, false};
+  std::vector<char> mallet_done_;  // per trial.mallets entry: its event is recorded
   bool trunk_touch_ = false, trunk_touch_prev_ = false;
   double last_normal_[2] = {0, 0};  // each wheel's normal force at the last step, N
 };
@@ -154,6 +157,9 @@ void Plant::LookUpIds(const scenes::Scene& scene) {
     id.first_trunk_geom = env->Id(mjOBJ_GEOM, std::string(names::kTrunkPrefix) + "0");
     id.ntrunks = static_cast<int>(scene.trees.size());
   }
+  for (const auto& ms : tr_.mallets)
+    id.mallet_site.push_back(env->Id(mjOBJ_SITE, "site_" + ms.site));
+  mallet_done_.assign(tr_.mallets.size(), 0);
 }
 
 void Plant::PlaceProxies() {
@@ -287,19 +293,45 @@ void Plant::ApplyExternal(double t, const VegetationForce& vf, double yaw,
     xf[4] += rz * Fw[0] - rx * Fw[2];
     xf[5] += rx * Fw[1] - ry * Fw[0];
   }
-  const double mallet_t[2] = {tr_.mallet_time_s, tr_.mallet_time_s + 0.5};
-  const char* mallet_site[2] = {"bumper-suite", "axle-suite"};
-  for (int k = 0; k < 2; ++k) {
-    if (t >= mallet_t[k] && t < mallet_t[k] + 0.002) {
-      // A rubber-mallet bang: a 2 ms, 300 N downward blow on the suite.
-      mjtNum* xf = d->xfrc_applied + 6 * (k == 0 ? id_.chassis : id_.axle_body[0]);
-      xf[2] -= 300.0;
-      if (!mallet_done_[k]) {
-        mallet_done_[k] = true;
-        events->push_back({t, "mallet", mallet_site[k], pos[0], pos[1], pos[2], 300.0});
-      }
-    }
-  }
+  for (size_t k = 0; k < tr_.mallets.size(); ++k) ApplyMallet(k, t, events);
+}
+
+// The force of a half-sine blow of peak f and width w starting at 0, averaged over [a, b].
+double HalfSineMean(double f, double w, double a, double b) {
+  const double lo = std::clamp(a, 0.0, w), hi = std::clamp(b, 0.0, w);
+  if (hi <= lo) return 0;
+  return f * w / core::kPi * (std::cos(core::kPi * lo / w) - std::cos(core::kPi * hi / w)) /
+         (b - a);
+}
+
+void Plant::ApplyMallet(size_t k, double t, std::vector<Event>* events) {
+  const scenarios::MalletSpec& ms = tr_.mallets[k];
+  const double f = HalfSineMean(ms.force_n, ms.width_s, t - ms.time_s, t + dt_ - ms.time_s);
+  if (f <= 0) return;
+  // The blow's direction from V to W (the chassis orientation; an axle stub only slides).
+  const double n = std::hypot(ms.direction[0], ms.direction[1], ms.direction[2]);
+  const mjtNum* R = this->R();
+  double dir[3];
+  for (int i = 0; i < 3; ++i)
+    dir[i] = (R[3 * i] * ms.direction[0] + R[3 * i + 1] * ms.direction[1] +
+              R[3 * i + 2] * ms.direction[2]) /
+             n;
+  const int site = id_.mallet_site[k], body = m_->site_bodyid[site];
+  const mjtNum* p = d_->site_xpos + 3 * site;
+  const mjtNum* com = d_->xipos + 3 * body;
+  mjtNum* xf = d_->xfrc_applied + 6 * body;
+  const double F[3] = {f * dir[0], f * dir[1], f * dir[2]};
+  const double r[3] = {p[0] - com[0], p[1] - com[1], p[2] - com[2]};
+  for (int i = 0; i < 3; ++i) xf[i] += F[i];
+  xf[3] += r[1] * F[2] - r[2] * F[1];
+  xf[4] += r[2] * F[0] - r[0] * F[2];
+  xf[5] += r[0] * F[1] - r[1] * F[0];
+  if (mallet_done_[k]) return;
+  mallet_done_[k] = true;
+  Event e{ms.time_s, "mallet", ms.site, p[0], p[1], p[2], ms.force_n};
+  e.width_s = ms.width_s;
+  for (int i = 0; i < 3; ++i) e.direction[i] = ms.direction[i] / n;
+  events->push_back(e);
 }
 
 double Plant::TrunkPush(StateSample* smp) {

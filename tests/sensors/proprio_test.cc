@@ -60,8 +60,13 @@ sim::Timeline MakeTimeline(double duration, const std::function<Act(double)>& ac
     x += a.v * tl.dt;
     tl.samples.push_back(s);
   }
-  tl.events.push_back({1.0, "mallet", "bumper-suite", 0, 0, 0, 400});
-  tl.events.push_back({1.5, "mallet", "axle-suite", 0, 0, 0, 400});
+  for (const auto& m : scenarios::DefaultMallets()) {  // the thesis's two bangs, as sim/ records
+    sim::Event e{m.time_s, "mallet", m.site, 0, 0, 0, m.force_n};
+    e.width_s = m.width_s;
+    const double n = std::hypot(m.direction[0], m.direction[1], m.direction[2]);
+    for (int i = 0; i < 3; ++i) e.direction[i] = m.direction[i] / n;
+    tl.events.push_back(e);
+  }
   return tl;
 }
 

@@ -152,6 +152,73 @@ TEST(TrialTest, RollingResistanceOfTheGroundLoadsTheMotors) {
   EXPECT_NEAR((tg - tp) - (tg0 - tp0), expect, 0.25 * expect);
 }
 
+// The ground of `sc` tilted up along the path by `grade_deg` (trees and stems keep their bases;
+// the test below ends or is judged before the robot reaches them).
+TrialRun SimulateOnSlope(const scenarios::Scenario& sc, double grade_deg) {
+  TrialRun r;
+  r.scene = scenes::BuildScene(sc);
+  auto& g = r.scene.ground;
+  const double rise = std::tan(grade_deg * 3.14159265358979323846 / 180);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      g.z[static_cast<size_t>(j) * g.nx + i] += static_cast<float>((g.x0 + i * g.cell) * rise);
+  sensors::PointAndShootEstimator est(sc.pose_estimate, sc.vehicle.wheel_radius_m,
+                                      sc.physics.timestep_s, sc.seed);
+  r.tl = RunTrial(sc, r.scene, est);
+  r.labels = MakeHumanLabels(r.tl, r.scene, sc.labels);
+  r.sum = Summarize(r.tl, r.scene, r.labels);
+  return r;
+}
+
+// The steepest grade the drivetrain climbs on `ground`: the motors' force at the ground
+// 2 T_max / r against the grade m g sin(a) plus the rolling resistance c_rr N_front cos(a), with
+// N_front the front wheels' load on the flat (measured, as the rolling resistance acts on the
+// driven wheels only; the casters are ideal). Degrees.
+double StallGradeDeg(const scenarios::Scenario& sc, double n_front_flat) {
+  const auto& v = sc.vehicle;
+  const double g = 9.81;
+  const double m = v.chassis_mass_kg + 2 * (v.axle_mass_kg + v.wheel_mass_kg);
+  const double f_motor = 2 * v.motor_max_torque_nm / v.wheel_radius_m;
+  const double f_roll =
+      sc.classes.Ground(sc.locale.ground[0].cls).rolling_resistance * n_front_flat;
+  // m g sin(a) + f_roll cos(a) = f_motor: with tan(p) = f_roll / (m g),
+  // sin(a + p) = f_motor / hypot(m g, f_roll).
+  const double p = std::atan2(f_roll, m * g);
+  return (std::asin(f_motor / std::hypot(m * g, f_roll)) - p) * 180 / 3.14159265358979323846;
+}
+
+TEST(TrialTest, RollingResistanceOfTheGroundSetsTheStallGradeOfASlope) {
+  // Grass (c_rr 0.08) against pavement (0.015): each climbs below its own stall grade and stalls
+  // above it; a grade between the two stalls the robot on grass and not on pavement.
+  auto on = [](TerrainClass ground) {
+    scenarios::Scenario sc = Short(TerrainClass::kTreeBig);
+    sc.locale.ground = {{ground, 0}};
+    return sc;
+  };
+  double grade[2], torque, normal;
+  const TerrainClass grounds[2] = {TerrainClass::kGrass, TerrainClass::kPavement};
+  for (int k = 0; k < 2; ++k) {
+    CruiseLoad(Simulate(on(grounds[k])).tl, &torque, &normal);
+    grade[k] = StallGradeDeg(on(grounds[k]), 2 * normal);
+  }
+  std::printf("stall grade: grass %.2f deg, pavement %.2f deg\n", grade[0], grade[1]);
+  ASSERT_GT(grade[1], grade[0] + 1.5);
+  auto climbs = [](const TrialRun& r) { return r.sum.stops == 3 && r.sum.end_reason != "stall"; };
+  auto stalls = [](const TrialRun& r) { return r.sum.stops == 0 && r.sum.end_reason == "stall"; };
+  for (int k = 0; k < 2; ++k) {
+    const TrialRun below = SimulateOnSlope(on(grounds[k]), 0.8 * grade[k]);
+    const TrialRun above = SimulateOnSlope(on(grounds[k]), 1.2 * grade[k]);
+    std::printf("%s: at %.2f deg %s after %d stops, at %.2f deg %s after %d stops\n",
+                k == 0 ? "grass" : "pavement", 0.8 * grade[k], below.sum.end_reason.c_str(),
+                below.sum.stops, 1.2 * grade[k], above.sum.end_reason.c_str(), above.sum.stops);
+    EXPECT_TRUE(climbs(below)) << below.sum.end_reason << " after " << below.sum.stops;
+    EXPECT_TRUE(stalls(above)) << above.sum.end_reason << " after " << above.sum.stops;
+  }
+  const double between = 0.5 * (grade[0] + grade[1]);
+  EXPECT_TRUE(stalls(SimulateOnSlope(on(grounds[0]), between)));
+  EXPECT_TRUE(climbs(SimulateOnSlope(on(grounds[1]), between)));
+}
+
 TEST(TrialTest, SameSeedGivesTheSameTimeline) {
   const auto sc = Short(TerrainClass::kBramble);
   const TrialRun a = Simulate(sc), b = Simulate(sc);

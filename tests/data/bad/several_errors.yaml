@@ -10,6 +10,6 @@ locale:
   above_ground: {class: grass, depth_m: 0}
 trial:
   speed_mps: fast
-  mallet_time_s: 9
+  mallets: [{site: bumper-suite, time_s: 9}]
 physics:
   solver_iterations: 0
