@@ -80,6 +80,18 @@ struct Meta {
   bool required = false;
 };
 
+/// A list element type whose given list merges by name with the default list (opt in with
+/// `static constexpr bool kMergeByName = true;`, a `name` field and a bool `remove` field): an
+/// entry naming a default overrides only the keys it gives, a new name adds an entry, and
+/// `remove: true` drops the default of that name. Diagnostics name entries by name
+/// ("vehicle.mounts[lidar].pos_m").
+template <class T>
+concept MergedByName = requires(T t) {
+  requires T::kMergeByName;
+  t.name;
+  t.remove;
+};
+
 /// Reads a YAML tree into a config struct, collecting diagnostics.
 class YamlReader {
  public:
@@ -207,6 +219,47 @@ class YamlReader {
       const std::string p = path + "[" + std::to_string(i) + "]";
       marks_[p] = n[i].Mark();
       ReadValue(n[i], p, v[i], meta);
+    }
+  }
+  template <MergedByName T>
+  void ReadValue(const YAML::Node& n, const std::string& path, std::vector<T>& v,
+                 const Meta& meta) {
+    if (!n.IsSequence()) {
+      Fail(n, path, "expected a list, got " + Describe(n));
+      return;
+    }
+    std::map<std::string, size_t> given;  // name -> index in n
+    for (size_t j = 0; j < n.size(); ++j) {
+      const YAML::Node name = n[j].IsMap() ? n[j]["name"] : YAML::Node();
+      if (!name || !name.IsScalar() || name.Scalar().empty()) {  // reported by the struct
+        const std::string p = path + "[" + std::to_string(j) + "]";
+        marks_[p] = n[j].Mark();
+        T added;
+        ReadValue(n[j], p, added, meta);
+        continue;
+      }
+      const std::string p = path + "[" + name.Scalar() + "]";
+      if (const auto [it, fresh] = given.emplace(name.Scalar(), j); !fresh) {
+        Error(name.Mark(), p + ".name",
+              "'" + name.Scalar() + "' is given twice (entries " + std::to_string(it->second) +
+                  " and " + std::to_string(j) + " of the list)");
+        continue;
+      }
+      size_t i = 0;
+      while (i < v.size() && v[i].name != name.Scalar()) ++i;
+      const bool is_default = i < v.size();
+      T entry = is_default ? v[i] : T{};
+      marks_[p] = n[j].Mark();
+      ReadValue(n[j], p, entry, meta);
+      if (entry.remove && !is_default)
+        Error(n[j]["remove"].Mark(), p + ".remove",
+              "there is no default '" + name.Scalar() + "' to remove");
+      else if (entry.remove)
+        v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
+      else if (is_default)
+        v[i] = entry;
+      else
+        v.push_back(entry);
     }
   }
   template <class T>

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "pipeline/assemble.h"
+#include "scenarios/suite.h"
 #include "scenes/scene.h"
 #include "sensors/odometry.h"
 #include "sim/labels.h"
@@ -32,7 +33,11 @@ SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::S
   });
   const auto labels =
       prof.Time("human labels", [&] { return sim::MakeHumanLabels(tl, scene, sc.labels); });
-  TrialProducts products{&sc, &scene, &tl, &labels, suite, threads, nullptr, &prof};
+  // Board clocks the suite leaves out, drawn for this trial's seed.
+  const scenarios::SuiteSpec clocked =
+      suite ? scenarios::DrawBoardClocks(*suite, sc.seed) : scenarios::SuiteSpec{};
+  TrialProducts products{&sc,     &scene,  &tl,  &labels, suite ? &clocked : nullptr,
+                         threads, nullptr, &prof};
   if (progress)
     products.progress = [&](double done, double total) {
       progress((0.5 + 0.5 * done / std::max(1e-9, total)) * t_phys, t_phys);

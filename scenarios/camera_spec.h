@@ -397,7 +397,7 @@ void CheckCameraRig(V& v, const CameraSpec& cams, const Vehicle& veh) {
       continue;
     }
     const core::Vec3& p = veh.mounts[mount].pos_m;
-    const std::string mkey = "vehicle.mounts[" + std::to_string(mount) + "].pos_m";
+    const std::string mkey = "vehicle.mounts[" + veh.mounts[mount].name + "].pos_m";
     bool in = false;
     for (const auto& b : boxes)
       if (b.box.Contains(p)) {

@@ -249,7 +249,7 @@ void CheckLidarMount(V& v, const LidarSpec& l, const Vehicle& veh, const Trial& 
   const core::Vec3& p = veh.mounts[mount].pos_m;
   const double o = l.wobbler.scan_plane_offset_m;
   const core::Vec3 head = {p[0] + o * up[0], p[1] + o * up[1], p[2] + o * up[2]};
-  const std::string mkey = "vehicle.mounts[" + std::to_string(mount) + "].pos_m";
+  const std::string mkey = "vehicle.mounts[" + veh.mounts[mount].name + "].pos_m";
   const std::string rkey = v.Given("lidar") ? "lidar.rpy_deg" : mkey;
   for (const auto& b : boxes) {
     if (b.box.Contains(p) || b.box.Contains(head)) {

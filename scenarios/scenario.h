@@ -387,15 +387,24 @@ struct ClassParams {
   const StemClassParams& Stems(TerrainClass c) const;
 };
 
-/// A named point on the vehicle where a sensor can be mounted.
+/// A named point on the vehicle where a sensor can be mounted. A scenario's `vehicle.mounts`
+/// merges by name with the defaults (core::MergedByName).
 struct MountSite {
+  static constexpr bool kMergeByName = true;
   std::string name;
   std::string body = "chassis";
   std::string structure = "chassis";
   Vec3 pos_m = {0, 0, 0};
+  bool remove = false;
   template <class V>
   void Visit(V& v) {
-    v.Field("name", name, {"site name, referenced by sensor suites", "", {}, true});
+    v.Field("name", name,
+            {"site name, referenced by sensor suites; a default's name changes only the keys "
+             "given",
+             "",
+             {},
+             true});
+    v.Field("remove", remove, {"true: drop the default mount of this name"});
     v.Field("body", body, {"rigid part it moves with: chassis, axle_left or axle_right"});
     v.Field(
         "structure", structure,
@@ -505,13 +514,16 @@ struct VehicleSpec {
             {"wheel-speed loop proportional gain", "N m s/rad", Positive()});
     v.Field("speed_ki_nm", speed_ki_nm,
             {"wheel-speed loop integral gain", "N m/rad", NonNegative()});
-    v.Field("mounts", mounts, {"named sensor mount sites"});
+    v.Field("mounts", mounts,
+            {"named sensor mount sites; merges by name with the defaults (an entry with a "
+             "default's name changes the keys it gives, a new name adds a site, remove: true drops "
+             "one)"});
     for (size_t i = 0; i < mounts.size(); ++i) {
       const auto& p = mounts[i].pos_m;
       const bool inside = p[0] >= chassis_rear_x_m - 0.1 && p[0] <= bumper_front_x_m + 0.05 &&
                           std::abs(p[1]) <= wheel_track_m / 2 + wheel_width_m && p[2] >= 0.0 &&
                           p[2] <= mast_height_m + 0.3;
-      v.Require(inside, ("mounts[" + std::to_string(i) + "].pos_m").c_str(),
+      v.Require(inside, ("mounts[" + mounts[i].name + "].pos_m").c_str(),
                 "mount site '" + mounts[i].name + "' lies outside the vehicle (x in [" +
                     FormatNumber(chassis_rear_x_m - 0.1) + ", " +
                     FormatNumber(bumper_front_x_m + 0.05) +
@@ -534,7 +546,7 @@ struct VehicleSpec {
     for (size_t i = 0; i < mounts.size(); ++i)
       for (size_t j = 0; j < i; ++j)
         if (mounts[j].name == mounts[i].name) {
-          const std::string key = "mounts[" + std::to_string(i) + "].name";
+          const std::string key = "mounts[" + mounts[i].name + "].name";
           v.Require(false, key.c_str(), "duplicate mount name '" + mounts[i].name + "'");
           break;
         }
@@ -732,7 +744,8 @@ struct PhysicsSpec {
   void Visit(V& v) {
     v.Field("timestep_s", timestep_s,
             {"MuJoCo time step; 2 ms resolves the vehicle's rigid-body modes (body ~3-4 Hz, wheel "
-             "hop ~16 Hz) with a wide margin; vibration and sound above them are synthesised by "
+             "hop ~21 Hz, the tyre's contact ~40 Hz) with a margin; vibration and sound above them "
+             "are synthesised by "
              "the sensor models from the timeline",
              "s", Between(0.0001, 0.005)});
     v.Field("solver_iterations", solver_iterations,

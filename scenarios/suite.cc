@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/rng.h"
+
 namespace lagr::scenarios {
 
 const BoardSpec& SuiteSpec::Board(const std::string& n) const {
@@ -22,6 +24,18 @@ SuiteSpec LoadSuite(const std::string& path, const std::vector<std::string>& mou
   s.check_mounts = true;
   LoadConfigFile(path, s);
   return s;
+}
+
+SuiteSpec DrawBoardClocks(SuiteSpec suite, uint64_t seed) {
+  for (auto& b : suite.boards) {
+    core::Rng rng(seed, "clock." + b.name);
+    const double offset = rng.Uniform(suite.clock_offset_range_s[0], suite.clock_offset_range_s[1]);
+    const double drift =
+        rng.Uniform(suite.clock_drift_range_ppm[0], suite.clock_drift_range_ppm[1]);
+    if (!b.offset_given) b.clock_offset_s = offset;
+    if (!b.drift_given) b.clock_drift_ppm = drift;
+  }
+  return suite;
 }
 
 }  // namespace lagr::scenarios

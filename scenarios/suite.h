@@ -9,6 +9,7 @@
 // quantity, in the sensor's output unit; `range` is its full scale in that unit (output clips
 // there, and the WAV file stores output / range).
 #include <array>
+#include <cstdint>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -26,15 +27,26 @@ struct BoardSpec {
   double clock_offset_s = 0;
   double clock_drift_ppm = 0;
   int bits = 24;
+  /// Whether the suite file set the clock's offset / drift; a value it leaves out is drawn per
+  /// trial seed (DrawBoardClocks). Not YAML fields; a board built in code keeps its values.
+  bool offset_given = true, drift_given = true;
   template <class V>
   void Visit(V& v) {
     v.Field("name", name, {"board name", "", {}, true});
     v.Field("rate_hz", rate_hz, {"sample rate", "Hz", {0, 1e6, true, false}});
     v.Field("clock_offset_s", clock_offset_s,
-            {"board clock minus robot clock at the trial start", "s", Between(-100, 100)});
+            {"board clock minus robot clock at the trial start; left out = drawn per seed from "
+             "the suite's clock_offset_range_s",
+             "s", Between(-100, 100)});
     v.Field("clock_drift_ppm", clock_drift_ppm,
-            {"board clock rate error", "ppm", Between(-1000, 1000)});
+            {"board clock rate error; left out = drawn per seed from the suite's "
+             "clock_drift_range_ppm",
+             "ppm", Between(-1000, 1000)});
     v.Field("bits", bits, {"ADC resolution over the sensor's full range", "", Between(4, 32)});
+    if constexpr (std::is_same_v<V, YamlReader>) {  // only reading tells what the file gave
+      offset_given = v.Given("clock_offset_s");
+      drift_given = v.Given("clock_drift_ppm");
+    }
   }
 };
 
@@ -118,6 +130,8 @@ struct SensorSpec {
 struct SuiteSpec {
   std::string name;
   std::vector<BoardSpec> boards;
+  std::array<double, 2> clock_offset_range_s = {0.1, 1.5};
+  std::array<double, 2> clock_drift_range_ppm = {-50, 50};
   std::vector<SensorTypeSpec> types;
   std::vector<SensorSpec> sensors;
   /// Mount sites the sensors may use, checked when `check_mounts` (set before reading; not YAML
@@ -128,6 +142,18 @@ struct SuiteSpec {
   void Visit(V& v) {
     v.Field("name", name, {"suite name"});
     v.Field("boards", boards, {"data-acquisition boards", "", {}, true});
+    v.Field("clock_offset_range_s", clock_offset_range_s,
+            {"[min, max] of a free-running board's clock offset drawn per seed (docs/"
+             "sensor_suites.md: boards started by hand before the trial)",
+             "s", Between(-100, 100)});
+    v.Field("clock_drift_range_ppm", clock_drift_range_ppm,
+            {"[min, max] of a board's clock drift drawn per seed (quartz crystals: +-20 to +-50 "
+             "ppm)",
+             "ppm", Between(-1000, 1000)});
+    v.Require(clock_offset_range_s[0] <= clock_offset_range_s[1], "clock_offset_range_s",
+              "min must be <= max");
+    v.Require(clock_drift_range_ppm[0] <= clock_drift_range_ppm[1], "clock_drift_range_ppm",
+              "min must be <= max");
     v.Field("types", types, {"sensor types", "", {}, true});
     v.Field("sensors", sensors, {"the signals", "", {}, true});
     CheckReferences(v);
@@ -159,6 +185,10 @@ struct SuiteSpec {
 /// Loads a suite file; sensors must use one of `mount_names` (an empty list admits none).
 /// Throws ConfigError naming `path`.
 SuiteSpec LoadSuite(const std::string& path, const std::vector<std::string>& mount_names);
+
+/// `suite` with every clock offset and drift its file left out drawn for trial `seed`: uniform
+/// in clock_offset_range_s and clock_drift_range_ppm, from the stream "clock.<board name>".
+SuiteSpec DrawBoardClocks(SuiteSpec suite, uint64_t seed);
 
 template <class V>
 void SuiteSpec::CheckReferences(V& v) {

@@ -1,14 +1,18 @@
 # The thesis's 19 proprioceptive signals (thesis Tables 3.4 and 5.4, SPEC.md §4).
-# Transducer numbers from the data sheets summarised in shared/SIGNALS.md §5; board clocks are
-# this testbed's choice (each board free-running, synchronised afterwards from the mallet bangs).
-# Every board was started before the trial (positive offsets), so each recording covers it.
+# Transducer numbers from the data sheets summarised in shared/SIGNALS.md §5. Board clocks: the
+# LAGR's low-level board is the robot's own clock (offset and drift 0); every other board runs
+# free and is synchronised afterwards from the mallet bangs. Their offsets and drifts are drawn per
+# trial seed from the ranges below (docs/sensor_suites.md): every board was started by hand
+# before the trial (positive offsets, so each recording covers it), each on its own quartz crystal.
 name: thesis19
+clock_offset_range_s: [0.1, 1.5]
+clock_drift_range_ppm: [-50, 50]
 boards:
-  - {name: snowball-usb, rate_hz: 44100, clock_offset_s: 0.217, clock_drift_ppm: 35, bits: 16}
-  - {name: audio-interface, rate_hz: 44100, clock_offset_s: 0.612, clock_drift_ppm: -20, bits: 24}
+  - {name: snowball-usb, rate_hz: 44100, bits: 16}
+  - {name: audio-interface, rate_hz: 44100, bits: 24}
   - {name: lagr-lowlevel, rate_hz: 400, clock_offset_s: 0, clock_drift_ppm: 0, bits: 16}
-  - {name: labjack, rate_hz: 12500, clock_offset_s: 0.773, clock_drift_ppm: 55, bits: 16}
-  - {name: ni9234, rate_hz: 51200, clock_offset_s: 1.337, clock_drift_ppm: -40, bits: 24}
+  - {name: labjack, rate_hz: 12500, bits: 16}
+  - {name: ni9234, rate_hz: 51200, bits: 24}
 types:
   # Blue Snowball: studio condenser, ~20 dB SPL self-noise, 10 kHz bandwidth (thesis Table 3.4).
   - {name: condenser_mic, medium: air, bandwidth_hz: 10000, lowpass_order: 6, highpass_hz: 40,

@@ -131,7 +131,7 @@ locale:
     cell_m: 0.1
 classes:
   treeBig: {trunk_radius_m: [0.2, 0.3]}
-suite: ""  # a custom mount list: the thesis suite's sites are gone
+suite: ""
 vehicle:
   mounts:
     - {name: lidar, body: axle_right, pos_m: [-0.1, 0, 1.05]}
@@ -157,10 +157,46 @@ physics:
   EXPECT_EQ(s.locale.patches[0].max_offset_m, GroundPatchSpec{}.max_offset_m);
   EXPECT_EQ(s.locale.terrain.cell_m, 0.1);
   EXPECT_EQ(s.classes.tree_big.trunk_radius_m, (Vec2{0.2, 0.3}));
-  ASSERT_EQ(s.vehicle.mounts.size(), 1u);  // a given list replaces the default list
-  EXPECT_EQ(s.vehicle.mounts[0].body, "axle_right");
-  EXPECT_EQ(s.vehicle.mounts[0].pos_m, (Vec3{-0.1, 0, 1.05}));
+  // The given mounts merge by name with the defaults: the lidar's keys given change, the rest
+  // stay, and the other eight defaults are kept.
+  const auto defaults = VehicleSpec::DefaultMounts();
+  ASSERT_EQ(s.vehicle.mounts.size(), defaults.size());
+  for (size_t i = 0; i < defaults.size(); ++i) {
+    EXPECT_EQ(s.vehicle.mounts[i].name, defaults[i].name);
+    if (defaults[i].name != "lidar") EXPECT_EQ(s.vehicle.mounts[i].pos_m, defaults[i].pos_m);
+  }
+  const MountSite& lidar = s.vehicle.mounts[6];
+  EXPECT_EQ(lidar.name, "lidar");
+  EXPECT_EQ(lidar.body, "axle_right");
+  EXPECT_EQ(lidar.structure, "mast");  // not given: the default's
+  EXPECT_EQ(lidar.pos_m, (Vec3{-0.1, 0, 1.05}));
   EXPECT_EQ(s.physics.solver_iterations, 50);
+}
+
+// vehicle.mounts merges by name: override some keys of a default, add a site, remove one.
+TEST_F(ConfigIoTest, MountsMergeByNameWithTheDefaults) {
+  const Scenario s = LoadScenario(Write(R"(locale:
+  id: x
+  ground: [{class: grass}]
+  above_ground: {class: bramble}
+suite: ""
+vehicle:
+  mounts:
+    - {name: imu, pos_m: [-0.25, 0.0, 0.9]}
+    - {name: mast-top, structure: mast, pos_m: [-0.30, 0.0, 1.25]}
+    - {name: vt500-axle, remove: true}
+)"));
+  const auto defaults = VehicleSpec::DefaultMounts();
+  ASSERT_EQ(s.vehicle.mounts.size(), defaults.size());  // one added, one removed
+  std::vector<std::string> names;
+  for (const auto& m : s.vehicle.mounts) names.push_back(m.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"snowball", "vt500-bumper", "imu", "axle-suite",
+                                             "bumper-suite", "lidar", "camera-left", "camera-right",
+                                             "mast-top"}));
+  EXPECT_EQ(s.vehicle.mounts[2].pos_m, (Vec3{-0.25, 0.0, 0.9}));
+  EXPECT_EQ(s.vehicle.mounts[2].structure, "mast");  // the default's
+  EXPECT_EQ(s.vehicle.mounts[8].structure, "mast");
+  EXPECT_EQ(s.vehicle.mounts[8].body, "chassis");  // a new site's defaults
 }
 
 TEST_F(ConfigIoTest, EveryFieldTypeRead) {

@@ -418,12 +418,9 @@ TEST(LoadScenario, UserEditsASuiteInYamlAlone) {
   text += "  - {name: mti300-mast-up, type: mti300_accel, mount: mast-top, board: mti300-usb}\n";
   WriteText(dir.path() / "my_suite.yaml", text);
 
-  std::string mounts = "vehicle:\n  mounts:\n";
-  for (const auto& m : VehicleSpec::DefaultMounts())
-    mounts += "    - {name: " + m.name + ", body: " + m.body + ", structure: " + m.structure +
-              ", pos_m: [" + FormatNumber(m.pos_m[0]) + ", " + FormatNumber(m.pos_m[1]) + ", " +
-              FormatNumber(m.pos_m[2]) + "]}\n";
-  mounts += "    - {name: mast-top, structure: mast, pos_m: [-0.30, 0.0, 1.25]}\n";
+  // vehicle.mounts merges by name with the defaults: the new site alone.
+  const std::string mounts =
+      "vehicle:\n  mounts:\n    - {name: mast-top, structure: mast, pos_m: [-0.30, 0.0, 1.25]}\n";
   WriteText(dir.path() / "s.yaml", std::string("suite: my_suite.yaml\n") + kMinimalLocale + mounts);
 
   SuiteSpec suite;
@@ -436,6 +433,7 @@ TEST(LoadScenario, UserEditsASuiteInYamlAlone) {
   EXPECT_EQ(suite.Type("mti300_accel").bandwidth_hz, 375);
   EXPECT_EQ(suite.Board("mti300-usb").rate_hz, 2000);
   EXPECT_EQ(sc.vehicle.mounts.back().name, "mast-top");
+  EXPECT_EQ(sc.vehicle.mounts.size(), VehicleSpec::DefaultMounts().size() + 1);
 
   // The same sensor on the 400 Hz lagr-lowlevel board is rejected: 375 Hz is above its Nyquist.
   WriteText(dir.path() / "my_suite.yaml", ReplaceAll(text, "mount: mast-top, board: mti300-usb",
@@ -474,10 +472,11 @@ TEST(SensorSuitesDoc, IsUpToDate) {
             FormatNumber(b.rate_hz) + " Hz |\n";
   }
   EXPECT_NE(doc.find(rows), std::string::npos) << "the thesis19 table should be:\n" << rows;
-  for (const auto& b : s.boards)
+  for (const auto& b : s.boards)  // a clock value the file leaves out is drawn per seed
     EXPECT_NE(doc.find("| `" + b.name + "` | " + FormatNumber(b.rate_hz) + " Hz | " +
-                       std::to_string(b.bits) + " | " + FormatNumber(b.clock_offset_s) + " | " +
-                       FormatNumber(b.clock_drift_ppm) + " | "),
+                       std::to_string(b.bits) + " | " +
+                       (b.offset_given ? FormatNumber(b.clock_offset_s) : "per seed") + " | " +
+                       (b.drift_given ? FormatNumber(b.clock_drift_ppm) : "per seed") + " | "),
               std::string::npos)
         << b.name;
 }
@@ -509,6 +508,36 @@ TEST(SuiteSpec, RoundTripsThroughYaml) {
     EXPECT_EQ(a.boards[i].clock_offset_s, b.boards[i].clock_offset_s);
     EXPECT_EQ(a.boards[i].clock_drift_ppm, b.boards[i].clock_drift_ppm);
   }
+}
+
+// Clock values a suite file leaves out are drawn per seed from its ranges, the same for the same
+// seed, different across seeds; given values stay.
+TEST(SuiteSpec, BoardClocksLeftOutAreDrawnPerSeedFromTheRanges) {
+  const SuiteSpec s = LoadSuite((kSuitesDir / "thesis19.yaml").string(), DefaultMountNames());
+  const SuiteSpec a = DrawBoardClocks(s, 1), a2 = DrawBoardClocks(s, 1), b = DrawBoardClocks(s, 2);
+  int drawn = 0;
+  for (size_t i = 0; i < s.boards.size(); ++i) {
+    const BoardSpec& x = a.boards[i];
+    EXPECT_EQ(x.clock_offset_s, a2.boards[i].clock_offset_s);
+    EXPECT_EQ(x.clock_drift_ppm, a2.boards[i].clock_drift_ppm);
+    if (s.boards[i].offset_given) {
+      EXPECT_EQ(x.clock_offset_s, s.boards[i].clock_offset_s) << x.name;
+      EXPECT_EQ(b.boards[i].clock_offset_s, s.boards[i].clock_offset_s) << x.name;
+    } else {
+      ++drawn;
+      EXPECT_GE(x.clock_offset_s, s.clock_offset_range_s[0]) << x.name;
+      EXPECT_LE(x.clock_offset_s, s.clock_offset_range_s[1]) << x.name;
+      EXPECT_NE(x.clock_offset_s, b.boards[i].clock_offset_s) << x.name;
+    }
+    if (!s.boards[i].drift_given) {
+      EXPECT_GE(x.clock_drift_ppm, s.clock_drift_range_ppm[0]) << x.name;
+      EXPECT_LE(x.clock_drift_ppm, s.clock_drift_range_ppm[1]) << x.name;
+      EXPECT_NE(x.clock_drift_ppm, b.boards[i].clock_drift_ppm) << x.name;
+    }
+  }
+  EXPECT_EQ(drawn, 4);  // every board but the robot's own low-level board
+  EXPECT_EQ(a.Board("lagr-lowlevel").clock_offset_s, 0);
+  EXPECT_EQ(a.Board("lagr-lowlevel").clock_drift_ppm, 0);
 }
 
 }  // namespace
