@@ -163,7 +163,9 @@ physics:
   ASSERT_EQ(s.vehicle.mounts.size(), defaults.size());
   for (size_t i = 0; i < defaults.size(); ++i) {
     EXPECT_EQ(s.vehicle.mounts[i].name, defaults[i].name);
-    if (defaults[i].name != "lidar") EXPECT_EQ(s.vehicle.mounts[i].pos_m, defaults[i].pos_m);
+    if (defaults[i].name != "lidar") {
+      EXPECT_EQ(s.vehicle.mounts[i].pos_m, defaults[i].pos_m);
+    }
   }
   const MountSite& lidar = s.vehicle.mounts[6];
   EXPECT_EQ(lidar.name, "lidar");
