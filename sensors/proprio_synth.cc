@@ -92,7 +92,7 @@ ProprioResult SynthesizeProprio(const scenarios::Scenario& sc, const scenarios::
     (s.air ? mounts[s.mount].any_air : mounts[s.mount].any_solid) = true;
 
   // Air paths and structural filters per mount.
-  InitMountPaths(veh, pm, fm, seed, B, &mounts);
+  InitMountPaths(veh, pm, sc.trial.mallets, fm, seed, B, &mounts);
 
   // ---- Sources ----
   Excitation sources(sc, tl, fm, t0, B);

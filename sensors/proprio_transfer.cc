@@ -137,17 +137,29 @@ std::array<double, 3> SiteAcceleration(const sim::StateSample& s, const MountSta
           a0[2] + (al[0] * r[1] - al[1] * r[0]) + (w[0] * wr[1] - w[1] * wr[0])};
 }
 
-void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm, double fm,
-                    uint64_t seed, size_t B, std::vector<MountState>* mounts) {
+void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm,
+                    const std::vector<scenarios::MalletSpec>& mallets, double fm, uint64_t seed,
+                    size_t B, std::vector<MountState>* mounts) {
   // Air paths and structural filters per mount.
   const double hb = 0.5 * (veh.bumper_z_m[0] + veh.bumper_z_m[1]);
+  // The mallets' knocks: from the mount each first strikes (the bumper's and the left axle's
+  // centre when none does).
+  scenarios::Vec3 mallet_pos[2] = {{veh.bumper_front_x_m, 0, hb},
+                                   {0, veh.wheel_track_m / 2, veh.wheel_radius_m}};
+  bool placed[2] = {false, false};
+  for (const auto& ml : mallets)
+    for (const auto& m : veh.mounts) {
+      const int k = m.structure == "axle" ? 1 : 0;
+      if (m.name != ml.site || placed[k]) continue;
+      mallet_pos[k] = m.pos_m, placed[k] = true;
+    }
   const scenarios::Vec3 src_pos[kNumAirSources] = {{0, veh.wheel_track_m / 2, 0.01},
                                                    {0, -veh.wheel_track_m / 2, 0.01},
                                                    {veh.bumper_front_x_m, 0, hb},
                                                    {-0.05, 0.22, 0.22},
                                                    {-0.05, -0.22, 0.22},
-                                                   {0.36, 0, 0.26},
-                                                   {0.0, 0.24, 0.195}};
+                                                   mallet_pos[0],
+                                                   mallet_pos[1]};
   for (size_t i = 0; i < veh.mounts.size(); ++i) {
     for (auto& m : *mounts) {
       if (m.name != veh.mounts[i].name) continue;

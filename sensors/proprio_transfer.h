@@ -118,9 +118,12 @@ struct TransferParams {
   double iso, cross;  // suspension isolation, bumper-to-chassis cross-coupling (linear)
 };
 
-/// The air paths, structural modes, wind and block buffers (B samples) of every mount.
-void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm, double fm,
-                    uint64_t seed, size_t B, std::vector<MountState>* mounts);
+/// The air paths, structural modes, wind and block buffers (B samples) of every mount. The
+/// mallets' knocks sound from their mounts (`mallets`: the first on an axle mount, the first on
+/// any other).
+void InitMountPaths(const scenarios::VehicleSpec& veh, const scenarios::ProprioSpec& pm,
+                    const std::vector<scenarios::MalletSpec>& mallets, double fm, uint64_t seed,
+                    size_t B, std::vector<MountState>* mounts);
 
 /// Shape of the n-th (1 or 2) bending mode of a clamped-free beam at xi = height / length in
 /// [0, 1] (Euler-Bernoulli; Blevins 1979, Table 8-1), 2 at the free end.
