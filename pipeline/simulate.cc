@@ -7,6 +7,7 @@
 
 #include "pipeline/assemble.h"
 #include "pipeline/extero.h"
+#include "scenarios/suite.h"
 #include "scenes/scene.h"
 #include "sensors/odometry.h"
 #include "sim/labels.h"
@@ -49,7 +50,10 @@ SimulationResult SimulateToLog(const scenarios::Scenario& sc, const scenarios::S
   const auto labels = prof.Time(
       "human labels", [&] { return sim::MakeHumanLabels(tl, scene, sc.labels); }, within);
   if (overlap) prof.Add(within, std::chrono::duration<double>(Clock::now() - t_overlap).count());
-  TrialProducts products{&sc,     &scene,  &tl,   &labels, suite,
+  // Board clocks the suite leaves out, drawn for this trial's seed.
+  const scenarios::SuiteSpec clocked =
+      suite ? scenarios::DrawBoardClocks(*suite, sc.seed) : scenarios::SuiteSpec{};
+  TrialProducts products{&sc,     &scene,  &tl,   &labels, suite ? &clocked : nullptr,
                          threads, nullptr, &prof, overlap, extero.get()};
   if (progress)
     products.progress = [&](double done, double total) {

@@ -175,7 +175,7 @@ Synth::Synth(const scenarios::Scenario& sc, const scenarios::SuiteSpec& suite,
   for (const auto& s : sensors)
     (s.air ? mounts[s.mount].any_air : mounts[s.mount].any_solid) = true;
   // Air paths and structural filters per mount.
-  InitMountPaths(veh, pm, fm, sc.seed, B, &mounts);
+  InitMountPaths(veh, pm, sc.trial.mallets, fm, sc.seed, B, &mounts);
   mount_s.assign(mounts.size(), 0.0);
   sources = std::make_unique<Excitation>(sc, tl, fm, t0, B);
   tp = sources->Params();
