@@ -3,9 +3,11 @@
 // language too); the simulator's configuration language spells its names scenarios::.
 #include "core/config_io.h"
 #include "core/format.h"
+#include "core/geometry.h"
 #include "scenarios/terrain_class.h"
 
 namespace lagr::scenarios {
+using Vec2 = std::array<double, 2>;  ///< the scenario language's 2-D points (m)
 using core::AtLeast;
 using core::Between;
 using core::ConfigError;
@@ -20,6 +22,7 @@ using core::Range;
 using core::SchemaWriter;
 using core::SortedByPosition;
 using core::ToYaml;
+using core::Vec3;
 using core::YamlReader;
 using core::YamlWriter;
 }  // namespace lagr::scenarios
