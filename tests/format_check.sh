@@ -12,6 +12,11 @@ else
   mapfile -t files < <(find . -path ./build -prune -o -path ./out -prune -o \( -name '*.cc' -o -name '*.h' \) -print)
 fi
 [ ${#files[@]} -gt 0 ] || { echo "format_check: no C++ files under $src"; exit 1; }
+# One clang-format process for the whole tree; per file only to name the offenders.
+if clang-format --style=file --dry-run --Werror "${files[@]}" >/dev/null 2>&1; then
+  echo "format_check: ${#files[@]} files formatted"
+  exit 0
+fi
 bad=()
 for f in "${files[@]}"; do
   clang-format --style=file --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
