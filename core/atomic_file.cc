@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 namespace lagr::core {
 namespace fs = std::filesystem;
@@ -95,6 +97,15 @@ void AtomicDir::Commit() {
     if (ec) Fail(dest_, "cannot rename the new folder into place: " + ec.message());
   }
   committed_ = true;
+}
+
+std::string ReadFileBytes(const std::filesystem::path& path, bool* ok) {
+  std::ifstream in(path, std::ios::binary);
+  if (ok) *ok = static_cast<bool>(in);
+  if (!in) return {};
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace lagr::core

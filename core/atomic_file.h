@@ -23,6 +23,9 @@ std::filesystem::path TempSibling(const std::filesystem::path& dest,
 /// On any failure the temporary file is removed, `path` is untouched and IoError is thrown.
 void WriteFileAtomic(const std::filesystem::path& path, std::string_view bytes);
 
+/// The whole content of `path` as bytes; "" (and *ok false, when given) when it cannot be opened.
+std::string ReadFileBytes(const std::filesystem::path& path, bool* ok = nullptr);
+
 /// Renames the finished temporary `tmp` onto `dest` (replacing a file), removing `tmp` and
 /// throwing IoError on failure. For writers that must produce the file themselves (libsndfile,
 /// OpenCV) under a name from TempSibling.

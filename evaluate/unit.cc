@@ -47,14 +47,6 @@ Metrics ParseResult(const std::string& text, const std::string& file) {
 
 namespace {
 
-std::string ReadAll(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) return {};
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 std::string Marker(const std::string& id, const std::string& config_hash,
                    const std::string& result) {
   return "{\"unit\": \"" + id + "\", \"config\": \"" + config_hash + "\", \"result\": \"" +
@@ -73,8 +65,8 @@ void WriteUnitResult(const fs::path& dir, const std::string& id, const std::stri
 std::string UnitNotDone(const fs::path& dir, const std::string& id,
                         const std::string& config_hash) {
   if (!fs::exists(dir / "done.json")) return "no completion marker";
-  const std::string marker = ReadAll(dir / "done.json");
-  const std::string result = ReadAll(dir / "result.txt");
+  const std::string marker = core::ReadFileBytes(dir / "done.json");
+  const std::string result = core::ReadFileBytes(dir / "result.txt");
   if (marker == Marker(id, config_hash, result)) return "";
   if (marker.find("\"config\": \"" + config_hash + "\"") == std::string::npos)
     return "its configuration changed";
@@ -83,7 +75,7 @@ std::string UnitNotDone(const fs::path& dir, const std::string& id,
 
 Metrics ReadUnitResult(const fs::path& dir) {
   const fs::path p = dir / "result.txt";
-  return ParseResult(ReadAll(p), p.string());
+  return ParseResult(core::ReadFileBytes(p), p.string());
 }
 
 }  // namespace lagr::evaluate

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/format.h"
 #include "triallog/trial_log.h"
 
@@ -268,11 +269,10 @@ struct Embedded {
 };
 
 std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error(p.string() + ": cannot read the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  bool ok = false;
+  std::string bytes = core::ReadFileBytes(p, &ok);
+  if (!ok) throw std::runtime_error(p.string() + ": cannot read the file");
+  return bytes;
 }
 
 // The figure at `path` scaled to at most `max_px` wide, as PNG when that stays small (line art:

@@ -23,14 +23,6 @@ namespace lagr::sweep {
 namespace fs = std::filesystem;
 namespace {
 
-std::string ReadBytes(const fs::path& path, bool* ok = nullptr) {
-  std::ifstream in(path, std::ios::binary);
-  if (ok) *ok = static_cast<bool>(in);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string Marker(const Point& p, const std::string& result_bytes) {
   return "{\"point\": \"" + p.id + "\", \"spec_hash\": \"" + p.hash + "\", \"result_hash\": \"" +
          core::Hex64(core::HashName(result_bytes)) + "\"}\n";
@@ -108,8 +100,8 @@ PointStatus CheckPoint(const Point& p, const std::string& out_dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return {PointState::kNew, ""};
   bool have_marker = false, have_result = false;
-  const std::string marker = ReadBytes(dir / "done.json", &have_marker);
-  const std::string result = ReadBytes(dir / "result.txt", &have_result);
+  const std::string marker = core::ReadFileBytes(dir / "done.json", &have_marker);
+  const std::string result = core::ReadFileBytes(dir / "result.txt", &have_result);
   if (!have_marker) {
     if (fs::exists(dir / "error.txt", ec))
       return {PointState::kFailed, "failed: " + PointError(p, out_dir)};
@@ -160,7 +152,7 @@ void RunPoint(const SweepSpec& spec, size_t index, const std::string& out_dir, i
 
 std::vector<std::string> ReadPointResult(const SweepSpec& spec, const Point& p,
                                          const std::string& out_dir) {
-  std::stringstream in(ReadBytes(fs::path(PointDir(out_dir, p)) / "result.txt"));
+  std::stringstream in(core::ReadFileBytes(fs::path(PointDir(out_dir, p)) / "result.txt"));
   std::vector<std::string> values;
   std::string line;
   for (const auto& name : spec.metrics) {
@@ -172,12 +164,12 @@ std::vector<std::string> ReadPointResult(const SweepSpec& spec, const Point& p,
 }
 
 double PointWallSeconds(const Point& p, const std::string& out_dir) {
-  const std::string t = ReadBytes(fs::path(PointDir(out_dir, p)) / "timing.txt");
+  const std::string t = core::ReadFileBytes(fs::path(PointDir(out_dir, p)) / "timing.txt");
   return t.rfind("wall_s ", 0) == 0 ? std::strtod(t.c_str() + 7, nullptr) : 0;
 }
 
 std::string PointError(const Point& p, const std::string& out_dir) {
-  std::stringstream in(ReadBytes(fs::path(PointDir(out_dir, p)) / "error.txt"));
+  std::stringstream in(core::ReadFileBytes(fs::path(PointDir(out_dir, p)) / "error.txt"));
   std::string line;
   std::getline(in, line);
   return line;

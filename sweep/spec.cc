@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/executable.h"
 #include "core/format.h"
 #include "core/rng.h"
@@ -278,20 +279,13 @@ struct Base {
   std::string suite_bytes;  ///< its sensor suite file (for the points' hash)
 };
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 Base LoadBase(const std::string& base_file) {
   scenarios::Scenario s = scenarios::LoadScenario(base_file);
   Base b;
   const std::string sp = scenarios::ResolveSuitePath(base_file, s.suite);
   if (!sp.empty()) {
     s.suite = fs::absolute(sp).lexically_normal().string();
-    b.suite_bytes = ReadBytes(s.suite);
+    b.suite_bytes = core::ReadFileBytes(s.suite);
   }
   b.yaml = scenarios::ScenarioToYaml(s);
   return b;

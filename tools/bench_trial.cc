@@ -23,6 +23,7 @@
 #include <iterator>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "pipeline/simulate.h"
 
 namespace {
@@ -57,11 +58,6 @@ Run Simulate(const std::string& file, const fs::path& dir, int threads, bool ove
   return run;
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 // The number of files of `a` that differ from (or are missing in) `b`, and the files compared.
 int Differences(const fs::path& a, const fs::path& b, int* files) {
   int bad = 0;
@@ -70,7 +66,8 @@ int Differences(const fs::path& a, const fs::path& b, int* files) {
     if (!e.is_regular_file()) continue;
     ++*files;
     const fs::path rel = fs::relative(e.path(), a);
-    if (!fs::exists(b / rel) || Slurp(e.path()) != Slurp(b / rel)) {
+    if (!fs::exists(b / rel) ||
+        lagr::core::ReadFileBytes(e.path()) != lagr::core::ReadFileBytes(b / rel)) {
       std::printf("  differs: %s\n", rel.string().c_str());
       ++bad;
     }
